@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.22)
+project(basereact VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BASEREACT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BASEREACT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Debian 12 packages only (see scripts/install-deps.sh).
+find_package(mujoco 2.2.2 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# The commit a binary was built from, recorded in every run summary.
+execute_process(
+  COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE BASEREACT_GIT_SHA
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT BASEREACT_GIT_SHA)
+  set(BASEREACT_GIT_SHA "unknown")
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# ---- core library: src/core, src/io, planners --------------------------------
+file(GLOB BASEREACT_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/core/*.cc
+  ${CMAKE_SOURCE_DIR}/src/io/*.cc
+  ${CMAKE_SOURCE_DIR}/planners/*.cc
+  ${CMAKE_SOURCE_DIR}/planners/*/*.cc)
+add_library(basereact_lib STATIC ${BASEREACT_SOURCES})
+target_include_directories(basereact_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+target_link_libraries(basereact_lib PUBLIC
+  mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(basereact_lib PUBLIC
+  BASEREACT_DATA_DIR="${CMAKE_SOURCE_DIR}"
+  BASEREACT_GIT_SHA="${BASEREACT_GIT_SHA}")
+
+# ---- command-line tool ----------------------------------------------------------
+add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc)
+target_link_libraries(basereact PRIVATE basereact_lib CLI11::CLI11)
+
+if(BASEREACT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BASEREACT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,49 @@
+// Planner `pseudoinverse`: minimum-norm joint motion, the choice of a user without reaction
+// control. Moore-Penrose at the acceleration level over the free (unlocked) joints:
+//   qdd = A^+ (xdd_cmd - h) - null_damping (I - A^+ A) qd,
+// with A, h the task acceleration model (rows x n; base eliminated on a floating base) and
+// xdd_cmd the path acceleration with feedback. The second term damps self-motion, the null-space
+// velocity that pure acceleration-level resolution lets drift; null_damping = 0 is the pure
+// minimum-norm acceleration. Plans one paper planner step at a time from the measured state.
+#ifndef BASEREACT_PLANNERS_PSEUDOINVERSE_PSEUDOINVERSE_H_
+#define BASEREACT_PLANNERS_PSEUDOINVERSE_PSEUDOINVERSE_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/planner.h"
+#include "core/rollout.h"
+#include "io/params.h"
+
+namespace basereact {
+
+struct PseudoinverseSettings {
+  double null_damping = 20;  // 1/s
+
+  static PseudoinverseSettings Parse(Params& params);
+};
+
+class PseudoinversePlanner : public Planner {
+ public:
+  explicit PseudoinversePlanner(PseudoinverseSettings settings) : settings_(settings) {}
+
+  void Reset(const PlannerSetup& setup) override;
+  void Plan(const PlannerState& state, JointPlan* plan) override;
+  std::vector<std::string> DiagnosticNames() const override;
+  void Diagnostics(double t, std::vector<double>* values) const override;
+
+ private:
+  Eigen::VectorXd Law(const RolloutPoint& point);
+
+  PseudoinverseSettings settings_;
+  PlannerSetup setup_;
+  std::unique_ptr<KinematicRollout> rollout_;
+  std::vector<int> free_;
+  double plan_t0_ = 0;
+  std::vector<double> sigma_min_;  // per knot of the current plan
+};
+
+}  // namespace basereact
+
+#endif  // BASEREACT_PLANNERS_PSEUDOINVERSE_PSEUDOINVERSE_H_

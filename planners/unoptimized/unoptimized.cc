@@ -1,0 +1,145 @@
+#include "planners/unoptimized/unoptimized.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "core/errors.h"
+
+namespace basereact {
+namespace {
+
+// All size-r subsets of `items`, in lexicographic order.
+void Combinations(const std::vector<int>& items, size_t r, size_t start, std::vector<int>* current,
+                  std::vector<std::vector<int>>* out) {
+  if (current->size() == r) {
+    out->push_back(*current);
+    return;
+  }
+  for (size_t i = start; i < items.size(); ++i) {
+    current->push_back(items[i]);
+    Combinations(items, r, i + 1, current, out);
+    current->pop_back();
+  }
+}
+
+std::vector<int> OneBased(const std::vector<int>& joints) {
+  std::vector<int> out;
+  for (int j : joints) out.push_back(j + 1);
+  return out;
+}
+
+}  // namespace
+
+UnoptimizedSettings UnoptimizedSettings::Parse(Params& params) {
+  UnoptimizedSettings s;
+  for (long j : params.Integers("held", {})) s.held.push_back(static_cast<int>(j));
+  params.Finish();
+  return s;
+}
+
+Eigen::VectorXd UnoptimizedPlanner::Law(const RolloutPoint& point, const std::vector<int>& solving,
+                                        std::vector<double>* sigma) {
+  const int ns = static_cast<int>(solving.size());
+  Eigen::MatrixXd An(point.task.A.rows(), ns);
+  for (int c = 0; c < ns; ++c) An.col(c) = point.task.A.col(solving[c]);
+  Eigen::VectorXd qdd_n = An.partialPivLu().solve(point.xdd_cmd - point.task.h);
+  if (sigma) sigma->push_back(MinSingularValue(An));
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
+  for (int c = 0; c < ns; ++c) qdd(solving[c]) = qdd_n(c);
+  return qdd;
+}
+
+double UnoptimizedPlanner::Score(const std::vector<int>& held) {
+  std::vector<int> solving;
+  for (int j : FreeJoints(setup_)) {
+    if (std::find(held.begin(), held.end(), j) == held.end()) solving.push_back(j);
+  }
+  // roll the whole maneuver out at the simulation tick; stop as soon as it leaves the path
+  struct LeftPath {};
+  std::vector<double> sigma;
+  Eigen::VectorXd qpos = setup_.qpos0, qvel = setup_.qvel0;
+  int ticks = TicksUntil(0, setup_.path->duration(), setup_.sim_dt);
+  auto law = [&](const RolloutPoint& p) {
+    if (!(p.error.head<3>().norm() < 0.01) || !p.qd_a.allFinite()) throw LeftPath{};
+    return Law(p, solving, &sigma);
+  };
+  try {
+    rollout_->Run(0, ticks, law, &qpos, &qvel, nullptr);
+  } catch (const LeftPath&) {
+    return -1;
+  }
+  return *std::min_element(sigma.begin(), sigma.end());
+}
+
+void UnoptimizedPlanner::Reset(const PlannerSetup& setup) {
+  setup_ = setup;
+  rollout_ = std::make_unique<KinematicRollout>(setup_);
+  std::vector<int> free = FreeJoints(setup_);
+  const size_t rows = TaskRows(setup_.task).size();
+  if (free.size() < rows) throw InputError("unoptimized: fewer free joints than task coordinates");
+  const size_t redundancy = free.size() - rows;
+
+  // held joints: as set, or the best-conditioned choice
+  if (!settings_.held.empty()) {
+    held_.clear();
+    for (int j : settings_.held) {
+      if (j < 1 || j > setup_.arm->n() || setup_.locked[j - 1]) {
+        throw InputError(fmt::format("unoptimized: held joint {} is not a free joint", j));
+      }
+      held_.push_back(j - 1);
+    }
+    if (held_.size() != redundancy) {
+      throw InputError(fmt::format("unoptimized: hold {} joint(s) (the redundancy), not {}",
+                                   redundancy, held_.size()));
+    }
+    choice_ = "set";
+  } else {
+    std::vector<std::vector<int>> candidates;
+    std::vector<int> current;
+    Combinations(free, redundancy, 0, &current, &candidates);
+    double best = -1;
+    std::string scores;
+    for (const std::vector<int>& c : candidates) {
+      double score = Score(c);
+      scores += fmt::format("{}{}: {:.4g}", scores.empty() ? "" : ", ", OneBased(c), score);
+      if (score > best) {
+        best = score;
+        held_ = c;
+      }
+    }
+    if (best <= 0) throw InputError("unoptimized: no choice of held joints can follow the path");
+    choice_ = "automatic (min sigma of A_n over the maneuver) " + scores;
+  }
+  solving_.clear();
+  for (int j : free) {
+    if (std::find(held_.begin(), held_.end(), j) == held_.end()) solving_.push_back(j);
+  }
+}
+
+void UnoptimizedPlanner::Plan(const PlannerState& state, JointPlan* plan) {
+  int ticks = TicksUntil(state.time, setup_.NextStepBoundary(state.time), setup_.sim_dt);
+  plan->Reset(state.time, setup_.sim_dt, setup_.arm->n());
+  plan_t0_ = state.time;
+  sigma_min_.clear();
+  Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
+  rollout_->Run(state.time, ticks,
+                [this](const RolloutPoint& p) { return Law(p, solving_, &sigma_min_); }, &qpos,
+                &qvel, plan);
+}
+
+std::vector<std::string> UnoptimizedPlanner::DiagnosticNames() const { return {"sigma_min"}; }
+
+void UnoptimizedPlanner::Diagnostics(double t, std::vector<double>* values) const {
+  int k = static_cast<int>(std::floor((t - plan_t0_) / setup_.sim_dt + 1e-9));
+  k = std::clamp<int>(k, 0, static_cast<int>(sigma_min_.size()) - 1);
+  values->assign(1, sigma_min_.empty() ? 0.0 : sigma_min_[k]);
+}
+
+std::vector<std::pair<std::string, std::string>> UnoptimizedPlanner::Info() const {
+  return {{"held_joints", fmt::format("{}", OneBased(held_))}, {"held_choice", choice_}};
+}
+
+}  // namespace basereact

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs basereact's Debian 12 build and test dependencies; does nothing when all are present.
+# Used by `make run`, `make test` and .ci/run. Must run as root (or with sudo) when something is missing.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config git
+  libmujoco-dev libmujoco-samples libqhull-dev   # MuJoCo 2.2.2; its CMake target needs libqhull_r headers
+  libeigen3-dev libnlopt-cxx-dev
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libosmesa6-dev liblodepng-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,59 @@
+#include "core/dynamics.h"
+
+#include <Eigen/Cholesky>
+
+namespace basereact {
+
+void ComputePosVel(const mjModel* m, mjData* d) {
+  mj_fwdPosition(m, d);
+  mj_fwdVelocity(m, d);
+}
+
+RowMatrix DenseInertia(const mjModel* m, const mjData* d) {
+  RowMatrix M(m->nv, m->nv);
+  mj_fullM(m, M.data(), d->qM);
+  return M;
+}
+
+BaseCoupling ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm) {
+  BaseCoupling out;
+  if (!arm.floating) {
+    out.G.resize(0, arm.n());
+    out.g.resize(0);
+    return out;
+  }
+  RowMatrix M = DenseInertia(m, d);
+  Eigen::MatrixXd Mbb = M.block(arm.free_dof, arm.free_dof, 6, 6);
+  Eigen::MatrixXd Mba(6, arm.n());
+  Eigen::VectorXd cb(6);
+  for (int k = 0; k < 6; ++k) {
+    cb(k) = d->qfrc_bias[arm.free_dof + k];
+    for (int i = 0; i < arm.n(); ++i) Mba(k, i) = M(arm.free_dof + k, arm.dofs[i]);
+  }
+  Eigen::LLT<Eigen::MatrixXd> llt(Mbb);
+  out.G = -llt.solve(Mba);
+  out.g = -llt.solve(cb);
+  return out;
+}
+
+Eigen::VectorXd FullAcceleration(const mjModel* m, const ArmIndex& arm,
+                                 const BaseCoupling& coupling, const Eigen::VectorXd& qdd_a) {
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(m->nv);
+  for (int i = 0; i < arm.n(); ++i) qdd(arm.dofs[i]) = qdd_a(i);
+  if (arm.floating) qdd.segment(arm.free_dof, 6) = coupling.G * qdd_a + coupling.g;
+  return qdd;
+}
+
+Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmIndex& arm,
+                                   const Eigen::VectorXd& qdd_a) {
+  // base acceleration from momentum balance, then tau = M qdd + c on the arm rows
+  BaseCoupling coupling = ComputeBaseCoupling(m, d, arm);
+  Eigen::VectorXd qdd = FullAcceleration(m, arm, coupling, qdd_a);
+  Eigen::VectorXd Mqdd(m->nv);
+  mj_mulM(m, d, Mqdd.data(), qdd.data());
+  Eigen::VectorXd tau(arm.n());
+  for (int i = 0; i < arm.n(); ++i) tau(i) = Mqdd(arm.dofs[i]) + d->qfrc_bias[arm.dofs[i]];
+  return tau;
+}
+
+}  // namespace basereact

@@ -1,0 +1,45 @@
+// Rigid-body dynamics of an arm on its base, evaluated with MuJoCo on scratch mjData.
+//
+// Notation: n arm joints, nv = n (mounted) or n + 6 (floating). M (nv x nv) is the joint-space
+// inertia including armature, c (nv) the bias (Coriolis and centrifugal; gravity is zero).
+// Floating base, no external force: the base rows of M qdd + c = [0; tau] give
+//   qdd_b = G qdd_a + g,   G = -M_bb^-1 M_ba (6 x n),   g = -M_bb^-1 c_b (6).
+#ifndef BASEREACT_CORE_DYNAMICS_H_
+#define BASEREACT_CORE_DYNAMICS_H_
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+
+#include "core/arm.h"
+
+namespace basereact {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Position- and velocity-dependent quantities of the state in `d` (the caller set qpos, qvel):
+// kinematics, COM frames, M and its factorization, bias forces. Runs no control callback.
+void ComputePosVel(const mjModel* m, mjData* d);
+
+// Dense M (nv x nv) of the state in `d`; requires ComputePosVel.
+RowMatrix DenseInertia(const mjModel* m, const mjData* d);
+
+// Base acceleration as an affine function of arm accelerations (empty, 0 x n, when mounted).
+struct BaseCoupling {
+  Eigen::MatrixXd G;  // 6 x n
+  Eigen::VectorXd g;  // 6, rad/s^2 and m/s^2 in MuJoCo's free-joint coordinates
+};
+BaseCoupling ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm);
+
+// Generalized acceleration (nv) for arm accelerations qdd_a (n): the base part from `coupling`.
+Eigen::VectorXd FullAcceleration(const mjModel* m, const ArmIndex& arm,
+                                 const BaseCoupling& coupling, const Eigen::VectorXd& qdd_a);
+
+// Arm joint torques (n, N m) that produce qdd_a at the state in `d` (requires ComputePosVel):
+// tau = (M qdd + c)_a with qdd = FullAcceleration(qdd_a).
+Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmIndex& arm,
+                                   const Eigen::VectorXd& qdd_a);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_DYNAMICS_H_

@@ -1,0 +1,36 @@
+// A planned arm-joint reference: knots every `dt` with constant acceleration in between, so
+//   q(t_k + tau) = q_k + tau qd_k + tau^2 / 2 qdd_k,  qd(t_k + tau) = qd_k + tau qdd_k,
+// exact for the kinematic rollouts the planners integrate. Units: rad, rad/s, rad/s^2.
+#ifndef BASEREACT_CORE_JOINT_PLAN_H_
+#define BASEREACT_CORE_JOINT_PLAN_H_
+
+#include <Eigen/Core>
+
+namespace basereact {
+
+class JointPlan {
+ public:
+  // Empties the plan: knots will start at t0, spaced dt, for n joints.
+  void Reset(double t0, double dt, int n);
+
+  // Appends the knot at t0 + size() * dt.
+  void Append(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd);
+
+  int size() const { return size_; }
+  int joints() const { return static_cast<int>(q_.rows()); }
+  double start_time() const { return t0_; }
+  // The plan covers [start_time, end_time): its last knot's interval ends there.
+  double end_time() const { return t0_ + size_ * dt_; }
+
+  // Reference at time t from the knot at or before t (the first or last knot outside the range).
+  void Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd, Eigen::VectorXd* qdd) const;
+
+ private:
+  double t0_ = 0, dt_ = 0;
+  int size_ = 0;
+  Eigen::MatrixXd q_, qd_, qdd_;  // n x capacity
+};
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_JOINT_PLAN_H_

@@ -1,0 +1,78 @@
+// End-effector kinematics and the task-space acceleration model.
+//
+// 6-vectors are ordered [linear; angular] = [x y z rx ry rz], world frame. A task selects rows
+// of them (planar tasks: x, y and possibly rz).
+#ifndef BASEREACT_CORE_KINEMATICS_H_
+#define BASEREACT_CORE_KINEMATICS_H_
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/arm.h"
+#include "core/dynamics.h"
+#include "core/trajectory.h"
+
+namespace basereact {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// Which end-effector coordinates the path prescribes.
+enum class TaskSpace {
+  kPosition2d,  // x, y
+  kPose2d,      // x, y, rz
+  kPosition3d,  // x, y, z
+  kPose3d,      // x, y, z, rx, ry, rz
+};
+std::optional<TaskSpace> ParseTaskSpace(const std::string& name);
+std::string TaskSpaceName(TaskSpace space);
+std::vector<int> TaskRows(TaskSpace space);  // indices into [x y z rx ry rz]
+bool HasOrientation(TaskSpace space);
+
+// End-effector (site `ee`) quantities at the state in `d`; requires ComputePosVel.
+struct EndEffector {
+  Eigen::Vector3d p;        // position (m)
+  Eigen::Matrix3d R;        // orientation, world from site
+  Vector6d vel;             // [v; w] (m/s, rad/s)
+  Eigen::MatrixXd J;        // 6 x nv, [jacp; jacr]
+  Vector6d drift;           // [a; alpha] at qacc = 0, i.e. Jdot qdot
+};
+
+// Fills `ee`. Computing the drift writes qacc = 0 and runs mj_rnePostConstraint on `d`, which
+// must therefore be scratch data.
+void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee);
+
+// End-effector position and orientation only (requires mj_kinematics or later on `d`).
+void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p,
+                     Eigen::Matrix3d* R);
+
+// Pose error e = [p_d - p; log(R_d R^T)] (world frame, m and rad).
+Vector6d PoseError(const PoseSample& desired, const Eigen::Vector3d& p, const Eigen::Matrix3d& R);
+
+// Task acceleration model on the task rows, the base eliminated through `coupling`:
+//   xdd_task = A qdd_a + h,   A = S (J_a + J_b G)  (rows x n),   h = S (Jdot qdot + J_b g).
+struct TaskModel {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd h;
+};
+TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
+                           const std::vector<int>& rows);
+
+}  // namespace basereact
+
+
+namespace basereact {
+
+// Inverse kinematics on the task rows: Newton iterations q <- q + A^+ e on the arm joints (the
+// base, if floating, stays where qpos puts it) from the seed in `qpos`, minimum-norm steps, so
+// the solution stays near the seed. `d` is scratch. Returns the final task error norm.
+double SolveInverseKinematics(const mjModel* m, mjData* d, const ArmIndex& arm, TaskSpace space,
+                              const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
+                              Eigen::VectorXd* qpos, int max_iterations = 100);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_KINEMATICS_H_

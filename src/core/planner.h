@@ -1,0 +1,79 @@
+// The planner interface: the one narrow seam between the run loop and a base-reaction strategy.
+//
+// A planner turns the measured state into an arm-joint reference (JointPlan) that the run loop's
+// tracking controller follows. It is called at the start of the run and then whenever the
+// current plan runs out; it decides how far ahead each plan reaches (one paper planner step,
+// one control tick, ...). Planners see copies of the measured state, never the simulated
+// mjData, and never write files: logging observes the run loop instead.
+#ifndef BASEREACT_CORE_PLANNER_H_
+#define BASEREACT_CORE_PLANNER_H_
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/arm.h"
+#include "core/joint_plan.h"
+#include "core/kinematics.h"
+#include "core/trajectory.h"
+
+namespace basereact {
+
+// Task-space feedback of the planners' kinematic rollouts:
+// xdd_cmd = xdd_d + kd (xd_d - xd) + kp (x_d - x).
+struct PathGains {
+  double kp = 900;  // 1/s^2
+  double kd = 60;   // 1/s
+};
+
+// Everything fixed for a run, handed to Planner::Reset.
+struct PlannerSetup {
+  const mjModel* model = nullptr;  // read-only; planners make their own scratch mjData
+  const ArmIndex* arm = nullptr;
+  const CartesianPath* path = nullptr;
+  TaskSpace task = TaskSpace::kPosition2d;
+  std::vector<bool> locked;  // per arm joint: held at its initial angle
+  double sim_dt = 0.001;     // control tick (s); plans are sampled on it
+  int plan_steps = 20;       // paper planner steps per maneuver
+  double w_force = 1, w_moment = 1;  // W_F, W_M of eq. 4 (scalar weights)
+  PathGains gains;
+  Eigen::VectorXd qpos0, qvel0;  // initial state (nq, nv)
+
+  // Length of one paper planner step: path duration / plan_steps.
+  double StepLength() const { return path->duration() / plan_steps; }
+  // Start of the first planner step after t (the maneuver's steps, then steps of the same
+  // length while holding at the end).
+  double NextStepBoundary(double t) const;
+};
+
+// Measured state at a planning instant (copies).
+struct PlannerState {
+  double time = 0;
+  Eigen::VectorXd qpos, qvel;  // nq, nv
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+
+  // Prepares for a run; throws InputError when the settings do not fit the model or task.
+  virtual void Reset(const PlannerSetup& setup) = 0;
+
+  // Writes the reference from state.time on into `plan` (start_time = state.time, knots spaced
+  // sim_dt, n = arm joints, end_time > state.time). Throws RunError when it cannot plan.
+  virtual void Plan(const PlannerState& state, JointPlan* plan) = 0;
+
+  // Names of per-sample diagnostic columns and their values at time t (for the log).
+  virtual std::vector<std::string> DiagnosticNames() const { return {}; }
+  virtual void Diagnostics(double /*t*/, std::vector<double>* values) const { values->clear(); }
+
+  // Choices the planner made at Reset (e.g. which joints it holds), for the run summary.
+  virtual std::vector<std::pair<std::string, std::string>> Info() const { return {}; }
+};
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_PLANNER_H_

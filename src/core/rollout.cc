@@ -1,0 +1,96 @@
+#include "core/rollout.h"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+namespace basereact {
+
+KinematicRollout::KinematicRollout(const PlannerSetup& setup)
+    : setup_(setup), rows_(TaskRows(setup.task)), scratch_(MakeData(setup.model)) {}
+
+const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& qpos,
+                                               const Eigen::VectorXd& qvel) {
+  const mjModel* m = setup_.model;
+  const ArmIndex& arm = *setup_.arm;
+  mjData* d = scratch_.get();
+
+  // state -> kinematics, dynamics, end-effector
+  mju_copy(d->qpos, qpos.data(), m->nq);
+  mju_copy(d->qvel, qvel.data(), m->nv);
+  ComputePosVel(m, d);
+  point_.t = t;
+  point_.qd_a.resize(arm.n());
+  for (int i = 0; i < arm.n(); ++i) point_.qd_a(i) = qvel(arm.dofs[i]);
+  point_.coupling = ComputeBaseCoupling(m, d, arm);
+  ComputeEndEffector(m, d, arm, &point_.ee);
+  point_.task = ComputeTaskModel(arm, point_.ee, point_.coupling, rows_);
+
+  // commanded task acceleration: xdd_d + kd (xd_d - xd) + kp (x_d - x)
+  // (the feedforward is the path's mean acceleration over the tick, which the constant
+  // acceleration of the tick reproduces exactly; the instantaneous one would lag by dt/2)
+  PoseSample ref = setup_.path->Evaluate(t);
+  PoseSample next = setup_.path->Evaluate(t + setup_.sim_dt);
+  point_.error = PoseError(ref, point_.ee.p, point_.ee.R);
+  Vector6d vel_ref, acc_ref;
+  vel_ref << ref.v, ref.w;
+  acc_ref << (next.v - ref.v) / setup_.sim_dt, (next.w - ref.w) / setup_.sim_dt;
+  Vector6d cmd = acc_ref + setup_.gains.kd * (vel_ref - point_.ee.vel) + setup_.gains.kp * point_.error;
+  point_.xdd_cmd.resize(rows_.size());
+  for (size_t r = 0; r < rows_.size(); ++r) point_.xdd_cmd(r) = cmd(rows_[r]);
+  return point_;
+}
+
+void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,
+                           Eigen::VectorXd* qvel, JointPlan* plan) {
+  const mjModel* m = setup_.model;
+  const ArmIndex& arm = *setup_.arm;
+  const double dt = setup_.sim_dt;
+  for (int k = 0; k < ticks; ++k) {
+    // the law's accelerations; locked joints stay still
+    const RolloutPoint& point = Evaluate(t0 + k * dt, *qpos, *qvel);
+    Eigen::VectorXd qdd_a = law(point);
+    for (int i = 0; i < arm.n(); ++i) {
+      if (setup_.locked[i]) qdd_a(i) = 0;
+    }
+    if (plan) plan->Append(ArmPositions(*qpos), point.qd_a, qdd_a);
+
+    // exact step for constant acceleration over the tick
+    Eigen::VectorXd qdd = FullAcceleration(m, arm, point.coupling, qdd_a);
+    Eigen::VectorXd qvel_mid = *qvel + 0.5 * dt * qdd;
+    mj_integratePos(m, qpos->data(), qvel_mid.data(), dt);
+    *qvel += dt * qdd;
+  }
+}
+
+Eigen::VectorXd KinematicRollout::ArmPositions(const Eigen::VectorXd& qpos) const {
+  const ArmIndex& arm = *setup_.arm;
+  Eigen::VectorXd q(arm.n());
+  for (int i = 0; i < arm.n(); ++i) q(i) = qpos(arm.qpos[i]);
+  return q;
+}
+
+std::vector<int> FreeJoints(const PlannerSetup& setup) {
+  std::vector<int> free;
+  for (int i = 0; i < setup.arm->n(); ++i) {
+    if (!setup.locked[i]) free.push_back(i);
+  }
+  return free;
+}
+
+Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& A) {
+  return A.completeOrthogonalDecomposition().pseudoInverse();
+}
+
+double MinSingularValue(const Eigen::MatrixXd& A) {
+  if (A.size() == 0) return 0;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+  return svd.singularValues().minCoeff();
+}
+
+int TicksUntil(double t0, double t1, double dt) {
+  return std::max(1, static_cast<int>(std::ceil((t1 - t0) / dt - 1e-6)));
+}
+
+}  // namespace basereact

@@ -1,0 +1,74 @@
+// Kinematic rollout of a planner's acceleration law on scratch data.
+//
+// Planners that resolve the path at the acceleration level (the baselines, and any planner that
+// shapes redundant motion) integrate their law tick by tick from the measured state:
+//   qdd_a = law(point),  qdd_b = G qdd_a + g (floating base),
+//   qd(t + dt) = qd + dt qdd,  q(t + dt) = q (+) dt (qd + dt/2 qdd),
+// exact for piecewise-constant acceleration, which is what JointPlan stores. The law sees the
+// task model xdd = A qdd_a + h and the commanded task acceleration with path feedback.
+#ifndef BASEREACT_CORE_ROLLOUT_H_
+#define BASEREACT_CORE_ROLLOUT_H_
+
+#include <Eigen/Core>
+#include <functional>
+#include <vector>
+
+#include "core/dynamics.h"
+#include "core/joint_plan.h"
+#include "core/kinematics.h"
+#include "core/model.h"
+#include "core/planner.h"
+
+namespace basereact {
+
+// The state of a rollout at one tick, as an acceleration law sees it.
+struct RolloutPoint {
+  double t = 0;
+  Eigen::VectorXd qd_a;     // arm joint velocities (n)
+  EndEffector ee;           // pose, velocity, Jacobian, drift
+  BaseCoupling coupling;    // base acceleration model (floating)
+  TaskModel task;           // xdd_task = A qdd_a + h   (rows x n)
+  Vector6d error;           // pose error [p_d - p; log(R_d R^T)]
+  Eigen::VectorXd xdd_cmd;  // commanded task acceleration (rows), with feedback
+};
+
+// Arm joint accelerations (n) for a point; must be zero on locked joints.
+using AccelerationLaw = std::function<Eigen::VectorXd(const RolloutPoint&)>;
+
+class KinematicRollout {
+ public:
+  explicit KinematicRollout(const PlannerSetup& setup);
+
+  // Evaluates the point at time t for the state (qpos, qvel).
+  const RolloutPoint& Evaluate(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel);
+
+  // Integrates the law from state (qpos, qvel) at t0 for `ticks` ticks of setup.sim_dt. Knots
+  // are appended to `plan` when it is not null. On return qpos, qvel hold the final state.
+  void Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,
+           Eigen::VectorXd* qvel, JointPlan* plan);
+
+  // Arm joint angles (n) out of a full qpos.
+  Eigen::VectorXd ArmPositions(const Eigen::VectorXd& qpos) const;
+
+ private:
+  const PlannerSetup& setup_;
+  std::vector<int> rows_;
+  DataPtr scratch_;
+  RolloutPoint point_;
+};
+
+// Indices of the arm joints that are not locked.
+std::vector<int> FreeJoints(const PlannerSetup& setup);
+
+// Moore-Penrose pseudo-inverse via complete orthogonal decomposition.
+Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& A);
+
+// Smallest singular value of A (0 for an empty matrix).
+double MinSingularValue(const Eigen::MatrixXd& A);
+
+// Number of ticks of `dt` from t0 to reach t1 (at least 1).
+int TicksUntil(double t0, double t1, double dt);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_ROLLOUT_H_

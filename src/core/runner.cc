@@ -1,0 +1,201 @@
+#include "core/runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "core/errors.h"
+#include "core/kinematics.h"
+#include "core/model.h"
+#include "core/rotation.h"
+
+namespace basereact {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// MuJoCo's control callback is a process-wide function pointer; the run in progress on this
+// thread is found through a thread-local pointer and only its own mjData is controlled.
+struct ActiveControl {
+  const mjData* data = nullptr;
+  TrackingController* controller = nullptr;
+  const JointPlan* plan = nullptr;
+  std::optional<std::string> error;
+};
+thread_local ActiveControl* g_active = nullptr;
+
+void ControlCallback(const mjModel* m, mjData* d) {
+  if (!g_active || d != g_active->data) return;
+  try {
+    g_active->controller->Compute(d, *g_active->plan, d->ctrl);
+  } catch (const std::exception& e) {
+    // never unwind through MuJoCo's C frames: remember, poison ctrl, fail after the step
+    if (!g_active->error) g_active->error = e.what();
+    for (int i = 0; i < m->nu; ++i) d->ctrl[i] = std::nan("");
+  }
+}
+
+// Installs the callback for one run and removes it when the run ends.
+class ControlScope {
+ public:
+  explicit ControlScope(ActiveControl* active) : previous_(g_active) {
+    g_active = active;
+    mjcb_control = ControlCallback;
+  }
+  ~ControlScope() { g_active = previous_; }
+
+ private:
+  ActiveControl* previous_;
+};
+
+bool AllFinite(const mjtNum* x, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) return false;
+  }
+  return true;
+}
+
+// Throws RunError describing what went wrong at time t, if anything did.
+void CheckState(const mjModel* m, const mjData* d, const ActiveControl& active, const char* when) {
+  std::string where = std::string(" at t = ") + std::to_string(d->time) + " s (" + when + ")";
+  if (active.error) throw RunError("controller failed" + where + ": " + *active.error);
+  if (auto warnings = DescribeWarnings(d)) throw RunError("MuJoCo warning" + where + ": " + *warnings);
+  if (!AllFinite(d->qpos, m->nq) || !AllFinite(d->qvel, m->nv) || !AllFinite(d->qacc, m->nv) ||
+      !AllFinite(d->sensordata, m->nsensordata)) {
+    throw RunError("non-finite state" + where);
+  }
+}
+
+}  // namespace
+
+RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObserver*>& observers) {
+  const mjModel* m = setup.model;
+  const PlannerSetup& ps = setup.planner;
+  const ArmIndex& arm = *ps.arm;
+  const double dt = m->opt.timestep;
+  RunResult result;
+  Clock::time_point run_start = Clock::now();
+
+  // initial state
+  InstallMujocoHandlers();
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
+  mju_copy(d->qpos, ps.qpos0.data(), m->nq);
+  mju_copy(d->qvel, ps.qvel0.data(), m->nv);
+  mj_forward(m, d);
+  Eigen::Vector3d base_p0 = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * arm.base_body);
+  Eigen::Matrix3d base_R0 =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * arm.base_body);
+
+  // planner
+  Clock::time_point t0 = Clock::now();
+  planner.Reset(ps);  // InputError propagates: bad settings are bad input
+  result.reset_wall_s = Seconds(Clock::now() - t0);
+
+  RunInfo info;
+  info.setup = &setup;
+  info.diagnostic_names = planner.DiagnosticNames();
+  info.planner_info = planner.Info();
+  for (RunObserver* o : observers) o->OnStart(info);
+
+  // ends of the paper's planner steps, as tick indices
+  const double step = ps.StepLength();
+  auto step_end_at = [&](long k) {
+    long i = std::lround(k * dt / step);
+    return (i >= 1 && i <= ps.plan_steps && std::lround(i * step / dt) == k) ? static_cast<int>(i) : 0;
+  };
+
+  TrackingController controller(m, arm, setup.tracking);
+  JointPlan plan;
+  ActiveControl active;
+  active.data = d;
+  active.controller = &controller;
+  active.plan = &plan;
+  ControlScope scope(&active);
+
+  const std::vector<int> rows = TaskRows(ps.task);
+  const bool has_orientation = HasOrientation(ps.task);
+  const long ticks = std::lround(setup.duration / dt);
+  Sample sample;
+  sample.floating = arm.floating;
+  sample.data = d;
+  PlannerState state;
+  Eigen::VectorXd qd_ref, qdd_ref;
+
+  try {
+    for (long k = 0; k <= ticks; ++k) {
+      d->time = k * dt;  // no drift of the clock over long runs
+
+      // 1. re-plan when the plan runs out
+      if (plan.size() == 0 || d->time >= plan.end_time() - 0.5 * dt) {
+        state.time = d->time;
+        state.qpos = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
+        state.qvel = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+        Clock::time_point p0 = Clock::now();
+        planner.Plan(state, &plan);
+        result.plan_wall_s += Seconds(Clock::now() - p0);
+        ++result.plan_calls;
+        if (plan.size() == 0 || plan.end_time() <= d->time + 0.5 * dt) {
+          throw RunError("planner returned an empty plan at t = " + std::to_string(d->time));
+        }
+      }
+
+      // 2-3. forward dynamics at t with the controller's torques
+      mj_forward(m, d);
+      CheckState(m, d, active, "forward");
+
+      // 4. measure
+      sample.t = d->time;
+      sample.q.resize(arm.n());
+      sample.qd.resize(arm.n());
+      sample.qdd.resize(arm.n());
+      for (int i = 0; i < arm.n(); ++i) {
+        sample.q(i) = d->qpos[arm.qpos[i]];
+        sample.qd(i) = d->qvel[arm.dofs[i]];
+        sample.qdd(i) = d->qacc[arm.dofs[i]];
+      }
+      plan.Evaluate(d->time, &sample.q_ref, &qd_ref, &qdd_ref);
+      sample.reaction = MeasuredReaction(d, arm);
+      sample.cost = ReactionCost(sample.reaction, ps.w_force, ps.w_moment);
+      if (arm.floating) sample.base = MeasureBaseMotion(d, arm, base_p0, base_R0);
+      PoseSample ref = ps.path->Evaluate(d->time);
+      Eigen::Vector3d p;
+      Eigen::Matrix3d R;
+      EndEffectorPose(d, arm, &p, &R);
+      Vector6d e = PoseError(ref, p, R);
+      sample.ee = p;
+      sample.ee_ref = ref.p;
+      sample.path_err = e.head<3>().norm();
+      sample.ori_err = 0;
+      if (has_orientation) {
+        double sq = 0;
+        for (int r : rows) {
+          if (r >= 3) sq += e(r) * e(r);
+        }
+        sample.ori_err = std::sqrt(sq);
+      }
+      planner.Diagnostics(d->time, &sample.diagnostics);
+      sample.step_end = step_end_at(k);
+      for (RunObserver* o : observers) o->OnSample(sample);
+      if (k == ticks) break;
+
+      // 5. integrate to t + dt
+      mj_step(m, d);
+      ++result.sim_steps;
+      CheckState(m, d, active, "step");
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // RunError, or anything a planner let escape
+    result.ok = false;
+    result.reason = e.what();
+  }
+  result.wall_s = Seconds(Clock::now() - run_start);
+  for (RunObserver* o : observers) o->OnFinish(result);
+  return result;
+}
+
+}  // namespace basereact

@@ -1,0 +1,83 @@
+// The run loop: steps MuJoCo, calls the planner when its plan runs out, drives the joints with
+// the tracking controller, measures the base reaction, and reports every instant to observers.
+//
+// Per control tick k (t = k dt):
+//   1. re-plan if t reached the current plan's end (the planner sees a copy of the state);
+//   2. mj_forward: the control callback computes the torques; sensors and qacc describe t;
+//   3. fail on any MuJoCo warning or non-finite number;
+//   4. measure and hand a Sample to every observer;
+//   5. mj_step (RK4 or Euler, as the model says) to t + dt.
+// Observers (CSV log, summary, renderers) never change the simulation.
+#ifndef BASEREACT_CORE_RUNNER_H_
+#define BASEREACT_CORE_RUNNER_H_
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/arm.h"
+#include "core/controller.h"
+#include "core/planner.h"
+#include "core/reaction.h"
+
+namespace basereact {
+
+struct RunSetup {
+  const mjModel* model = nullptr;  // the caller owns it; its options (timestep, integrator) hold
+  PlannerSetup planner;            // model, arm, path, task, locked, initial state, weights
+  double duration = 0;             // simulated time (s): the maneuver plus any hold after it
+  TrackingGains tracking;
+};
+
+// One simulated instant, after mj_forward at time t.
+struct Sample {
+  double t = 0;
+  const mjData* data = nullptr;    // the simulated state (read-only)
+  Eigen::VectorXd q, qd, qdd;      // arm joints (rad, rad/s, rad/s^2)
+  Eigen::VectorXd q_ref;           // planned arm joints at t
+  Wrench reaction;                 // measured base reaction (reaction.h convention)
+  double cost = 0;                 // G, eq. 4
+  bool floating = false;
+  BaseMotion base;                 // floating only
+  Eigen::Vector3d ee, ee_ref;      // measured and desired tip position (m)
+  double path_err = 0;             // |ee_ref - ee| (m)
+  double ori_err = 0;              // orientation error on the task's rotation rows (rad)
+  std::vector<double> diagnostics; // planner diagnostics (Planner::DiagnosticNames)
+  int step_end = 0;                // i >= 1 when t is the end of paper planner step i, else 0
+};
+
+struct RunInfo {
+  const RunSetup* setup = nullptr;
+  std::vector<std::string> diagnostic_names;
+  std::vector<std::pair<std::string, std::string>> planner_info;
+};
+
+struct RunResult {
+  bool ok = true;
+  std::string reason;          // why it failed
+  double wall_s = 0;           // whole run
+  double reset_wall_s = 0;     // inside Planner::Reset
+  double plan_wall_s = 0;      // inside Planner::Plan
+  int plan_calls = 0;
+  long sim_steps = 0;
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void OnStart(const RunInfo& /*info*/) {}
+  virtual void OnSample(const Sample& /*sample*/) {}
+  virtual void OnFinish(const RunResult& /*result*/) {}
+};
+
+// Runs `planner` on the setup. Failures (MuJoCo warnings, NaN, planner errors) end the run with
+// result.ok = false and a reason; observers still get OnFinish. Throws InputError when the
+// planner rejects its settings at Reset.
+RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObserver*>& observers);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_RUNNER_H_

@@ -1,0 +1,175 @@
+#include "io/run_log.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+
+#include "core/errors.h"
+
+namespace basereact {
+
+std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics) {
+  std::vector<std::string> c = {"t"};
+  for (const char* prefix : {"q_", "qd_", "qdd_"}) {
+    for (const std::string& n : arm.names) c.push_back(prefix + n);
+  }
+  for (const char* n : {"fx", "fy", "fz", "mx", "my", "mz"}) c.push_back(n);
+  if (arm.floating) {
+    for (const char* n : {"base_x", "base_y", "base_z", "base_rx", "base_ry", "base_rz", "base_ax",
+                          "base_ay", "base_az", "base_alx", "base_aly", "base_alz"}) {
+      c.push_back(n);
+    }
+  }
+  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "path_err",
+                        "ori_err", "cost"}) {
+    c.push_back(n);
+  }
+  // diagnostics: the run loop's, then the planner's
+  for (const std::string& n : arm.names) c.push_back("qref_" + n);
+  c.push_back("step_end");
+  for (const std::string& n : diagnostics) c.push_back(n);
+  return c;
+}
+
+CsvLog::CsvLog(std::filesystem::path path, int every) : path_(std::move(path)), every_(every) {}
+
+CsvLog::~CsvLog() {
+  if (file_) std::fclose(file_);
+}
+
+void CsvLog::OnStart(const RunInfo& info) {
+  file_ = std::fopen(path_.c_str(), "w");
+  if (!file_) throw InputError(path_.string() + ": cannot write");
+  std::vector<std::string> columns = LogColumns(*info.setup->planner.arm, info.diagnostic_names);
+  std::fputs(fmt::format("{}\n", fmt::join(columns, ",")).c_str(), file_);
+  std::fflush(file_);
+}
+
+void CsvLog::WriteRow(const Sample& s) {
+  // shortest round-trip representation of every number
+  line_.clear();
+  auto add = [this](double v) {
+    if (!line_.empty()) line_ += ',';
+    line_ += fmt::format("{}", v);
+  };
+  auto add_vec = [&](const auto& v) {
+    for (int i = 0; i < static_cast<int>(v.size()); ++i) add(v[i]);
+  };
+  add(s.t);
+  add_vec(s.q);
+  add_vec(s.qd);
+  add_vec(s.qdd);
+  add_vec(s.reaction.force);
+  add_vec(s.reaction.moment);
+  if (s.floating) {
+    add_vec(s.base.displacement);
+    add_vec(s.base.rotation);
+    add_vec(s.base.lin_acc);
+    add_vec(s.base.ang_acc);
+  }
+  add_vec(s.ee);
+  add_vec(s.ee_ref);
+  add(s.path_err);
+  add(s.ori_err);
+  add(s.cost);
+  add_vec(s.q_ref);
+  add(s.step_end);
+  add_vec(s.diagnostics);
+  line_ += '\n';
+  std::fputs(line_.c_str(), file_);
+  std::fflush(file_);
+}
+
+void CsvLog::OnSample(const Sample& sample) {
+  last_written_ = count_ % every_ == 0;
+  if (last_written_) WriteRow(sample);
+  ++count_;
+  last_ = sample;
+}
+
+void CsvLog::OnFinish(const RunResult& /*result*/) {
+  if (count_ > 0 && !last_written_) WriteRow(last_);
+  if (file_) std::fclose(file_);
+  file_ = nullptr;
+}
+
+void SummaryStats::OnSample(const Sample& s) {
+  // running peaks and integrals (trapezoidal in time)
+  double f = s.reaction.force.norm(), m = s.reaction.moment.norm();
+  if (samples_ == 0) {
+    t_first_ = s.t;
+  } else {
+    double dt = s.t - t_last_;
+    cost_integral_ += 0.5 * dt * (s.cost + cost_last_);
+  }
+  ++samples_;
+  t_last_ = s.t;
+  cost_last_ = s.cost;
+  peak_force_ = std::max(peak_force_, f);
+  peak_moment_ = std::max(peak_moment_, m);
+  sum_f2_ += f * f;
+  sum_m2_ += m * m;
+  if (s.cost > peak_cost_) {
+    peak_cost_ = s.cost;
+    t_peak_cost_ = s.t;
+  }
+  if (s.step_end > 0) cost_step_sum_ += s.cost;
+  max_path_err_ = std::max(max_path_err_, s.path_err);
+  max_ori_err_ = std::max(max_ori_err_, s.ori_err);
+  final_path_err_ = s.path_err;
+  final_joint_speed_ = s.qd.size() ? s.qd.cwiseAbs().maxCoeff() : 0.0;
+  floating_ = s.floating;
+  if (s.floating) {
+    max_base_disp_ = std::max(max_base_disp_, s.base.displacement.norm());
+    max_base_rot_ = std::max(max_base_rot_, s.base.rotation.norm());
+    peak_base_acc_ = std::max(peak_base_acc_, s.base.lin_acc.norm());
+    peak_base_alpha_ = std::max(peak_base_alpha_, s.base.ang_acc.norm());
+  }
+}
+
+nlohmann::json SummaryStats::ToJson() const {
+  nlohmann::json j;
+  double n = std::max<long>(samples_, 1);
+  j["duration_s"] = t_last_ - t_first_;
+  j["samples"] = samples_;
+  j["peak_force"] = peak_force_;
+  j["peak_moment"] = peak_moment_;
+  j["rms_force"] = std::sqrt(sum_f2_ / n);
+  j["rms_moment"] = std::sqrt(sum_m2_ / n);
+  j["peak_cost"] = peak_cost_;
+  j["t_peak_cost"] = t_peak_cost_;
+  j["cost_integral"] = cost_integral_;
+  j["cost_step_sum"] = cost_step_sum_;
+  j["max_path_err"] = max_path_err_;
+  j["max_ori_err"] = max_ori_err_;
+  j["final_path_err"] = final_path_err_;
+  j["final_joint_speed"] = final_joint_speed_;
+  if (floating_) {
+    j["base_max_displacement"] = max_base_disp_;
+    j["base_max_rotation"] = max_base_rot_;
+    j["base_peak_lin_acc"] = peak_base_acc_;
+    j["base_peak_ang_acc"] = peak_base_alpha_;
+  }
+  j["plan_calls"] = result_.plan_calls;
+  j["plan_time_per_step_us"] =
+      result_.plan_calls ? 1e6 * result_.plan_wall_s / result_.plan_calls : 0.0;
+  j["plan_reset_ms"] = 1e3 * result_.reset_wall_s;
+  j["sim_steps"] = result_.sim_steps;
+  j["sim_steps_per_s"] = result_.wall_s > 0 ? result_.sim_steps / result_.wall_s : 0.0;
+  j["wall_s"] = result_.wall_s;
+  return j;
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::path tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw RunError(tmp.string() + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace basereact

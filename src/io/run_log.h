@@ -1,0 +1,74 @@
+// Run outputs, as observers of the run loop: DIR/log.csv (a row per logged instant) and
+// DIR/summary.json (written atomically at the end). Formats: README, "Run directory".
+#ifndef BASEREACT_IO_RUN_LOG_H_
+#define BASEREACT_IO_RUN_LOG_H_
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/runner.h"
+
+namespace basereact {
+
+// Column names of log.csv for an arm, in order (README, "log.csv").
+std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics);
+
+// Writes log.csv: every `every`-th sample, and always the last. Rows are flushed as written so a
+// crash or a kill loses at most the row being written.
+class CsvLog : public RunObserver {
+ public:
+  CsvLog(std::filesystem::path path, int every);
+  ~CsvLog() override;
+  void OnStart(const RunInfo& info) override;
+  void OnSample(const Sample& sample) override;
+  void OnFinish(const RunResult& result) override;
+
+ private:
+  void WriteRow(const Sample& sample);
+  std::filesystem::path path_;
+  int every_;
+  std::FILE* file_ = nullptr;
+  long count_ = 0;
+  bool last_written_ = false;
+  Sample last_;
+  std::string line_;
+};
+
+// Accumulates the run's statistics of the measured base reaction and tracking.
+class SummaryStats : public RunObserver {
+ public:
+  void OnSample(const Sample& sample) override;
+  void OnFinish(const RunResult& result) override { result_ = result; }
+
+  // Summary fields (README, "summary.json") that the samples determine.
+  nlohmann::json ToJson() const;
+  const RunResult& result() const { return result_; }
+  double peak_force() const { return peak_force_; }
+  double peak_moment() const { return peak_moment_; }
+  double cost_integral() const { return cost_integral_; }
+  double cost_step_sum() const { return cost_step_sum_; }
+  double max_path_err() const { return max_path_err_; }
+  double max_ori_err() const { return max_ori_err_; }
+  double final_joint_speed() const { return final_joint_speed_; }
+
+ private:
+  long samples_ = 0;
+  double t_first_ = 0, t_last_ = 0, cost_last_ = 0;
+  double peak_force_ = 0, peak_moment_ = 0, sum_f2_ = 0, sum_m2_ = 0;
+  double cost_integral_ = 0, cost_step_sum_ = 0, peak_cost_ = 0, t_peak_cost_ = 0;
+  double max_path_err_ = 0, max_ori_err_ = 0, final_joint_speed_ = 0, final_path_err_ = 0;
+  double max_base_disp_ = 0, max_base_rot_ = 0, peak_base_acc_ = 0, peak_base_alpha_ = 0;
+  bool floating_ = false;
+  RunResult result_;
+};
+
+// Writes `value` to `path` atomically (temporary file, then rename).
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_IO_RUN_LOG_H_

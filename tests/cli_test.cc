@@ -1,0 +1,206 @@
+// The command line as a user runs it: files written, documented CSV schema, exit statuses.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/arm.h"
+#include "core/reaction.h"
+#include "tests/fixture.h"
+
+namespace basereact {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+CliResult RunCli(const std::string& args) {
+  std::string command = std::string(BASEREACT_CLI) + " " + args + " 2>&1";
+  std::FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+
+fs::path TempDir(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("basereact_cli_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) rows.push_back(SplitCsv(line));
+  return rows;
+}
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// The documented schema (README, "log.csv") for a 3-joint arm.
+std::vector<std::string> DocumentedColumns(bool floating) {
+  std::vector<std::string> c = {"t",      "q_j1",   "q_j2",   "q_j3",   "qd_j1", "qd_j2",
+                                "qd_j3",  "qdd_j1", "qdd_j2", "qdd_j3", "fx",    "fy",
+                                "fz",     "mx",     "my",     "mz"};
+  if (floating) {
+    for (const char* n : {"base_x", "base_y", "base_z", "base_rx", "base_ry", "base_rz", "base_ax",
+                          "base_ay", "base_az", "base_alx", "base_aly", "base_alz"}) {
+      c.push_back(n);
+    }
+  }
+  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "path_err",
+                        "ori_err", "cost", "qref_j1", "qref_j2", "qref_j3", "step_end"}) {
+    c.push_back(n);
+  }
+  return c;
+}
+
+TEST(CliTest, RunWritesDocumentedFiles) {
+  for (const char* base : {"mounted", "floating"}) {
+    fs::path out = TempDir(std::string("run_") + base);
+    CliResult r = RunCli(std::string("run example1 --planner unoptimized --base ") + base +
+                         " --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("example1 unoptimized"), std::string::npos);
+
+    // log.csv: the documented columns, then the planner's diagnostics
+    auto rows = ReadCsv(out / "log.csv");
+    ASSERT_GT(rows.size(), 700u);
+    std::vector<std::string> expected = DocumentedColumns(std::string(base) == "floating");
+    ASSERT_GE(rows[0].size(), expected.size());
+    EXPECT_EQ(std::vector<std::string>(rows[0].begin(), rows[0].begin() + expected.size()), expected);
+    EXPECT_EQ(rows[0].back(), "sigma_min");
+    for (const auto& row : rows) ASSERT_EQ(row.size(), rows[0].size());
+
+    // summary.json
+    nlohmann::json s = ReadJson(out / "summary.json");
+    for (const char* key : {"scenario", "model", "planner", "base", "status", "mujoco_version",
+                            "git_sha", "sim_dt", "plan_steps", "duration_s", "peak_force",
+                            "peak_moment", "rms_force", "rms_moment", "cost_integral",
+                            "cost_step_sum", "max_path_err", "max_ori_err",
+                            "plan_time_per_step_us", "sim_steps_per_s"}) {
+      EXPECT_TRUE(s.contains(key)) << key;
+    }
+    EXPECT_EQ(s["status"], "ok");
+    EXPECT_EQ(s["mujoco_version"], "2.2.2");
+    EXPECT_EQ(s["base"], base);
+    EXPECT_GT(s["peak_force"].get<double>(), 1.0);
+
+    // model.xml replays: it loads and is the model that ran
+    ModelPtr m = LoadModel(out / "model.xml");
+    EXPECT_EQ(m->opt.timestep, 0.001);
+    EXPECT_EQ(m->opt.gravity[0] + m->opt.gravity[1] + m->opt.gravity[2], 0.0);
+    // and so does the effective scenario
+    CliResult replay = RunCli("run " + (out / "scenario.toml").string() + " --quiet --out " +
+                              (out / "replay").string());
+    EXPECT_EQ(replay.status, 0) << replay.output;
+    EXPECT_EQ(ReadJson(out / "replay" / "summary.json")["cost_integral"], s["cost_integral"]);
+  }
+}
+
+// The logged reaction equals the momentum balance of the logged motion (mounted: the CSV's q,
+// qd, qdd are the whole state), to 1e-6 relative.
+TEST(CliTest, LoggedReactionMatchesLoggedMotion) {
+  fs::path out = TempDir("logged");
+  ASSERT_EQ(RunCli("run example3 --out " + out.string()).status, 0);
+  ModelPtr m = LoadModel(out / "model.xml");
+  ArmIndex arm = IndexArm(m.get());
+  DataPtr scratch = MakeData(m.get());
+  auto rows = ReadCsv(out / "log.csv");
+  const int n = arm.n();
+  double peak = 0, worst = 0;
+  for (size_t r = 1; r < rows.size(); r += 7) {
+    std::vector<double> v;
+    for (const std::string& cell : rows[r]) v.push_back(std::stod(cell));
+    std::vector<double> q(v.begin() + 1, v.begin() + 1 + n), qd(v.begin() + 1 + n, v.begin() + 1 + 2 * n),
+        qdd(v.begin() + 1 + 2 * n, v.begin() + 1 + 3 * n);
+    Wrench w = ReactionFromMomentum(m.get(), scratch.get(), arm, q.data(), qd.data(), qdd.data());
+    Eigen::Vector3d f(v[1 + 3 * n], v[2 + 3 * n], v[3 + 3 * n]);
+    Eigen::Vector3d mo(v[4 + 3 * n], v[5 + 3 * n], v[6 + 3 * n]);
+    peak = std::max(peak, f.norm() + mo.norm());
+    worst = std::max({worst, (w.force - f).norm(), (w.moment - mo).norm()});
+  }
+  EXPECT_GT(peak, 1.0);
+  EXPECT_LT(worst, 1e-6 * peak);
+}
+
+TEST(CliTest, ListAndHelp) {
+  CliResult list = RunCli("list");
+  EXPECT_EQ(list.status, 0);
+  for (const char* word : {"example1", "example6", "unoptimized", "pseudoinverse", "mounted", "floating"}) {
+    EXPECT_NE(list.output.find(word), std::string::npos) << word;
+  }
+  EXPECT_EQ(RunCli("--help").status, 0);
+  EXPECT_EQ(RunCli("run --help").status, 0);
+  EXPECT_EQ(RunCli("list --help").status, 0);
+}
+
+TEST(CliTest, BadInputExitsWithTwo) {
+  fs::path dir = TempDir("bad");
+  struct Case {
+    std::string args, message;
+  };
+  std::ofstream(dir / "broken.toml") << "arm = [\n";
+  std::ofstream(dir / "bad.xml") << "<mujoco><worldbody><body name='base'><geom size='x'/></body>";
+  std::ifstream in(SourcePath("scenarios/example1.toml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir / "bad_model.toml") << "model = \"bad.xml\"\n" << text;
+  std::vector<Case> cases = {
+      {"run example9", "unknown scenario 'example9'"},
+      {"run example1 --planner magic", "unknown planner 'magic'"},
+      {"run example1 --set plan.colour=red", "unknown key 'colour'"},
+      {"run example1 --base orbit", "mounted or floating"},
+      {"run " + (dir / "broken.toml").string(), "broken.toml:"},
+      {"run " + (dir / "bad_model.toml").string(), "bad.xml"},
+      {"run", "scenario is required"},
+      {"fly", "subcommand"},
+  };
+  for (const Case& c : cases) {
+    CliResult r = RunCli(c.args + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+// A run that fails keeps its partial log and a summary saying why, and exits with 1. Here the
+// tracking feedback is made unstable for the 1 ms step (kd dt = 3 > 2).
+TEST(CliTest, FailedRunExitsWithOne) {
+  fs::path out = TempDir("failed");
+  CliResult r = RunCli("run example1 --set control.kd=3000 --set control.kp=0 --out " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("run failed"), std::string::npos) << r.output;
+  nlohmann::json s = ReadJson(out / "summary.json");
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_FALSE(s["reason"].get<std::string>().empty());
+  auto rows = ReadCsv(out / "log.csv");
+  EXPECT_GT(rows.size(), 1u);
+  EXPECT_LT(rows.size(), 700u);
+}
+
+}  // namespace
+}  // namespace basereact

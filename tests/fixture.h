@@ -1,0 +1,34 @@
+// Test fixture in the spirit of MuJoCo's test/fixture.h: any MuJoCo error or warning raised
+// while a test runs is a test failure.
+#ifndef BASEREACT_TESTS_FIXTURE_H_
+#define BASEREACT_TESTS_FIXTURE_H_
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <filesystem>
+#include <string>
+
+#include "core/model.h"
+
+namespace basereact {
+
+class MujocoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    InstallMujocoHandlers();
+    TakeMujocoWarningText();
+  }
+  void TearDown() override {
+    if (auto text = TakeMujocoWarningText()) ADD_FAILURE() << "MuJoCo warning: " << *text;
+  }
+};
+
+// Path of a file shipped in the source tree (models/, scenarios/).
+inline std::filesystem::path SourcePath(const std::string& relative) {
+  return std::filesystem::path(BASEREACT_DATA_DIR) / relative;
+}
+
+}  // namespace basereact
+
+#endif  // BASEREACT_TESTS_FIXTURE_H_

@@ -1,0 +1,195 @@
+// Whole runs: every planner on every paper example and base, and what a run must conserve
+// and measure.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "core/reaction.h"
+#include "core/rollout.h"
+#include "core/runner.h"
+#include "io/run_log.h"
+#include "io/scenario.h"
+#include "planners/planners.h"
+#include "tests/fixture.h"
+
+namespace basereact {
+namespace {
+
+// Records what the tests check at every sample.
+class Recorder : public RunObserver {
+ public:
+  explicit Recorder(const PreparedRun* run) : run_(run), scratch_(MakeData(run->model.get())) {}
+
+  void OnSample(const Sample& s) override {
+    const mjModel* m = run_->model.get();
+    const mjData* d = s.data;
+    // independent reaction from the logged motion (q, qd, qdd of every DOF)
+    Wrench w = ReactionFromMomentum(m, scratch_.get(), run_->arm, d->qpos, d->qvel, d->qacc);
+    double scale = s.reaction.force.norm() + s.reaction.moment.norm();
+    peak_scale = std::max(peak_scale, scale);
+    max_reaction_mismatch = std::max(
+        {max_reaction_mismatch, (w.force - s.reaction.force).norm(),
+         (w.moment - s.reaction.moment).norm()});
+    // total momentum of the robot (base and arm) about the world origin
+    mju_copy(scratch_->qpos, d->qpos, m->nq);
+    mju_copy(scratch_->qvel, d->qvel, m->nv);
+    mj_kinematics(m, scratch_.get());
+    mj_comPos(m, scratch_.get());
+    mj_comVel(m, scratch_.get());
+    mj_subtreeVel(m, scratch_.get());
+    double mass = m->body_subtreemass[0];
+    Eigen::Vector3d com = Eigen::Map<const Eigen::Vector3d>(scratch_->subtree_com);
+    Eigen::Vector3d P = mass * Eigen::Map<const Eigen::Vector3d>(scratch_->subtree_linvel);
+    Eigen::Vector3d L = Eigen::Map<const Eigen::Vector3d>(scratch_->subtree_angmom) + com.cross(P);
+    max_momentum = std::max({max_momentum, P.norm(), L.norm()});
+    // arm momentum scale: link1 subtree
+    int b = run_->arm.link1_body;
+    arm_momentum = std::max(arm_momentum, m->body_subtreemass[b] *
+                                              Eigen::Map<const Eigen::Vector3d>(
+                                                  scratch_->subtree_linvel + 3 * b).norm());
+    if (s.step_end > 0) ++step_ends;
+    last_t = s.t;
+  }
+
+  const PreparedRun* run_;
+  DataPtr scratch_;
+  double peak_scale = 0, max_reaction_mismatch = 0, max_momentum = 0, arm_momentum = 0;
+  int step_ends = 0;
+  double last_t = 0;
+};
+
+using Case = std::tuple<std::string, std::string, std::string>;  // example, planner, base
+
+class BaselineRunTest : public MujocoTest, public ::testing::WithParamInterface<Case> {};
+
+// Both baselines follow the path closed-loop (< 1 mm, orientation < 1 mrad), end with the arm
+// nearly at rest, and their measured reactions agree with momentum balance.
+TEST_P(BaselineRunTest, TracksPathAndMeasuresReaction) {
+  auto [example, planner, base] = GetParam();
+  Scenario s = LoadScenario(example, {"planner=" + planner, "base=" + base});
+  auto run = PrepareRun(s);
+  SummaryStats stats;
+  Recorder recorder(run.get());
+  RunResult result = basereact::Run(run->setup, *run->planner, {&stats, &recorder});
+  ASSERT_TRUE(result.ok) << result.reason;
+
+  EXPECT_LT(stats.max_path_err(), 1e-3);
+  EXPECT_LT(stats.max_ori_err(), 1e-3);
+  EXPECT_LT(stats.final_joint_speed(), 0.05);
+  EXPECT_GT(stats.peak_force(), 1.0);  // the maneuver does push on the base
+  EXPECT_EQ(recorder.step_ends, s.plan_steps);
+  EXPECT_NEAR(recorder.last_t, run->path->duration(), s.dt);
+  EXPECT_LT(recorder.max_reaction_mismatch, 1e-6 * recorder.peak_scale);
+  if (base == "floating") {
+    // no external force: the total momentum stays at its initial zero
+    EXPECT_GT(recorder.arm_momentum, 0.1);
+    EXPECT_LT(recorder.max_momentum, 1e-8 * recorder.arm_momentum);
+  }
+}
+
+std::vector<Case> AllCases() {
+  std::vector<Case> cases;
+  for (int k = 1; k <= 6; ++k) {
+    for (const char* planner : {"unoptimized", "pseudoinverse"}) {
+      for (const char* base : {"mounted", "floating"}) {
+        cases.emplace_back("example" + std::to_string(k), planner, base);
+      }
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, BaselineRunTest, ::testing::ValuesIn(AllCases()),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + std::get<1>(info.param) + "_" +
+                                  std::get<2>(info.param);
+                         });
+
+// Example 1: holding joint 1 or 3 leaves the path out of reach, so the automatic choice of the
+// unoptimized planner holds joint 2; setting joint 1 fails as bad input.
+TEST(UnoptimizedTest, Example1HoldsJoint2) {
+  auto run = PrepareRun(LoadScenario("example1", {"planner=unoptimized"}));
+  run->planner->Reset(run->setup.planner);
+  auto info = run->planner->Info();
+  ASSERT_FALSE(info.empty());
+  EXPECT_EQ(info[0].second, "[2]");
+
+  auto held1 = PrepareRun(LoadScenario("example1", {"planner=unoptimized",
+                                                    "planners.unoptimized.held=[1]"}));
+  SummaryStats stats;
+  RunResult result = basereact::Run(held1->setup, *held1->planner, {&stats});
+  EXPECT_TRUE(!result.ok || stats.max_path_err() > 1e-3)
+      << "holding joint 1 should leave the path out of reach";
+}
+
+// A planner written outside planners/ plugs into the run loop through the Planner interface
+// (README, "Adding a planner"): damped least squares, planning 10 ticks at a time.
+class DampedLeastSquaresPlanner : public Planner {
+ public:
+  void Reset(const PlannerSetup& setup) override {
+    setup_ = setup;
+    rollout_ = std::make_unique<KinematicRollout>(setup_);
+  }
+  void Plan(const PlannerState& state, JointPlan* plan) override {
+    plan->Reset(state.time, setup_.sim_dt, setup_.arm->n());
+    Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
+    auto law = [](const RolloutPoint& p) {
+      // damped least squares, self-motion damped
+      const Eigen::MatrixXd& A = p.task.A;
+      Eigen::MatrixXd AAt = A * A.transpose();
+      AAt.diagonal().array() += 1e-9;
+      Eigen::MatrixXd Ad = A.transpose() * AAt.inverse();
+      Eigen::MatrixXd N = Eigen::MatrixXd::Identity(A.cols(), A.cols()) - Ad * A;
+      return Eigen::VectorXd(Ad * (p.xdd_cmd - p.task.h) - 5.0 * N * p.qd_a);
+    };
+    rollout_->Run(state.time, 10, law, &qpos, &qvel, plan);  // 10 ticks ahead
+    ++plans;
+  }
+  int plans = 0;
+
+ private:
+  PlannerSetup setup_;
+  std::unique_ptr<KinematicRollout> rollout_;
+};
+
+TEST(CustomPlannerTest, PlugsIntoRunLoop) {
+  auto run = PrepareRun(LoadScenario("example3"));
+  DampedLeastSquaresPlanner planner;
+  SummaryStats stats;
+  RunResult result = basereact::Run(run->setup, planner, {&stats});
+  ASSERT_TRUE(result.ok) << result.reason;
+  EXPECT_LT(stats.max_path_err(), 1e-3);
+  EXPECT_EQ(planner.plans, result.plan_calls);
+  EXPECT_GE(planner.plans, static_cast<int>(run->path->duration() / (10 * 0.001)));
+}
+
+// A planner whose law blows up fails the run with a reason instead of crashing or going on.
+class DivergingPlanner : public Planner {
+ public:
+  void Reset(const PlannerSetup& setup) override { n_ = setup.arm->n(); dt_ = setup.sim_dt; }
+  void Plan(const PlannerState& state, JointPlan* plan) override {
+    plan->Reset(state.time, dt_, n_);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(n_), a = Eigen::VectorXd::Constant(n_, 1e300);
+    plan->Append(q, a, a * 1e300);  // infinite acceleration reference
+  }
+
+ private:
+  int n_ = 0;
+  double dt_ = 0;
+};
+
+TEST(RunFailureTest, NonFiniteStateFailsLoudly) {
+  auto run = PrepareRun(LoadScenario("example1"));
+  DivergingPlanner planner;
+  SummaryStats stats;
+  RunResult result = basereact::Run(run->setup, planner, {&stats});
+  EXPECT_FALSE(result.ok);
+  EXPECT_FALSE(result.reason.empty());
+  EXPECT_LT(stats.result().sim_steps, 5);
+}
+
+}  // namespace
+}  // namespace basereact
