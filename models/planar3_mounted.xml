@@ -2,7 +2,7 @@
   planar3_mounted.xml (basereact, MuJoCo 2.2.2)
 
   Arm: Planar three-link arm (3 revolute joints, relative angles, motion in the world xy
-  plane): the paper's planar numerical example(s) with a three-link manipulator, i.e.
+  plane): paper example 1 (Sec. V.A.1) with a three-link manipulator, i.e.
   the least redundant planar arm (3 joints for a 2-D end-point path).
 
   Parameters (paper's values; SI units, radians):

@@ -2,7 +2,7 @@
   planar4_mounted.xml (basereact, MuJoCo 2.2.2)
 
   Arm: Planar four-link arm (4 revolute joints, relative angles, motion in the world xy
-  plane): the paper's planar numerical example(s) with a four-link manipulator (two
+  plane): paper examples 2 (joint 1 locked) and 3 with a four-link manipulator (two
   redundant joints for a 2-D end-point path).
 
   Parameters (paper's values; SI units, radians):

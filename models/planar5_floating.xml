@@ -3,7 +3,7 @@
 
   Arm: Planar five-link arm: four standard links plus a short, heavy 'hand' link (link5);
   5 revolute joints, relative angles, motion in the world xy plane: the paper's planar
-  numerical example(s) with a four-link arm carrying a hand.
+  examples 4 (joint 1 locked) and 5 (Sec. V.A.2): a four-link arm carrying a hand.
 
   Parameters (paper's values; SI units, radians):
     body   kind      L [m]  M [kg]  COM in link [m]  (Ixx, Iyy, Izz) about COM [kg m^2]

@@ -4,7 +4,7 @@
   Arm: Spatial seven-joint arm: a 3-DOF shoulder (yaw j1 about z, pitch j2 about y, roll j3
   about x = along link1, applied in that order), a 1-DOF elbow (pitch j4 about y) and a
   3-DOF wrist (pitch j5 about y, yaw j6 about z, roll j7 about x = along the hand) on two
-  standard links and a hand link: the paper's spatial numerical example(s) with a
+  standard links and a hand link: paper example 6 (Sec. V.B) with a
   seven-degree-of-freedom (one redundant joint for a 6-D end-effector task) manipulator.
 
   Parameters (paper's values; SI units, radians):

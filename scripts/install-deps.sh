@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make pkg-config git
+  cmake g++ make git
   libmujoco-dev libmujoco-samples libqhull-dev   # MuJoCo 2.2.2; its CMake target needs libqhull_r headers
   libeigen3-dev libnlopt-cxx-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev

@@ -10,3 +10,10 @@ add_dependencies(basereact_tests basereact)
 # Tests run in the build tree so MuJoCo never litters the sources; each test is its own ctest entry.
 gtest_discover_tests(basereact_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600)
+
+# Every model also loads in MuJoCo's own tool (libmujoco-samples).
+file(GLOB MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models/*.xml)
+foreach(model ${MODEL_FILES})
+  get_filename_component(name ${model} NAME_WE)
+  add_test(NAME MujocoTestXml.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_testxml.sh ${model})
+endforeach()

@@ -67,6 +67,8 @@ TEST(ScenarioTest, Example4KeepsOrientation) {
 TEST(ScenarioTest, Example6InverseKinematicsAndLimits) {
   auto run = PrepareRun(LoadScenario("example6"));
   EXPECT_LT(run->ik_error, 1e-10);
+  const double documented[7] = {56.14, -118.65, 5.76, 122.99, 26.30, -15.52, -14.89};  // README
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(run->q0(i) * 180 / M_PI, documented[i], 0.01) << i;
   const mjModel* m = run->model.get();
   DataPtr d = MakeData(m);
   mju_copy(d->qpos, run->setup.planner.qpos0.data(), m->nq);

@@ -38,7 +38,7 @@ Eigen::VectorXd PseudoinversePlanner::Law(const RolloutPoint& point) {
   Eigen::MatrixXd Ap = PseudoInverse(A);
   Eigen::MatrixXd N = Eigen::MatrixXd::Identity(nf, nf) - Ap * A;
   Eigen::VectorXd qdd_f = Ap * (point.xdd_cmd - point.task.h) - settings_.null_damping * (N * qd);
-  sigma_min_.push_back(MinSingularValue(A));
+  sigma_min_.Push(MinSingularValue(A));
 
   Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
   for (int c = 0; c < nf; ++c) qdd(free_[c]) = qdd_f(c);
@@ -46,21 +46,15 @@ Eigen::VectorXd PseudoinversePlanner::Law(const RolloutPoint& point) {
 }
 
 void PseudoinversePlanner::Plan(const PlannerState& state, JointPlan* plan) {
-  int ticks = TicksUntil(state.time, setup_.NextStepBoundary(state.time), setup_.sim_dt);
-  plan->Reset(state.time, setup_.sim_dt, setup_.arm->n());
-  plan_t0_ = state.time;
-  sigma_min_.clear();
-  Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
-  rollout_->Run(state.time, ticks, [this](const RolloutPoint& p) { return Law(p); }, &qpos, &qvel,
-                plan);
+  sigma_min_.Reset(state.time, setup_.sim_dt);
+  PlanToNextStep(setup_, rollout_.get(), state,
+                 [this](const RolloutPoint& p) { return Law(p); }, plan);
 }
 
 std::vector<std::string> PseudoinversePlanner::DiagnosticNames() const { return {"sigma_min"}; }
 
 void PseudoinversePlanner::Diagnostics(double t, std::vector<double>* values) const {
-  int k = static_cast<int>(std::floor((t - plan_t0_) / setup_.sim_dt + 1e-9));
-  k = std::clamp<int>(k, 0, static_cast<int>(sigma_min_.size()) - 1);
-  values->assign(1, sigma_min_.empty() ? 0.0 : sigma_min_[k]);
+  values->assign(1, sigma_min_.At(t));
 }
 
 }  // namespace basereact

@@ -40,8 +40,7 @@ class PseudoinversePlanner : public Planner {
   PlannerSetup setup_;
   std::unique_ptr<KinematicRollout> rollout_;
   std::vector<int> free_;
-  double plan_t0_ = 0;
-  std::vector<double> sigma_min_;  // per knot of the current plan
+  KnotSeries sigma_min_;  // smallest singular value of the inverted matrix, per knot
 };
 
 }  // namespace basereact

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -41,12 +42,12 @@ UnoptimizedSettings UnoptimizedSettings::Parse(Params& params) {
 }
 
 Eigen::VectorXd UnoptimizedPlanner::Law(const RolloutPoint& point, const std::vector<int>& solving,
-                                        std::vector<double>* sigma) {
+                                        double* sigma) {
   const int ns = static_cast<int>(solving.size());
   Eigen::MatrixXd An(point.task.A.rows(), ns);
   for (int c = 0; c < ns; ++c) An.col(c) = point.task.A.col(solving[c]);
   Eigen::VectorXd qdd_n = An.partialPivLu().solve(point.xdd_cmd - point.task.h);
-  if (sigma) sigma->push_back(MinSingularValue(An));
+  *sigma = MinSingularValue(An);
   Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
   for (int c = 0; c < ns; ++c) qdd(solving[c]) = qdd_n(c);
   return qdd;
@@ -59,19 +60,22 @@ double UnoptimizedPlanner::Score(const std::vector<int>& held) {
   }
   // roll the whole maneuver out at the simulation tick; stop as soon as it leaves the path
   struct LeftPath {};
-  std::vector<double> sigma;
+  double min_sigma = std::numeric_limits<double>::infinity();
   Eigen::VectorXd qpos = setup_.qpos0, qvel = setup_.qvel0;
   int ticks = TicksUntil(0, setup_.path->duration(), setup_.sim_dt);
   auto law = [&](const RolloutPoint& p) {
     if (!(p.error.head<3>().norm() < 0.01) || !p.qd_a.allFinite()) throw LeftPath{};
-    return Law(p, solving, &sigma);
+    double sigma;
+    Eigen::VectorXd qdd = Law(p, solving, &sigma);
+    min_sigma = std::min(min_sigma, sigma);
+    return qdd;
   };
   try {
     rollout_->Run(0, ticks, law, &qpos, &qvel, nullptr);
   } catch (const LeftPath&) {
     return -1;
   }
-  return *std::min_element(sigma.begin(), sigma.end());
+  return min_sigma;
 }
 
 void UnoptimizedPlanner::Reset(const PlannerSetup& setup) {
@@ -120,22 +124,21 @@ void UnoptimizedPlanner::Reset(const PlannerSetup& setup) {
 }
 
 void UnoptimizedPlanner::Plan(const PlannerState& state, JointPlan* plan) {
-  int ticks = TicksUntil(state.time, setup_.NextStepBoundary(state.time), setup_.sim_dt);
-  plan->Reset(state.time, setup_.sim_dt, setup_.arm->n());
-  plan_t0_ = state.time;
-  sigma_min_.clear();
-  Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
-  rollout_->Run(state.time, ticks,
-                [this](const RolloutPoint& p) { return Law(p, solving_, &sigma_min_); }, &qpos,
-                &qvel, plan);
+  sigma_min_.Reset(state.time, setup_.sim_dt);
+  PlanToNextStep(setup_, rollout_.get(), state,
+                 [this](const RolloutPoint& p) {
+                   double sigma;
+                   Eigen::VectorXd qdd = Law(p, solving_, &sigma);
+                   sigma_min_.Push(sigma);
+                   return qdd;
+                 },
+                 plan);
 }
 
 std::vector<std::string> UnoptimizedPlanner::DiagnosticNames() const { return {"sigma_min"}; }
 
 void UnoptimizedPlanner::Diagnostics(double t, std::vector<double>* values) const {
-  int k = static_cast<int>(std::floor((t - plan_t0_) / setup_.sim_dt + 1e-9));
-  k = std::clamp<int>(k, 0, static_cast<int>(sigma_min_.size()) - 1);
-  values->assign(1, sigma_min_.empty() ? 0.0 : sigma_min_[k]);
+  values->assign(1, sigma_min_.At(t));
 }
 
 std::vector<std::pair<std::string, std::string>> UnoptimizedPlanner::Info() const {

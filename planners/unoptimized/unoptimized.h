@@ -40,8 +40,8 @@ class UnoptimizedPlanner : public Planner {
   const std::vector<int>& held() const { return held_; }
 
  private:
-  Eigen::VectorXd Law(const RolloutPoint& point, const std::vector<int>& solving,
-                      std::vector<double>* sigma);
+  // Accelerations with `solving` solving the path; *sigma = smallest singular value of A_n.
+  Eigen::VectorXd Law(const RolloutPoint& point, const std::vector<int>& solving, double* sigma);
   // Smallest singular value of A_n over a rollout of the whole maneuver with `held` still
   // (-1 when the rollout fails or leaves the path by more than 1 cm).
   double Score(const std::vector<int>& held);
@@ -51,8 +51,7 @@ class UnoptimizedPlanner : public Planner {
   std::unique_ptr<KinematicRollout> rollout_;
   std::vector<int> held_, solving_;
   std::string choice_;
-  double plan_t0_ = 0;
-  std::vector<double> sigma_min_;
+  KnotSeries sigma_min_;  // smallest singular value of A_n, per knot
 };
 
 }  // namespace basereact

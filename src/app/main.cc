@@ -12,6 +12,7 @@
 
 #include "core/errors.h"
 #include "core/model.h"
+#include "io/run_log.h"
 #include "io/run_output.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
@@ -35,6 +36,75 @@ int List() {
             << "  mounted        base welded to the station; reaction = wrench on the station\n"
             << "  floating       free-floating base (free joint); reaction = wrench on the base\n";
   return 0;
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::string item;
+  for (char c : text + ",") {
+    if (c == ',') {
+      if (!item.empty()) out.push_back(item);
+      item.clear();
+    } else {
+      item += c;
+    }
+  }
+  return out;
+}
+
+struct CompareArgs {
+  std::string scenarios = "example1,example2,example3,example4,example5,example6";
+  std::string planners = "unoptimized,pseudoinverse";
+  std::string bases = "mounted,floating";
+  std::string out = "runs/compare";
+  std::vector<std::string> sets;
+};
+
+// Runs every scenario x planner x base into OUT/<scenario>-<planner>-<base>/ and writes
+// OUT/table.md and OUT/table.csv with the headline numbers of each run.
+int Compare(const CompareArgs& args) {
+  std::vector<std::string> scenarios = SplitList(args.scenarios), planners = SplitList(args.planners),
+                           bases = SplitList(args.bases);
+  // validate everything before running anything
+  for (const std::string& p : planners) FindPlanner(p);
+  for (const std::string& s : scenarios) ResolveScenario(s);
+  fs::create_directories(args.out);
+  std::string md =
+      "| scenario | base | planner | status | peak F (N) | peak M (N m) | int G dt | step-sum G | "
+      "max path err (m) | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string csv =
+      "scenario,base,planner,status,peak_force,peak_moment,rms_force,rms_moment,cost_integral,"
+      "cost_step_sum,max_path_err,max_ori_err,maneuver_time,wall_s\n";
+  bool all_ok = true;
+  for (const std::string& scenario : scenarios) {
+    for (const std::string& base : bases) {
+      for (const std::string& planner : planners) {
+        std::vector<std::string> overrides = {"planner=" + planner, "base=" + base};
+        overrides.insert(overrides.end(), args.sets.begin(), args.sets.end());
+        Scenario s = LoadScenario(scenario, overrides);
+        RunOutcome o = RunScenario(s, fs::path(args.out) / fmt::format("{}-{}-{}", s.name, planner, base));
+        std::cout << o.line << std::endl;
+        const nlohmann::json& j = o.summary;
+        all_ok = all_ok && o.ok;
+        md += fmt::format("| {} | {} | {} | {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.2g} | {:.2f} |\n",
+                          s.name, base, planner, o.ok ? "ok" : "failed", j["peak_force"].get<double>(),
+                          j["peak_moment"].get<double>(), j["cost_integral"].get<double>(),
+                          j["cost_step_sum"].get<double>(), j["max_path_err"].get<double>(),
+                          j["wall_s"].get<double>());
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.name, base, planner,
+                           o.ok ? "ok" : "failed", j["peak_force"].get<double>(),
+                           j["peak_moment"].get<double>(), j["rms_force"].get<double>(),
+                           j["rms_moment"].get<double>(), j["cost_integral"].get<double>(),
+                           j["cost_step_sum"].get<double>(), j["max_path_err"].get<double>(),
+                           j["max_ori_err"].get<double>(), j["maneuver_time"].get<double>(),
+                           j["wall_s"].get<double>());
+      }
+    }
+  }
+  WriteFileAtomically(fs::path(args.out) / "table.md", md);
+  WriteFileAtomically(fs::path(args.out) / "table.csv", csv);
+  std::cout << md << "tables: " << (fs::path(args.out) / "table.md").string() << ", table.csv\n";
+  return all_ok ? 0 : 1;
 }
 
 struct RunArgs {
@@ -79,6 +149,15 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", args.quiet, "print nothing on success");
   CLI::App* list = app.add_subcommand("list", "list built-in scenarios, planners and bases");
 
+  CompareArgs cmp;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "run scenarios x planners x bases head to head; write OUT/table.{md,csv}");
+  compare->add_option("--scenarios", cmp.scenarios, "comma-separated scenarios")->capture_default_str();
+  compare->add_option("--planners", cmp.planners, "comma-separated planners")->capture_default_str();
+  compare->add_option("--bases", cmp.bases, "comma-separated bases")->capture_default_str();
+  compare->add_option("--out", cmp.out, "output directory")->capture_default_str();
+  compare->add_option("--set", cmp.sets, "override a key in every scenario (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -88,6 +167,7 @@ int main(int argc, char** argv) {
 
   try {
     if (list->parsed()) return List();
+    if (compare->parsed()) return Compare(cmp);
     return RunCommand(args);
   } catch (const InputError& e) {
     std::cerr << "basereact: error: " << e.what() << "\n";

@@ -71,6 +71,26 @@ Eigen::VectorXd KinematicRollout::ArmPositions(const Eigen::VectorXd& qpos) cons
   return q;
 }
 
+void PlanToNextStep(const PlannerSetup& setup, KinematicRollout* rollout, const PlannerState& state,
+                    const AccelerationLaw& law, JointPlan* plan) {
+  int ticks = TicksUntil(state.time, setup.NextStepBoundary(state.time), setup.sim_dt);
+  plan->Reset(state.time, setup.sim_dt, setup.arm->n());
+  Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
+  rollout->Run(state.time, ticks, law, &qpos, &qvel, plan);
+}
+
+void KnotSeries::Reset(double t0, double dt) {
+  t0_ = t0;
+  dt_ = dt;
+  values_.clear();
+}
+
+double KnotSeries::At(double t) const {
+  if (values_.empty()) return 0;
+  int k = static_cast<int>(std::floor((t - t0_) / dt_ + 1e-9));
+  return values_[std::clamp<int>(k, 0, static_cast<int>(values_.size()) - 1)];
+}
+
 std::vector<int> FreeJoints(const PlannerSetup& setup) {
   std::vector<int> free;
   for (int i = 0; i < setup.arm->n(); ++i) {

@@ -57,6 +57,24 @@ class KinematicRollout {
   RolloutPoint point_;
 };
 
+// Plans from the measured state up to the next paper planner step boundary with `law`: the
+// replanning pattern of the step-wise planners.
+void PlanToNextStep(const PlannerSetup& setup, KinematicRollout* rollout, const PlannerState& state,
+                    const AccelerationLaw& law, JointPlan* plan);
+
+// One value per knot of the current plan (a planner diagnostic), looked up by time.
+class KnotSeries {
+ public:
+  void Reset(double t0, double dt);
+  void Push(double value) { values_.push_back(value); }
+  // Value of the knot at or before t (0 when empty).
+  double At(double t) const;
+
+ private:
+  double t0_ = 0, dt_ = 1;
+  std::vector<double> values_;
+};
+
 // Indices of the arm joints that are not locked.
 std::vector<int> FreeJoints(const PlannerSetup& setup);
 

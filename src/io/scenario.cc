@@ -255,6 +255,12 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
       throw InputError(fmt::format("{}: inverse kinematics to the start pose did not converge "
                                    "(error {:.3g}); try another ik_seed_deg", file, run->ik_error));
     }
+    // same pose, angles in (-180, 180] deg (the hinges are unlimited)
+    for (int i = 0; i < arm.n(); ++i) {
+      if (m->jnt_type[arm.joints[i]] == mjJNT_HINGE) {
+        qpos(arm.qpos[i]) = std::remainder(qpos(arm.qpos[i]), 2 * M_PI);
+      }
+    }
   }
   run->q0.resize(arm.n());
   for (int i = 0; i < arm.n(); ++i) run->q0(i) = qpos(arm.qpos[i]);

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs what is missing (Debian 12 packages), configures and builds into BUILD (default build/).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${BUILD:-build}
+bash scripts/install-deps.sh
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j"${JOBS:-2}"
