@@ -18,6 +18,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
 
 # The commit a binary was built from, recorded in every run summary.
 execute_process(
@@ -40,7 +41,8 @@ file(GLOB BASEREACT_SOURCES CONFIGURE_DEPENDS
 add_library(basereact_lib STATIC ${BASEREACT_SOURCES})
 target_include_directories(basereact_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_link_libraries(basereact_lib PUBLIC
-  mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+  mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json
+  NLopt::nlopt)
 target_compile_definitions(basereact_lib PUBLIC
   BASEREACT_DATA_DIR="${CMAKE_SOURCE_DIR}"
   BASEREACT_GIT_SHA="${BASEREACT_GIT_SHA}")

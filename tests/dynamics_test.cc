@@ -10,6 +10,7 @@
 #include "core/dynamics.h"
 #include "core/kinematics.h"
 #include "core/reaction.h"
+#include "core/reaction_model.h"
 #include "tests/fixture.h"
 
 namespace basereact {
@@ -142,6 +143,55 @@ TEST_P(DynamicsTest, SensorReactionEqualsMomentumBalance) {
 
 INSTANTIATE_TEST_SUITE_P(Models, DynamicsTest, ::testing::ValuesIn(kModels),
                          [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace basereact
+
+namespace basereact {
+namespace {
+
+// The affine base-wrench model used by `rns` and `local`: (a) B qdd_a + w0 is what MuJoCo's
+// forward dynamics then measures with the torques that produce qdd_a; (b) B matches a central
+// finite difference of the measured wrench in each arm acceleration.
+TEST_P(DynamicsTest, AffineReactionModelMatchesMeasurementAndFiniteDifference) {
+  const mjModel* m = model_.get();
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 3; ++trial) {
+    RandomState(&rng);
+    mju_copy(scratch_->qpos, data_->qpos, m->nq);
+    mju_copy(scratch_->qvel, data_->qvel, m->nv);
+    ComputePosVel(m, scratch_.get());
+    BaseCoupling coupling = ComputeBaseCoupling(m, scratch_.get(), arm_);
+    ReactionModel model = ComputeReactionModel(m, scratch_.get(), arm_, coupling);
+
+    // (a) prediction vs simulation
+    Eigen::VectorXd qdd_a = RandomArm(&rng, 4.0);
+    Eigen::VectorXd tau = ArmInverseDynamics(m, scratch_.get(), arm_, qdd_a);
+    for (int i = 0; i < arm_.n(); ++i) data_->ctrl[arm_.actuators[i]] = tau(i);
+    mj_forward(m, data_.get());
+    Wrench measured = MeasuredReaction(data_.get(), arm_);
+    Wrench predicted = model.Predict(qdd_a);
+    double scale = measured.force.norm() + measured.moment.norm();
+    ASSERT_GT(scale, 1e-2);
+    EXPECT_LT((measured.force - predicted.force).norm(), 1e-8 * scale);
+    EXPECT_LT((measured.moment - predicted.moment).norm(), 1e-8 * scale);
+
+    // (b) finite differences of the measured wrench
+    const double h = 1e-3;
+    for (int i = 0; i < arm_.n(); ++i) {
+      auto wrench = [&](double s) {
+        Eigen::VectorXd a = qdd_a;
+        a(i) += s;
+        Wrench w = ReactionAt(m, scratch_.get(), arm_, FullAcceleration(m, arm_, coupling, a));
+        Eigen::Matrix<double, 6, 1> v;
+        v << w.force, w.moment;
+        return v;
+      };
+      Eigen::Matrix<double, 6, 1> fd = (wrench(h) - wrench(-h)) / (2 * h);
+      EXPECT_LT((fd - model.B.col(i)).norm(), 1e-7 * (1 + fd.norm())) << "column " << i;
+    }
+  }
+}
 
 }  // namespace
 }  // namespace basereact

@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace basereact {
 
@@ -11,7 +12,8 @@ KinematicRollout::KinematicRollout(const PlannerSetup& setup)
     : setup_(setup), rows_(TaskRows(setup.task)), scratch_(MakeData(setup.model)) {}
 
 const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& qpos,
-                                               const Eigen::VectorXd& qvel) {
+                                               const Eigen::VectorXd& qvel, double dt) {
+  if (dt == 0) dt = setup_.sim_dt;
   const mjModel* m = setup_.model;
   const ArmIndex& arm = *setup_.arm;
   mjData* d = scratch_.get();
@@ -31,11 +33,11 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   // (the feedforward is the path's mean acceleration over the tick, which the constant
   // acceleration of the tick reproduces exactly; the instantaneous one would lag by dt/2)
   PoseSample ref = setup_.path->Evaluate(t);
-  PoseSample next = setup_.path->Evaluate(t + setup_.sim_dt);
+  PoseSample next = setup_.path->Evaluate(t + dt);
   point_.error = PoseError(ref, point_.ee.p, point_.ee.R);
   Vector6d vel_ref, acc_ref;
   vel_ref << ref.v, ref.w;
-  acc_ref << (next.v - ref.v) / setup_.sim_dt, (next.w - ref.w) / setup_.sim_dt;
+  acc_ref << (next.v - ref.v) / dt, (next.w - ref.w) / dt;
   Vector6d cmd = acc_ref + setup_.gains.kd * (vel_ref - point_.ee.vel) + setup_.gains.kp * point_.error;
   point_.xdd_cmd.resize(rows_.size());
   for (size_t r = 0; r < rows_.size(); ++r) point_.xdd_cmd(r) = cmd(rows_[r]);
@@ -43,13 +45,14 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
 }
 
 void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,
-                           Eigen::VectorXd* qvel, JointPlan* plan) {
+                           Eigen::VectorXd* qvel, JointPlan* plan, double dt) {
   const mjModel* m = setup_.model;
   const ArmIndex& arm = *setup_.arm;
-  const double dt = setup_.sim_dt;
+  if (dt == 0) dt = setup_.sim_dt;
+  if (plan && dt != setup_.sim_dt) throw std::logic_error("plans are sampled on the simulation tick");
   for (int k = 0; k < ticks; ++k) {
     // the law's accelerations; locked joints stay still
-    const RolloutPoint& point = Evaluate(t0 + k * dt, *qpos, *qvel);
+    const RolloutPoint& point = Evaluate(t0 + k * dt, *qpos, *qvel, dt);
     Eigen::VectorXd qdd_a = law(point);
     for (int i = 0; i < arm.n(); ++i) {
       if (setup_.locked[i]) qdd_a(i) = 0;

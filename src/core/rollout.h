@@ -39,13 +39,22 @@ class KinematicRollout {
  public:
   explicit KinematicRollout(const PlannerSetup& setup);
 
-  // Evaluates the point at time t for the state (qpos, qvel).
-  const RolloutPoint& Evaluate(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel);
+  // Evaluates the point at time t for the state (qpos, qvel); the feedforward is the path's mean
+  // acceleration over [t, t + dt] (dt = 0: the simulation tick).
+  const RolloutPoint& Evaluate(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
+                               double dt = 0);
 
-  // Integrates the law from state (qpos, qvel) at t0 for `ticks` ticks of setup.sim_dt. Knots
-  // are appended to `plan` when it is not null. On return qpos, qvel hold the final state.
+  // Integrates the law from state (qpos, qvel) at t0 for `ticks` ticks of `dt` (0: the
+  // simulation tick setup.sim_dt). Knots are appended to `plan` when it is not null (plans are on
+  // the simulation tick, so then dt must be 0). On return qpos, qvel hold the final state.
+  // Optimizing planners evaluate candidates with coarser ticks.
   void Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,
-           Eigen::VectorXd* qvel, JointPlan* plan);
+           Eigen::VectorXd* qvel, JointPlan* plan, double dt = 0);
+
+  // Scratch data at the last evaluated point (positions, velocities, M and the end-effector
+  // computed), for laws that need more quantities there, e.g. the reaction model.
+  mjData* scratch() { return scratch_.get(); }
+  const PlannerSetup& setup() const { return setup_; }
 
   // Arm joint angles (n) out of a full qpos.
   Eigen::VectorXd ArmPositions(const Eigen::VectorXd& qpos) const;

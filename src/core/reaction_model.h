@@ -1,0 +1,43 @@
+// The base reaction as an affine function of the arm accelerations at a given state.
+//
+// At fixed (q, qd) the measured wrench (reaction.h convention: on the station or base, world
+// frame, moment about the mount point) is affine in the arm accelerations,
+//   w = [F; M] = B qdd_a + w0,   B: 6 x n,   w0: 6,
+// because MuJoCo's force recursion is linear in qacc and, on a floating base, the base
+// acceleration is affine in qdd_a (dynamics.h). B is the (negated) base-arm coupling block of
+// the floating-base mass matrix; on a mounted base its null space is the reaction null space.
+// B and w0 are computed by the same pipeline as the sensors (mj_sensorAcc on scratch data), so
+// the model predicts exactly what the simulation measures.
+#ifndef BASEREACT_CORE_REACTION_MODEL_H_
+#define BASEREACT_CORE_REACTION_MODEL_H_
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+
+#include "core/arm.h"
+#include "core/dynamics.h"
+#include "core/reaction.h"
+
+namespace basereact {
+
+struct ReactionModel {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> B;  // 6 x n, [N; N m] per rad/s^2
+  Eigen::Matrix<double, 6, 1> w0;             // wrench at qdd_a = 0
+
+  // Predicted wrench for arm accelerations qdd_a (n).
+  Wrench Predict(const Eigen::VectorXd& qdd_a) const;
+};
+
+// The affine model at the state in `d` (scratch; requires ComputePosVel; qacc and the
+// acceleration-stage fields of `d` are overwritten). `coupling` from ComputeBaseCoupling.
+ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
+                                   const BaseCoupling& coupling);
+
+// The wrench the sensors would measure at the state in `d` with generalized accelerations qacc
+// (nv); requires ComputePosVel; overwrites qacc and the acceleration stage of `d`.
+Wrench ReactionAt(const mjModel* m, mjData* d, const ArmIndex& arm, const Eigen::VectorXd& qacc);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_REACTION_MODEL_H_

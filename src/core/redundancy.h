@@ -1,0 +1,31 @@
+// Partition of the free arm joints into non-redundant and redundant ones (paper eq. 11):
+// A qdd = [A_n A_r] [qdd_n; qdd_r], with A_n square (task rows x task rows) and invertible, so
+// qdd_n = A_n^-1 (xdd - h - A_r qdd_r) (eqs. 13-14 at the acceleration level).
+#ifndef BASEREACT_CORE_REDUNDANCY_H_
+#define BASEREACT_CORE_REDUNDANCY_H_
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace basereact {
+
+struct Partition {
+  std::vector<int> nonredundant;  // arm joint indices (0-based), |rows| of them
+  std::vector<int> redundant;     // the other free joints
+  double sigma_min = 0;           // smallest singular value of A_n
+};
+
+// The partition of `free` whose A_n (columns of the task matrix A, rows x n) has the largest
+// smallest singular value. Requires |free| >= rows.
+Partition BestPartition(const Eigen::MatrixXd& A, const std::vector<int>& free);
+
+// The partition with the given redundant joints (a subset of `free`), scored on A.
+Partition PartitionWithRedundant(const Eigen::MatrixXd& A, const std::vector<int>& free,
+                                 const std::vector<int>& redundant);
+
+// Columns `cols` of A.
+Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& cols);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_REDUNDANCY_H_
