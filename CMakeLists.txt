@@ -48,7 +48,7 @@ target_compile_definitions(basereact_lib PUBLIC
   BASEREACT_GIT_SHA="${BASEREACT_GIT_SHA}")
 
 # ---- command-line tool ----------------------------------------------------------
-add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc)
+add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc)
 target_link_libraries(basereact PRIVATE basereact_lib CLI11::CLI11)
 
 if(BASEREACT_BUILD_TESTS)

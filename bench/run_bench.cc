@@ -9,6 +9,7 @@
 #include "core/controller.h"
 #include "core/runner.h"
 #include "io/scenario.h"
+#include "planners/planners.h"
 
 namespace basereact {
 namespace {
@@ -18,7 +19,8 @@ std::unique_ptr<PreparedRun> Prepare(int example, const std::string& planner, co
                                  {"planner=" + planner, "base=" + base}));
 }
 
-// One planning call from the initial state: one paper planner step of reference.
+// One planning call from the initial state: one paper planner step of reference (one tick for
+// planners that plan every tick, e.g. rns; see ticks_per_plan).
 void BM_PlanStep(benchmark::State& state, int example, std::string planner, std::string base) {
   auto run = Prepare(example, planner, base);
   run->planner->Reset(run->setup.planner);
@@ -67,7 +69,8 @@ void BM_WholeRun(benchmark::State& state, int example, std::string planner, std:
 void Register() {
   for (int example : {1, 3, 5, 6}) {
     for (const char* base : {"mounted", "floating"}) {
-      for (const char* planner : {"unoptimized", "pseudoinverse"}) {
+      for (const PlannerEntry& entry : PlannerList()) {
+        const std::string& planner = entry.name;
         benchmark::RegisterBenchmark(
             ("PlanStep/example" + std::to_string(example) + "/" + planner + "/" + base).c_str(),
             BM_PlanStep, example, std::string(planner), std::string(base))

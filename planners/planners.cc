@@ -1,7 +1,10 @@
 #include "planners/planners.h"
 
 #include "core/errors.h"
+#include "planners/horizon/horizon.h"
+#include "planners/local/local.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
+#include "planners/rns/rns.h"
 #include "planners/unoptimized/unoptimized.h"
 
 namespace basereact {
@@ -16,6 +19,12 @@ const std::vector<PlannerEntry>& PlannerList() {
        [](Params& p) {
          return std::make_unique<PseudoinversePlanner>(PseudoinverseSettings::Parse(p));
        }},
+      {"local", "paper's local optimization (Sec. IV.B): Ritz redundant motion, least G at step ends",
+       [](Params& p) { return std::make_unique<LocalPlanner>(LocalSettings::Parse(p)); }},
+      {"rns", "analytic local optimum at every tick: least base reaction on the path, self-motion damped",
+       [](Params& p) { return std::make_unique<RnsPlanner>(RnsSettings::Parse(p)); }},
+      {"horizon", "receding horizon: redundant motion minimizing the predicted integral of G to the end",
+       [](Params& p) { return std::make_unique<HorizonPlanner>(HorizonSettings::Parse(p)); }},
   };
   return list;
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/reproduce.h"
 #include "core/errors.h"
 #include "core/model.h"
 #include "io/run_log.h"
@@ -158,6 +159,12 @@ int main(int argc, char** argv) {
   compare->add_option("--out", cmp.out, "output directory")->capture_default_str();
   compare->add_option("--set", cmp.sets, "override a key in every scenario (repeatable)");
 
+  ReproduceOptions rep;
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce", "the paper's Section V: every example, base and strategy, claims (a)-(f); writes OUT/report.md");
+  reproduce->add_option("--out", rep.out, "output directory")->capture_default_str();
+  reproduce->add_option("--set", rep.sets, "override a key in every run (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -168,6 +175,7 @@ int main(int argc, char** argv) {
   try {
     if (list->parsed()) return List();
     if (compare->parsed()) return Compare(cmp);
+    if (reproduce->parsed()) return Reproduce(rep);
     return RunCommand(args);
   } catch (const InputError& e) {
     std::cerr << "basereact: error: " << e.what() << "\n";

@@ -18,7 +18,9 @@ namespace basereact {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Position- and velocity-dependent quantities of the state in `d` (the caller set qpos, qvel):
-// kinematics, COM frames, M and its factorization, bias forces. Runs no control callback.
+// kinematics, COM frames, M (with armature) and its factorization, COM velocities, passive and
+// bias forces. Skips tendons, transmissions, collisions and constraints, which basereact's arms
+// do not have. Runs no control callback.
 void ComputePosVel(const mjModel* m, mjData* d);
 
 // Dense M (nv x nv) of the state in `d`; requires ComputePosVel.

@@ -11,4 +11,9 @@ double PlannerSetup::NextStepBoundary(double t) const {
   return i * step;
 }
 
+long PlannerSetup::StepEndTick(int i) const {
+  // the same rounding as TicksUntil (rollout.h): plans end at the first tick at or after t_i
+  return static_cast<long>(std::ceil(i * StepLength() / sim_dt - 1e-6)) - 1;
+}
+
 }  // namespace basereact

@@ -47,6 +47,10 @@ struct PlannerSetup {
   // Start of the first planner step after t (the maneuver's steps, then steps of the same
   // length while holding at the end).
   double NextStepBoundary(double t) const;
+  // The simulation tick at which paper planner step i (1-based) ends: its plan covers the ticks
+  // up to the step's end time rounded up, and this is the last of them, the last instant whose
+  // acceleration that step planned (the next plan may jump the acceleration).
+  long StepEndTick(int i) const;
 };
 
 // Measured state at a planning instant (copies).

@@ -1,5 +1,7 @@
 #include "core/reaction_model.h"
 
+#include "core/rotation.h"
+
 namespace basereact {
 
 Wrench ReactionModel::Predict(const Eigen::VectorXd& qdd_a) const {
@@ -18,21 +20,36 @@ Wrench ReactionAt(const mjModel* m, mjData* d, const ArmIndex& arm, const Eigen:
 
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    const BaseCoupling& coupling) {
-  // w0 at qdd_a = 0 (the base still accelerates by g on a floating base)
+  // w0: one force recursion at qdd_a = 0 (the base still accelerates by g on a floating base)
   ReactionModel out;
-  out.B.resize(6, arm.n());
   Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.n());
-  Eigen::VectorXd qacc = FullAcceleration(m, arm, coupling, zero);
-  Wrench w0 = ReactionAt(m, d, arm, qacc);
+  Wrench w0 = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, zero));
   out.w0 << w0.force, w0.moment;
 
-  // B column by column: the velocity terms cancel in the difference
-  for (int i = 0; i < arm.n(); ++i) {
-    Eigen::VectorXd unit = zero;
-    unit(i) = 1;
-    Wrench wi = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, unit));
-    out.B.col(i) << wi.force - w0.force, wi.moment - w0.moment;
+  // B: the acceleration part of -[dP/dt; dL_O/dt] of the arm (link1 subtree), from body COM
+  // Jacobians: B_full = -[sum m J_c; sum (c - O) x m J_c + I_world J_w]   (6 x nv)
+  using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
+  RowMatrix full = RowMatrix::Zero(6, m->nv);
+  RowMatrix jacp(3, m->nv), jacr(3, m->nv);
+  for (int b = arm.link1_body; b < m->nbody; ++b) {
+    int a = b;
+    while (a > arm.link1_body) a = m->body_parentid[a];
+    if (a != arm.link1_body) continue;  // not in the arm's subtree
+    mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
+    double mass = m->body_mass[b];
+    Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - O;
+    RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
+    Eigen::Matrix3d I = R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() *
+                        R.transpose();
+    full.topRows<3>() -= mass * jacp;
+    full.bottomRows<3>() -= mass * Skew(r) * jacp + I * jacr;
   }
+
+  // arm columns, plus the base columns through the coupling on a floating base
+  out.B.resize(6, arm.n());
+  for (int i = 0; i < arm.n(); ++i) out.B.col(i) = full.col(arm.dofs[i]);
+  if (arm.floating) out.B += full.middleCols(arm.free_dof, 6) * coupling.G;
   return out;
 }
 

@@ -6,8 +6,11 @@
 // because MuJoCo's force recursion is linear in qacc and, on a floating base, the base
 // acceleration is affine in qdd_a (dynamics.h). B is the (negated) base-arm coupling block of
 // the floating-base mass matrix; on a mounted base its null space is the reaction null space.
-// B and w0 are computed by the same pipeline as the sensors (mj_sensorAcc on scratch data), so
-// the model predicts exactly what the simulation measures.
+// w0 comes from the same pipeline as the sensors (mj_sensorAcc on scratch data); B from body COM
+// Jacobians as the acceleration part of -[dP/dt; dL_O/dt] of the arm (P, L_O its momentum about
+// the mount point O), B = -[sum m J_c; sum (c - O) x m J_c + I J_w] (J_c, J_w: 3 x nv, base
+// columns folded in through the coupling). Tests check predictions against the simulation to
+// 1e-8 and B against finite differences.
 #ifndef BASEREACT_CORE_REACTION_MODEL_H_
 #define BASEREACT_CORE_REACTION_MODEL_H_
 

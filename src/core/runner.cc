@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -102,10 +104,11 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
   for (RunObserver* o : observers) o->OnStart(info);
 
   // ends of the paper's planner steps, as tick indices
-  const double step = ps.StepLength();
+  std::map<long, int> step_ends;
+  for (int i = 1; i <= ps.plan_steps; ++i) step_ends[ps.StepEndTick(i)] = i;
   auto step_end_at = [&](long k) {
-    long i = std::lround(k * dt / step);
-    return (i >= 1 && i <= ps.plan_steps && std::lround(i * step / dt) == k) ? static_cast<int>(i) : 0;
+    auto it = step_ends.find(k);
+    return it == step_ends.end() ? 0 : it->second;
   };
 
   TrackingController controller(m, arm, setup.tracking);
@@ -124,6 +127,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
   sample.data = d;
   PlannerState state;
   Eigen::VectorXd qd_ref, qdd_ref;
+  std::vector<char> snapshot;
 
   try {
     for (long k = 0; k <= ticks; ++k) {
@@ -134,9 +138,17 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
         state.time = d->time;
         state.qpos = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
         state.qvel = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+        if (setup.check_planner_isolation) {
+          snapshot.assign(static_cast<const char*>(d->buffer),
+                          static_cast<const char*>(d->buffer) + d->nbuffer);
+        }
         Clock::time_point p0 = Clock::now();
         planner.Plan(state, &plan);
         result.plan_wall_s += Seconds(Clock::now() - p0);
+        if (setup.check_planner_isolation &&
+            std::memcmp(snapshot.data(), d->buffer, d->nbuffer) != 0) {
+          throw RunError("the planner changed the simulated mjData at t = " + std::to_string(d->time));
+        }
         ++result.plan_calls;
         if (plan.size() == 0 || plan.end_time() <= d->time + 0.5 * dt) {
           throw RunError("planner returned an empty plan at t = " + std::to_string(d->time));

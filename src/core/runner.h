@@ -30,6 +30,9 @@ struct RunSetup {
   PlannerSetup planner;            // model, arm, path, task, locked, initial state, weights
   double duration = 0;             // simulated time (s): the maneuver plus any hold after it
   TrackingGains tracking;
+  // Fail the run if a planner call changes the simulated mjData (a byte-wise comparison of its
+  // buffer around every Plan call; planners only get copies, so this checks the run loop too).
+  bool check_planner_isolation = false;
 };
 
 // One simulated instant, after mj_forward at time t.
@@ -46,7 +49,7 @@ struct Sample {
   double path_err = 0;             // |ee_ref - ee| (m)
   double ori_err = 0;              // orientation error on the task's rotation rows (rad)
   std::vector<double> diagnostics; // planner diagnostics (Planner::DiagnosticNames)
-  int step_end = 0;                // i >= 1 when t is the end of paper planner step i, else 0
+  int step_end = 0;                // i >= 1 at PlannerSetup::StepEndTick(i), else 0
 };
 
 struct RunInfo {

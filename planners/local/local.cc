@@ -1,0 +1,474 @@
+#include "planners/local/local.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlopt.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/dynamics.h"
+#include "core/errors.h"
+#include "core/reaction.h"
+#include "core/reaction_model.h"
+
+namespace basereact {
+namespace {
+
+constexpr double kFailedCost = 1e30;  // objective value of a candidate that cannot be evaluated
+
+struct Algorithm {
+  const char* name;
+  nlopt_algorithm id;
+};
+constexpr Algorithm kAlgorithms[] = {
+    {"LD_LBFGS", NLOPT_LD_LBFGS},
+    {"LD_SLSQP", NLOPT_LD_SLSQP},
+    {"LN_BOBYQA", NLOPT_LN_BOBYQA},
+    {"LN_NEWUOA_BOUND", NLOPT_LN_NEWUOA_BOUND},
+};
+
+std::string AlgorithmChoices() {
+  std::string out;
+  for (const Algorithm& a : kAlgorithms) out += (out.empty() ? "" : ", ") + std::string(a.name);
+  return out;
+}
+
+nlopt_algorithm AlgorithmId(const std::string& name) {
+  for (const Algorithm& a : kAlgorithms) {
+    if (name == a.name) return a.id;
+  }
+  return NLOPT_NUM_ALGORITHMS;
+}
+
+double Factorial(int k) {
+  double f = 1;
+  for (int i = 2; i <= k; ++i) f *= i;
+  return f;
+}
+
+// Shape functions f_k(tau) = tau^k / k!, k = 0..m-1 (eq. 18).
+Eigen::VectorXd Shape(int m, double tau) {
+  Eigen::VectorXd f(m);
+  for (int k = 0; k < m; ++k) f(k) = std::pow(tau, k) / Factorial(k);
+  return f;
+}
+
+// Their derivatives f'_k(tau) = tau^(k-1) / (k-1)! (eq. 19).
+Eigen::VectorXd ShapeDerivative(int m, double tau) {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(m);
+  for (int k = 1; k < m; ++k) g(k) = std::pow(tau, k - 1) / Factorial(k - 1);
+  return g;
+}
+
+// Mean derivative over [tau, tau + d]: (f(tau + d) - f(tau)) / d, what a rollout tick of
+// constant acceleration needs for qd_r to equal R f at its knots.
+Eigen::VectorXd MeanShapeDerivative(int m, double tau, double d) {
+  return (Shape(m, tau + d) - Shape(m, tau)) / d;
+}
+
+std::vector<int> OneBased(const std::vector<int>& joints) {
+  std::vector<int> out;
+  for (int j : joints) out.push_back(j + 1);
+  return out;
+}
+
+double NloptObjective(unsigned /*n*/, const double* x, double* grad, void* data) {
+  return static_cast<LocalPlanner*>(data)->Objective(x, grad);
+}
+
+}  // namespace
+
+LocalSettings LocalSettings::Parse(Params& params) {
+  LocalSettings s;
+  s.algorithm = params.String("algorithm", s.algorithm);
+  if (AlgorithmId(s.algorithm) == NLOPT_NUM_ALGORITHMS) {
+    params.Fail("algorithm", "unknown '" + s.algorithm + "' (choices: " + AlgorithmChoices() + ")");
+  }
+  s.shape_functions = static_cast<int>(params.Integer("shape_functions", s.shape_functions));
+  if (s.shape_functions < 2 || s.shape_functions > 8)
+    params.Fail("shape_functions", "must be 2..8");
+  s.continuity = params.String("continuity", s.continuity);
+  if (s.continuity != "velocity" && s.continuity != "acceleration") {
+    params.Fail("continuity", "must be \"velocity\" or \"acceleration\"");
+  }
+  if (s.continuity == "acceleration" && s.shape_functions < 3) {
+    params.Fail("continuity",
+                "\"acceleration\" fixes two columns of R: needs shape_functions >= 3");
+  }
+  s.cost = params.String("cost", s.cost);
+  if (s.cost != "end" && s.cost != "integral")
+    params.Fail("cost", "must be \"end\" or \"integral\"");
+  s.eval_substeps = static_cast<int>(params.Integer("eval_substeps", s.eval_substeps));
+  if (s.eval_substeps < 1) params.Fail("eval_substeps", "must be >= 1");
+  s.fd_step = params.Number("fd_step", s.fd_step);
+  if (!(s.fd_step > 0)) params.Fail("fd_step", "must be > 0");
+  s.bound = params.Number("bound", s.bound);
+  if (!(s.bound > 0)) params.Fail("bound", "must be > 0");
+  s.initial_step = params.Number("initial_step", s.initial_step);
+  if (!(s.initial_step > 0)) params.Fail("initial_step", "must be > 0");
+  s.xtol_rel = params.Number("xtol_rel", s.xtol_rel);
+  if (!(s.xtol_rel >= 0)) params.Fail("xtol_rel", "must be >= 0");
+  s.ftol_rel = params.Number("ftol_rel", s.ftol_rel);
+  if (!(s.ftol_rel >= 0)) params.Fail("ftol_rel", "must be >= 0");
+  s.max_evals = static_cast<int>(params.Integer("max_evals", s.max_evals));
+  if (s.max_evals < 1) params.Fail("max_evals", "must be >= 1");
+  s.rechoose_ratio = params.Number("rechoose_ratio", s.rechoose_ratio);
+  if (!(s.rechoose_ratio >= 0 && s.rechoose_ratio <= 1))
+    params.Fail("rechoose_ratio", "must be in [0, 1]");
+  for (long j : params.Integers("redundant", {})) s.redundant.push_back(static_cast<int>(j));
+  s.limit_weight = params.Number("limit_weight", s.limit_weight);
+  if (!(s.limit_weight >= 0)) params.Fail("limit_weight", "must be >= 0");
+  s.rest_weight = params.Number("rest_weight", s.rest_weight);
+  if (!(s.rest_weight >= 0)) params.Fail("rest_weight", "must be >= 0");
+  params.Finish();
+  return s;
+}
+
+void LocalPlanner::NloptDeleter::operator()(void* opt) const {
+  nlopt_destroy(static_cast<nlopt_opt>(opt));
+}
+
+LocalPlanner::LocalPlanner(LocalSettings settings) : settings_(std::move(settings)) {}
+
+LocalPlanner::~LocalPlanner() = default;
+
+void LocalPlanner::Reset(const PlannerSetup& setup) {
+  setup_ = setup;
+  rollout_ = std::make_unique<KinematicRollout>(setup_);
+  free_ = FreeJoints(setup_);
+  rows_ = TaskRows(setup_.task);
+  const ArmIndex& arm = *setup_.arm;
+  if (free_.size() < rows_.size())
+    throw InputError("local: fewer free joints than task coordinates");
+  const int redundancy = static_cast<int>(free_.size() - rows_.size());
+  m_ = settings_.shape_functions;
+  integral_ = settings_.cost == "integral";
+  accel_continuity_ = settings_.continuity == "acceleration";
+  first_free_ = accel_continuity_ ? 2 : 1;
+
+  // pinned partition: free joints, no repeats, as many as the redundancy
+  partition_ = Partition();
+  pinned_ = !settings_.redundant.empty();
+  chosen_ = false;
+  if (pinned_) {
+    for (int j : settings_.redundant) {
+      if (j < 1 || j > arm.n() || setup_.locked[j - 1]) {
+        throw InputError(fmt::format("local: redundant joint {} is not a free joint", j));
+      }
+      if (std::count(settings_.redundant.begin(), settings_.redundant.end(), j) > 1) {
+        throw InputError(fmt::format("local: redundant joint {} given twice", j));
+      }
+      partition_.redundant.push_back(j - 1);
+    }
+    if (static_cast<int>(partition_.redundant.size()) != redundancy) {
+      throw InputError(fmt::format(
+          "local: {} redundant joint(s) set, the task leaves {} ({} free joints, {} task rows)",
+          partition_.redundant.size(), redundancy, free_.size(), rows_.size()));
+    }
+  }
+
+  // joints the model limits (our models: none)
+  limited_.clear();
+  for (int i = 0; i < arm.n(); ++i) {
+    if (setup_.model->jnt_limited[arm.joints[i]]) limited_.push_back(i);
+  }
+
+  // one optimizer for the run: the number of variables is fixed
+  opt_.reset();
+  const int nvar = redundancy * (m_ - first_free_);
+  if (nvar > 0) {
+    nlopt_opt opt = nlopt_create(AlgorithmId(settings_.algorithm), static_cast<unsigned>(nvar));
+    if (!opt) throw InputError("local: NLopt could not create " + settings_.algorithm);
+    opt_.reset(opt);
+    nlopt_set_min_objective(opt, NloptObjective, this);
+    nlopt_set_lower_bounds1(opt, -settings_.bound);
+    nlopt_set_upper_bounds1(opt, settings_.bound);
+    nlopt_set_xtol_rel(opt, settings_.xtol_rel);
+    nlopt_set_ftol_rel(opt, settings_.ftol_rel);
+    nlopt_set_maxeval(opt, settings_.max_evals);
+    nlopt_set_initial_step1(opt, settings_.initial_step);
+  }
+
+  last_qdd_ = Eigen::VectorXd::Zero(arm.n());  // the arm starts at rest
+  have_last_ = false;
+  status_ = 0;
+  evals_ = 0;
+  opt_cost_ = 0;
+}
+
+void LocalPlanner::ChoosePartition(const Eigen::MatrixXd& A) {
+  // pinned: only re-scored
+  if (pinned_) {
+    partition_ = PartitionWithRedundant(A, free_, partition_.redundant);
+    return;
+  }
+  // keep the current choice while it is well enough conditioned next to the best
+  Partition best = BestPartition(A, free_);
+  if (chosen_) {
+    Partition current = PartitionWithRedundant(A, free_, partition_.redundant);
+    if (current.sigma_min >= settings_.rechoose_ratio * best.sigma_min) {
+      partition_ = current;
+      return;
+    }
+  }
+  partition_ = best;
+  chosen_ = true;
+}
+
+Eigen::MatrixXd LocalPlanner::Coefficients(const double* x) const {
+  // y_c = R_c dt^(c-1) / (c-1)!: the column's contribution to qdd_r at the step end
+  Eigen::MatrixXd R = R_;
+  const int nr = static_cast<int>(R.rows());
+  for (int c = first_free_; c < m_; ++c) {
+    double scale = std::pow(length_, c - 1) / Factorial(c - 1);
+    for (int j = 0; j < nr; ++j) R(j, c) = x[(c - first_free_) * nr + j] / scale;
+  }
+  return R;
+}
+
+Eigen::VectorXd LocalPlanner::Accelerations(const RolloutPoint& point, const Eigen::MatrixXd& R,
+                                            const Eigen::VectorXd& g,
+                                            const Eigen::VectorXd& xdd) const {
+  // redundant joints from the shape functions, the others solve the path
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
+  Eigen::VectorXd qdd_r = R * g;
+  Eigen::VectorXd rhs = xdd - point.task.h;
+  for (size_t j = 0; j < partition_.redundant.size(); ++j) {
+    qdd(partition_.redundant[j]) = qdd_r(j);
+    rhs -= point.task.A.col(partition_.redundant[j]) * qdd_r(j);
+  }
+  Eigen::MatrixXd An = Columns(point.task.A, partition_.nonredundant);
+  Eigen::VectorXd qdd_n = An.partialPivLu().solve(rhs);
+  for (size_t j = 0; j < partition_.nonredundant.size(); ++j) {
+    qdd(partition_.nonredundant[j]) = qdd_n(j);
+  }
+  return qdd;
+}
+
+Eigen::VectorXd LocalPlanner::InstantCommand(const RolloutPoint& point, double d) const {
+  // swap the tick-mean feedforward for the instantaneous path acceleration
+  PoseSample ref = setup_.path->Evaluate(point.t);
+  PoseSample next = setup_.path->Evaluate(point.t + d);
+  Vector6d correction;
+  correction << ref.a - (next.v - ref.v) / d, ref.alpha - (next.w - ref.w) / d;
+  Eigen::VectorXd xdd = point.xdd_cmd;
+  for (size_t r = 0; r < rows_.size(); ++r) xdd(r) += correction(rows_[r]);
+  return xdd;
+}
+
+double LocalPlanner::CostAt(const RolloutPoint& point, const Eigen::MatrixXd& R, double tau,
+                            const Eigen::VectorXd& xdd) {
+  // full acceleration (base coupled) and the wrench the sensors would measure
+  Eigen::VectorXd qdd_a = Accelerations(point, R, ShapeDerivative(m_, tau), xdd);
+  Eigen::VectorXd qacc = FullAcceleration(setup_.model, *setup_.arm, point.coupling, qdd_a);
+  Wrench w = ReactionAt(setup_.model, rollout_->scratch(), *setup_.arm, qacc);
+  return ReactionCost(w, setup_.w_force, setup_.w_moment);
+}
+
+double LocalPlanner::LimitViolation(const double* qpos) const {
+  double sum = 0;
+  for (int i : limited_) {
+    int jnt = setup_.arm->joints[i];
+    double q = qpos[setup_.arm->qpos[i]];
+    double lo = setup_.model->jnt_range[2 * jnt], hi = setup_.model->jnt_range[2 * jnt + 1];
+    double v = q < lo ? lo - q : (q > hi ? q - hi : 0);
+    sum += v * v;
+  }
+  return sum;
+}
+
+double LocalPlanner::Cost(const Eigen::MatrixXd& R) {
+  ++evals_;
+  const mjModel* m = setup_.model;
+  const ArmIndex& arm = *setup_.arm;
+  const int ns = settings_.eval_substeps;
+  const double d = length_ / ns;
+  double violation = 0, integral = 0;
+
+  // knot 0 is the measured state, the same for every candidate: its point and reaction model
+  // are cached per step, and its tick is integrated here (as KinematicRollout::Run does)
+  Eigen::VectorXd qpos = qpos0_, qvel = qvel0_;
+  {
+    Eigen::VectorXd qdd_a =
+        Accelerations(point0_, R, MeanShapeDerivative(m_, 0, d), point0_.xdd_cmd);
+    if (integral_) {
+      Eigen::VectorXd qdd0 =
+          Accelerations(point0_, R, ShapeDerivative(m_, 0), InstantCommand(point0_, d));
+      integral += 0.5 * d * ReactionCost(reaction0_.Predict(qdd0), setup_.w_force, setup_.w_moment);
+    }
+    Eigen::VectorXd qdd = FullAcceleration(m, arm, point0_.coupling, qdd_a);
+    Eigen::VectorXd qvel_mid = qvel + 0.5 * d * qdd;
+    mj_integratePos(m, qpos.data(), qvel_mid.data(), d);
+    qvel += d * qdd;
+  }
+
+  // knots 1 .. ns-1: coarse rollout; the integral and the limit penalty sample them
+  int k = 1;
+  auto law = [&](const RolloutPoint& p) {
+    double tau = k * d;
+    if (!limited_.empty()) violation += LimitViolation(rollout_->scratch()->qpos);
+    Eigen::VectorXd qdd = Accelerations(p, R, MeanShapeDerivative(m_, tau, d), p.xdd_cmd);
+    if (integral_) integral += d * CostAt(p, R, tau, InstantCommand(p, d));
+    ++k;
+    return qdd;
+  };
+  rollout_->Run(t0_ + d, ns - 1, law, &qpos, &qvel, nullptr, d);
+
+  // the step end (eq. 21)
+  const RolloutPoint& end = rollout_->Evaluate(t0_ + length_, qpos, qvel);
+  if (!limited_.empty()) violation += LimitViolation(qpos.data());
+  double g_end = CostAt(end, R, length_, end.xdd_cmd);
+  double cost = integral_ ? integral + 0.5 * d * g_end : g_end;
+  cost += settings_.limit_weight * violation;
+  if (settings_.rest_weight > 0)
+    cost += settings_.rest_weight * (R * Shape(m_, length_)).squaredNorm();
+  return cost;
+}
+
+double LocalPlanner::Objective(const double* x, double* grad) {
+  // NLopt swallows exceptions: nothing may escape
+  const int n = static_cast<int>(best_x_.size());
+  try {
+    auto evaluate = [&](const double* y) {
+      double f = Cost(Coefficients(y));
+      if (!std::isfinite(f)) return kFailedCost;
+      if (f < best_cost_) {
+        best_cost_ = f;
+        best_x_.assign(y, y + n);
+      }
+      return f;
+    };
+    double f0 = evaluate(x);
+    if (grad) {
+      // forward differences (backward at the upper bound)
+      std::vector<double> y(x, x + n);
+      for (int i = 0; i < n; ++i) {
+        double h = settings_.fd_step * std::max(1.0, std::abs(x[i]));
+        if (x[i] + h > settings_.bound) h = -h;
+        y[i] = x[i] + h;
+        double f = evaluate(y.data());
+        grad[i] = (f0 < kFailedCost && f < kFailedCost) ? (f - f0) / h : 0;
+        y[i] = x[i];
+      }
+    }
+    return f0;
+  } catch (...) {
+    if (grad) std::fill(grad, grad + n, 0.0);
+    nlopt_force_stop(static_cast<nlopt_opt>(opt_.get()));
+    return kFailedCost;
+  }
+}
+
+void LocalPlanner::Optimize() {
+  const int nr = static_cast<int>(R_.rows());
+  const int nvar = nr * (m_ - first_free_);
+  evals_ = 0;
+  best_cost_ = std::numeric_limits<double>::infinity();
+  if (nvar == 0 || !opt_) {
+    // nothing to optimize: the redundancy is zero
+    status_ = 0;
+    opt_cost_ = Cost(R_);
+    return;
+  }
+
+  // warm start (R_'s free columns), scaled and inside the bounds
+  std::vector<double> x(nvar);
+  for (int c = first_free_; c < m_; ++c) {
+    double scale = std::pow(length_, c - 1) / Factorial(c - 1);
+    for (int j = 0; j < nr; ++j) {
+      x[(c - first_free_) * nr + j] =
+          std::clamp(R_(j, c) * scale, -settings_.bound, settings_.bound);
+    }
+  }
+  const std::vector<double> x0 = x;
+  best_x_ = x0;
+
+  // every outcome is a diagnostic; keep the best point seen, else the initial guess
+  double minf = 0;
+  status_ = nlopt_optimize(static_cast<nlopt_opt>(opt_.get()), x.data(), &minf);
+  if (std::isfinite(best_cost_)) {
+    R_ = Coefficients(best_x_.data());
+    opt_cost_ = best_cost_;
+  } else {
+    R_ = Coefficients(x0.data());
+    opt_cost_ = std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+void LocalPlanner::Plan(const PlannerState& state, JointPlan* plan) {
+  const ArmIndex& arm = *setup_.arm;
+  t0_ = state.time;
+  const int ticks = TicksUntil(t0_, setup_.NextStepBoundary(t0_), setup_.sim_dt);
+  length_ = ticks * setup_.sim_dt;
+  qpos0_ = state.qpos;
+  qvel0_ = state.qvel;
+
+  // 1. partition at the measured state (its point, on the evaluation tick, is cached)
+  point0_ = rollout_->Evaluate(t0_, qpos0_, qvel0_, length_ / settings_.eval_substeps);
+  if (integral_)
+    reaction0_ = ComputeReactionModel(setup_.model, rollout_->scratch(), arm, point0_.coupling);
+  std::vector<int> previous = partition_.redundant;
+  ChoosePartition(point0_.task.A);
+  const bool same = have_last_ && previous == partition_.redundant;
+
+  // 2. fixed columns (measured velocity; previous end acceleration) and the warm start
+  const int nr = static_cast<int>(partition_.redundant.size());
+  R_ = Eigen::MatrixXd::Zero(nr, m_);
+  for (int j = 0; j < nr; ++j) {
+    const int joint = partition_.redundant[j];
+    R_(j, 0) = state.qvel(arm.dofs[joint]);
+    R_(j, 1) = last_qdd_(joint);
+    for (int c = 1; c < m_; ++c) {
+      if (same && (c > 1 || !accel_continuity_)) R_(j, c) = last_R_(j, c);
+    }
+  }
+
+  // 3-4. optimize
+  Optimize();
+
+  // 5. execute at the simulation tick
+  plan->Reset(t0_, setup_.sim_dt, arm.n());
+  Eigen::VectorXd qpos = qpos0_, qvel = qvel0_;
+  int k = 0;
+  auto law = [&](const RolloutPoint& p) {
+    Eigen::VectorXd qdd =
+        Accelerations(p, R_, MeanShapeDerivative(m_, k * setup_.sim_dt, setup_.sim_dt), p.xdd_cmd);
+    ++k;
+    last_qdd_ = qdd;
+    return qdd;
+  };
+  rollout_->Run(t0_, ticks, law, &qpos, &qvel, plan);
+  Eigen::VectorXd qdd_r_end = R_ * ShapeDerivative(m_, length_);
+  for (int j = 0; j < nr; ++j) last_qdd_(partition_.redundant[j]) = qdd_r_end(j);
+  last_R_ = R_;
+  have_last_ = true;
+}
+
+std::vector<std::string> LocalPlanner::DiagnosticNames() const {
+  return {"nlopt_status", "evals", "opt_cost", "redundant_joint"};
+}
+
+void LocalPlanner::Diagnostics(double /*t*/, std::vector<double>* values) const {
+  double joint = partition_.redundant.empty() ? 0 : partition_.redundant[0] + 1;
+  *values = {static_cast<double>(status_), static_cast<double>(evals_), opt_cost_, joint};
+}
+
+std::vector<std::pair<std::string, std::string>> LocalPlanner::Info() const {
+  std::string partition = pinned_ ? fmt::format("set {}", OneBased(partition_.redundant))
+                                  : fmt::format("automatic (BestPartition, rechoose_ratio {})",
+                                                settings_.rechoose_ratio);
+  return {{"algorithm", settings_.algorithm},
+          {"shape_functions", std::to_string(settings_.shape_functions)},
+          {"cost", settings_.cost},
+          {"continuity", settings_.continuity},
+          {"eval_substeps", std::to_string(settings_.eval_substeps)},
+          {"max_evals", std::to_string(settings_.max_evals)},
+          {"rest_weight", fmt::format("{}", settings_.rest_weight)},
+          {"redundant", partition},
+          {"limited_joints", fmt::format("{}", OneBased(limited_))}};
+}
+
+}  // namespace basereact

@@ -1,0 +1,187 @@
+// Planner `local`: the paper's local redundancy optimization (Sec. IV.B, eqs. 11-21).
+//
+// At every paper planner step [t_i, t_i + dt] (the run loop calls Plan at t_i; the plan reaches
+// setup.NextStepBoundary(t_i), dt = that many simulation ticks), from the measured state:
+//
+// 1. Partition (eq. 11). The free joints split into non-redundant ones n (as many as task rows)
+//    and redundant ones r, A qdd = A_n qdd_n + A_r qdd_r. Automatic: BestPartition on the task
+//    matrix A at the measured state (largest smallest singular value of A_n); the choice is kept
+//    while sigma_min(A_n) of the current choice >= rechoose_ratio x the best's, re-chosen
+//    otherwise. Setting `redundant` (1-based joint numbers) pins it.
+//
+// 2. Rayleigh-Ritz shape functions (eqs. 17-19) for the redundant joint velocities in the step:
+//      qd_r(tau) = R f(tau),   f = [1, tau, tau^2/2!, ..., tau^(m-1)/(m-1)!],   0 <= tau <= dt,
+//      qdd_r(tau) = R f'(tau), f' = [0, 1, tau, ..., tau^(m-2)/(m-2)!],
+//    R: n_r x m, m = shape_functions (3: constant jerk, the paper's choice). Decision: the first
+//    column is fixed to the measured qd_r, because a physical arm cannot jump velocity (the
+//    paper's R is free, which would ask the controller for a velocity step at every t_i); with
+//    continuity = "acceleration" the second column is also fixed, to the redundant acceleration
+//    at the end of the previous plan (0 at the first plan, the arm starts at rest), so the
+//    reference acceleration is continuous too. The remaining columns are the variables.
+//    Non-redundant joints follow the path exactly (eqs. 13-14 at the acceleration level):
+//      qdd_n = A_n^-1 (xdd_cmd - h - A_r qdd_r),   locked joints: qdd = 0,
+//    with the task model xdd = A qdd_a + h and xdd_cmd the path acceleration with feedback
+//    (rollout.h). In a rollout tick of length d the redundant acceleration is the tick mean
+//    R (f(tau + d) - f(tau)) / d, so the integrated qd_r equals R f(tau) at every knot, on the
+//    coarse evaluation tick as on the simulation tick.
+//
+// 3. Cost of a candidate R: a KinematicRollout of the step at a coarse tick d = dt / eval_substeps
+//    from the measured state (scratch data only), then at the end state the full acceleration
+//    (FullAcceleration with the end point's base coupling, qdd_r = R f'(dt), qdd_n from the end
+//    point's xdd_cmd, path feedback included as the executed plan's would be) and the wrench the
+//    sensors would measure (ReactionAt), G = W_F |F|^2 + W_M |M|^2 (eq. 4):
+//      cost = "end"      : J = G(t_i + dt)                            (eq. 21, the paper's; N^2)
+//      cost = "integral" : J = trapezoid of G at the knots 0..substeps (N^2 s; knots with the
+//                          instantaneous qdd_r = R f'(tau) and path acceleration)
+//    plus the optional terms
+//      + limit_weight sum_knots sum_limited (violation of jnt_range, rad)^2   (knots 1..substeps)
+//      + rest_weight |qd_r(t_i + dt)|^2                                     (off by default)
+//    The limit penalty (default 1e6 per rad^2) applies only to joints the model limits
+//    (jnt_limited, jnt_range); our models have none. rest_weight (N^2 s^2 / rad^2 with cost
+//    "end", N^2 s^3 / rad^2 with "integral"; default 0 = the paper's method) is an improvement:
+//    it damps the self-motion that eq. 21 leaves free (below). Knot 0, the measured state, is the
+//    same for every candidate: its point (and, for "integral", its affine reaction model) is
+//    computed once per step and its tick integrated here, so a candidate costs eval_substeps
+//    point evaluations (3 on the coarse tick + the end) and one ReactionAt.
+//
+// 4. NLopt (C API) minimizes J over the variables: LD_LBFGS (default: the paper's quasi-Newton;
+//    gradient by forward differences of step fd_step max(1, |x|), backward at the upper bound),
+//    LD_SLSQP, LN_BOBYQA or LN_NEWUOA_BOUND (derivative-free, Powell-like; NEWUOA_BOUND spends
+//    ~10x the others' time per evaluation inside NLopt). The variables are the free columns of R
+//    scaled to their contribution to qdd_r at the step end, y_c = R_c dt^(c-1) / (c-1)! (rad/s^2
+//    each, so they are comparable); bounds +-bound on each; warm start from the previous step's
+//    coefficients (re-scaled; after a partition change zeros, except the acceleration column,
+//    which starts from the previous plan's end acceleration). xtol_rel defaults to 1e-4, not
+//    1e-6: on every example with rest_weight the runs' int G and step-sum G agree to 4 digits
+//    and a step needs 15-25% fewer evaluations. Every NLopt outcome is a diagnostic, never a
+//    crash (NLOPT_FAILURE and ROUNDOFF_LIMITED are common with finite differences): the point
+//    used is the best the objective saw (NLopt's result is one of them), or the initial guess
+//    when no evaluation succeeded. The objective never throws (NLopt would swallow it): an
+//    exception forces NLopt to stop; a non-finite cost counts as 1e30.
+//
+// 5. The optimal R is rolled out at the simulation tick into the JointPlan.
+//
+// Floating base: nothing special. The rollout's task model eliminates the base through momentum
+// (generalized Jacobian: the path is followed in the inertial frame while the base moves), and
+// ReactionAt with the coupled base acceleration gives the wrench of the arm on the base.
+//
+// Measured behaviour (tests/local_test.cc). Eq. 21 pins the redundant acceleration at the step
+// end but the end velocity only through the weak velocity terms of the reaction, so the optimizer
+// spends self-motion velocity freely to shave G(t_i + dt) and nothing brings it back: with one
+// redundant DOF (examples 1, 2, 4, 6) the arm follows the path but ends the maneuver moving
+// (up to 1.6 rad/s); with two (3, 5) the self-motion runs away (10-30 rad/s, int G 10^2-10^4 x
+// the baselines'; whether MuJoCo fails is chaotic). Within a step the reaction is large where
+// eq. 21 does not look. rest_weight = 100 brings every example, mounted and floating, to rest
+// (final joint speed <= 1.4e-3 rad/s) on the path; its int G stays 13-40% above the better
+// baseline's, its step-sum G is 40x below theirs on example 3 (the paper's claim, on the paper's
+// metric: the reaction dips at the step ends and peaks in between).
+//
+// Diagnostics per plan (constant over its knots): nlopt_status (NLopt result code; 0 when there
+// is nothing to optimize), evals (cost rollouts of the step, finite-difference ones included),
+// opt_cost (the optimizer's final objective J; NaN when no evaluation succeeded), redundant_joint
+// (1-based first redundant joint of the partition in use).
+#ifndef BASEREACT_PLANNERS_LOCAL_LOCAL_H_
+#define BASEREACT_PLANNERS_LOCAL_LOCAL_H_
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/planner.h"
+#include "core/reaction_model.h"
+#include "core/redundancy.h"
+#include "core/rollout.h"
+#include "io/params.h"
+
+namespace basereact {
+
+struct LocalSettings {
+  std::string algorithm = "LD_LBFGS";   // LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
+  int shape_functions = 3;              // m >= 2
+  std::string continuity = "velocity";  // velocity | acceleration (needs m >= 3)
+  std::string cost = "end";             // end (eq. 21) | integral
+  int eval_substeps = 4;                // coarse rollout ticks per step for the cost
+  double fd_step = 1e-4;                // forward-difference step, scaled by max(1, |x|)
+  double bound = 1e3;                   // |y| <= bound (rad/s^2, scaled variables)
+  double initial_step = 1;              // derivative-free algorithms' first step (rad/s^2)
+  double xtol_rel = 1e-4, ftol_rel = 1e-10;
+  int max_evals = 200;          // NLopt objective calls per step (NLopt's maxeval)
+  double rechoose_ratio = 0.5;  // keep the partition while sigma >= ratio x best's
+  std::vector<int> redundant;   // 1-based; empty = automatic partition
+  double limit_weight = 1e6;    // N^2 / rad^2
+  double rest_weight = 0;       // N^2 s^2 / rad^2; 0 = the paper's method
+
+  static LocalSettings Parse(Params& params);
+};
+
+class LocalPlanner : public Planner {
+ public:
+  explicit LocalPlanner(LocalSettings settings);
+  ~LocalPlanner() override;
+
+  void Reset(const PlannerSetup& setup) override;
+  void Plan(const PlannerState& state, JointPlan* plan) override;
+  std::vector<std::string> DiagnosticNames() const override;
+  void Diagnostics(double t, std::vector<double>* values) const override;
+  std::vector<std::pair<std::string, std::string>> Info() const override;
+
+  // Objective J of the current step for the variables x (NLopt's callback); never throws.
+  double Objective(const double* x, double* grad);
+
+ private:
+  struct NloptDeleter {
+    void operator()(void* opt) const;
+  };
+
+  // Keeps or re-chooses the partition for the task matrix A at the measured state.
+  void ChoosePartition(const Eigen::MatrixXd& A);
+  // Coefficients R (n_r x m) from the fixed columns and the variables x.
+  Eigen::MatrixXd Coefficients(const double* x) const;
+  // Arm accelerations at `point` (tau into the step): qdd_r = R g, qdd_n solving the path.
+  Eigen::VectorXd Accelerations(const RolloutPoint& point, const Eigen::MatrixXd& R,
+                                const Eigen::VectorXd& g, const Eigen::VectorXd& xdd) const;
+  // Commanded task acceleration at `point` with the instantaneous path feedforward instead of
+  // the mean over the rollout tick d.
+  Eigen::VectorXd InstantCommand(const RolloutPoint& point, double d) const;
+  // Reaction cost G at the scratch state of `point`, instantaneous acceleration at tau.
+  double CostAt(const RolloutPoint& point, const Eigen::MatrixXd& R, double tau,
+                const Eigen::VectorXd& xdd);
+  // Squared violation of the limited joints' ranges at qpos (rad^2).
+  double LimitViolation(const double* qpos) const;
+  // J for coefficients R (one coarse rollout of the step).
+  double Cost(const Eigen::MatrixXd& R);
+  // Runs NLopt from the warm start; fills R_ and the diagnostics.
+  void Optimize();
+
+  LocalSettings settings_;
+  PlannerSetup setup_;
+  std::unique_ptr<KinematicRollout> rollout_;
+  std::vector<int> free_, rows_, limited_;  // limited_: arm joints with jnt_limited
+  int m_ = 3, first_free_ = 1;              // shape functions; first variable column of R
+  bool pinned_ = false, chosen_ = false, integral_ = false, accel_continuity_ = false;
+  Partition partition_;
+  std::unique_ptr<void, NloptDeleter> opt_;  // nlopt_opt
+
+  // the step being planned
+  double t0_ = 0, length_ = 0;
+  Eigen::VectorXd qpos0_, qvel0_;
+  RolloutPoint point0_;       // the measured state on the evaluation tick
+  ReactionModel reaction0_;   // its affine reaction model (cost = "integral")
+  Eigen::MatrixXd R_;         // n_r x m: fixed columns set, variables from the optimizer
+  Eigen::VectorXd last_qdd_;  // planned arm accelerations at the end of the previous plan
+  Eigen::MatrixXd last_R_;    // previous step's coefficients (same partition)
+  bool have_last_ = false;
+
+  // objective bookkeeping and diagnostics of the current plan
+  int evals_ = 0;
+  double best_cost_ = 0;
+  std::vector<double> best_x_;
+  int status_ = 0;
+  double opt_cost_ = 0;
+};
+
+}  // namespace basereact
+
+#endif  // BASEREACT_PLANNERS_LOCAL_LOCAL_H_

@@ -1,0 +1,127 @@
+#include "planners/rns/rns.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "core/errors.h"
+#include "core/reaction_model.h"
+#include "core/redundancy.h"
+
+namespace basereact {
+
+RnsSettings RnsSettings::Parse(Params& params) {
+  RnsSettings s;
+  s.damping = params.Number("damping", s.damping);
+  s.gain = params.Number("gain", s.gain);
+  s.rest_fraction = params.Number("rest_fraction", s.rest_fraction);
+  s.rest_boost = params.Number("rest_boost", s.rest_boost);
+  s.rest_rate = params.Number("rest_rate", s.rest_rate);
+  if (s.damping < 0) params.Fail("damping", "must be >= 0");
+  if (s.gain < 0) params.Fail("gain", "must be >= 0");
+  if (s.rest_fraction < 0 || s.rest_fraction > 1) params.Fail("rest_fraction", "must be in [0, 1]");
+  if (s.rest_boost < 0) params.Fail("rest_boost", "must be >= 0");
+  if (s.rest_rate < 0) params.Fail("rest_rate", "must be >= 0");
+  params.Finish();
+  return s;
+}
+
+void RnsPlanner::Reset(const PlannerSetup& setup) {
+  setup_ = setup;
+  rollout_ = std::make_unique<KinematicRollout>(setup_);
+  free_ = FreeJoints(setup_);
+  if (free_.size() < TaskRows(setup_.task).size()) {
+    throw InputError("rns: fewer free joints than task coordinates");
+  }
+}
+
+double RnsPlanner::Weight(double t) const {
+  const double T = setup_.path->duration();
+  const double start = (1 - settings_.rest_fraction) * T;
+  double ramp = 1;
+  if (t < start) {
+    ramp = 0;
+  } else if (t < T && settings_.rest_fraction > 0) {
+    double x = (t - start) / (T - start);
+    ramp = x * x * (3 - 2 * x);  // smooth step
+  }
+  return settings_.damping * (1 + settings_.rest_boost * ramp);
+}
+
+double RnsPlanner::Gain(double t) const {
+  // in the rest phase, at least the rate that stops the self-motion by the end of the maneuver
+  const double T = setup_.path->duration();
+  if (t < (1 - settings_.rest_fraction) * T) return settings_.gain;
+  double to_go = std::max(T - t, 0.0);
+  return std::min(std::max(settings_.gain, settings_.rest_rate / (to_go + setup_.sim_dt)),
+                  0.5 / setup_.sim_dt);
+}
+
+Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
+  const mjModel* m = setup_.model;
+  const ArmIndex& arm = *setup_.arm;
+  const int nf = static_cast<int>(free_.size());
+
+  // path constraint A qdd = b on the free joints: A^+ and null-space basis N from one SVD
+  Eigen::MatrixXd A = Columns(point.task.A, free_);
+  Eigen::VectorXd b = point.xdd_cmd - point.task.h;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  svd.setThreshold(1e-10);
+  const int rank = static_cast<int>(svd.rank());
+  Eigen::VectorXd qdd_f = svd.solve(b);  // minimum-norm particular solution A^+ b
+  Eigen::MatrixXd N = svd.matrixV().rightCols(nf - rank);
+  Eigen::VectorXd qd_f(nf);
+  for (int c = 0; c < nf; ++c) qd_f(c) = point.qd_a(free_[c]);
+
+  // affine reaction model at this state, on the free columns
+  ReactionModel rm = ComputeReactionModel(m, rollout_->scratch(), arm, point.coupling);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> B = Columns(rm.B, free_);
+  Eigen::Matrix<double, 6, 1> wdiag;
+  wdiag << Eigen::Vector3d::Constant(setup_.w_force), Eigen::Vector3d::Constant(setup_.w_moment);
+
+  // least squares in the self-motion coordinates z
+  Eigen::VectorXd zn = N.transpose() * qd_f;
+  self_motion_speed_ = zn.norm();
+  if (N.cols() > 0) {
+    const double lambda = Weight(point.t);
+    Eigen::MatrixXd BN = B * N;
+    Eigen::Matrix<double, 6, 1> r0 = B * qdd_f + rm.w0;
+    Eigen::MatrixXd H = BN.transpose() * wdiag.asDiagonal() * BN;
+    H.diagonal().array() += lambda + 1e-12;
+    Eigen::VectorXd g = BN.transpose() * (wdiag.asDiagonal() * r0) + lambda * Gain(point.t) * zn;
+    Eigen::VectorXd z = -H.ldlt().solve(g);
+    qdd_f += N * z;
+  }
+  Eigen::Matrix<double, 6, 1> w = B * qdd_f + rm.w0;
+  predicted_cost_ = (wdiag.array() * w.array().square()).sum();
+
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(arm.n());
+  for (int c = 0; c < nf; ++c) qdd(free_[c]) = qdd_f(c);
+  return qdd;
+}
+
+void RnsPlanner::Plan(const PlannerState& state, JointPlan* plan) {
+  // one tick, from the measured state
+  plan->Reset(state.time, setup_.sim_dt, setup_.arm->n());
+  Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
+  rollout_->Run(state.time, 1, [this](const RolloutPoint& p) { return Law(p); }, &qpos, &qvel, plan);
+}
+
+std::vector<std::string> RnsPlanner::DiagnosticNames() const {
+  return {"self_motion_speed", "rns_weight", "rns_predicted_cost"};
+}
+
+void RnsPlanner::Diagnostics(double t, std::vector<double>* values) const {
+  *values = {self_motion_speed_, Weight(t), predicted_cost_};
+}
+
+std::vector<std::pair<std::string, std::string>> RnsPlanner::Info() const {
+  return {{"damping", fmt::format("{}", settings_.damping)},
+          {"gain", fmt::format("{}", settings_.gain)},
+          {"rest_fraction", fmt::format("{}", settings_.rest_fraction)},
+          {"rest_boost", fmt::format("{}", settings_.rest_boost)},
+          {"rest_rate", fmt::format("{}", settings_.rest_rate)}};
+}
+
+}  // namespace basereact

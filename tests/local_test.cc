@@ -1,0 +1,334 @@
+// Planner `local`, the paper's local redundancy optimization (Sec. IV.B): whole runs on the
+// paper's examples, its settings, the NLopt algorithms, joint limits and its log columns.
+// The numbers printed here (cost_integral and cost_step_sum against both baselines) are the
+// ones reported for the planner.
+#include <gtest/gtest.h>
+#include <nlopt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "core/errors.h"
+#include "core/runner.h"
+#include "io/run_log.h"
+#include "io/scenario.h"
+#include "tests/fixture.h"
+
+namespace basereact {
+namespace {
+
+// rest_weight (N^2 s^2 / rad^2) measured to bring every example, on both bases, to rest at the
+// end of the maneuver (final joint speed <= 1.4e-3 rad/s; 30 leaves example 1 floating at
+// 0.049 rad/s, 10 leaves it at 0.54 rad/s).
+constexpr double kRestWeight = 100;
+
+// Records the planner's diagnostics and the planned and measured joint angles.
+class Recorder : public RunObserver {
+ public:
+  void OnStart(const RunInfo& info) override { names = info.diagnostic_names; }
+  void OnSample(const Sample& s) override {
+    for (size_t c = 0; c < names.size() && c < s.diagnostics.size(); ++c) {
+      columns[names[c]].push_back(s.diagnostics[c]);
+    }
+    q.push_back(s.q);
+    q_ref.push_back(s.q_ref);
+  }
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<double>> columns;
+  std::vector<Eigen::VectorXd> q, q_ref;
+};
+
+struct Outcome {
+  RunResult result;
+  SummaryStats stats;
+  Recorder recorder;
+};
+
+std::vector<std::string> Overrides(const std::string& planner, const std::string& base,
+                                   const std::vector<std::string>& settings) {
+  std::vector<std::string> out = {"planner=" + planner, "base=" + base};
+  for (const std::string& s : settings) out.push_back("planners." + planner + "." + s);
+  return out;
+}
+
+// Runs `planner` on example k with its settings ("key=value" under [planners.<planner>]).
+std::unique_ptr<Outcome> RunExample(int k, const std::string& planner, const std::string& base,
+                                    const std::vector<std::string>& settings = {}) {
+  auto run =
+      PrepareRun(LoadScenario("example" + std::to_string(k), Overrides(planner, base, settings)));
+  auto out = std::make_unique<Outcome>();
+  out->result = basereact::Run(run->setup, *run->planner, {&out->stats, &out->recorder});
+  return out;
+}
+
+std::string Line(const std::string& label, const Outcome& o) {
+  char buffer[256];
+  std::snprintf(
+      buffer, sizeof(buffer),
+      "%-22s %-6s int G %10.4g | step-sum G %10.4g | max path err %8.2e | final speed %8.3g",
+      label.c_str(), o.result.ok ? "ok" : "FAILED", o.stats.cost_integral(),
+      o.stats.cost_step_sum(), o.stats.max_path_err(), o.stats.final_joint_speed());
+  return buffer;
+}
+
+using Case = std::tuple<int, std::string>;  // example, base
+
+std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
+  return "example" + std::to_string(std::get<0>(info.param)) + "_" + std::get<1>(info.param);
+}
+
+std::vector<Case> AllCases() {
+  std::vector<Case> cases;
+  for (int k = 1; k <= 6; ++k) {
+    for (const char* base : {"mounted", "floating"}) cases.emplace_back(k, base);
+  }
+  return cases;
+}
+
+// Examples 3 and 5 leave two redundant DOF; 1, 2, 4 and 6 one.
+bool TwoRedundantDof(int example) { return example == 3 || example == 5; }
+
+// The paper's method as is (defaults), against both baselines. With one redundant DOF it follows
+// the path (< 1 mm) but ends the maneuver with the arm still moving (eq. 21 does not ask the
+// self-motion to stop; asserted for the improved settings below). With two redundant DOF the
+// self-motion runs away (10-30 rad/s, int G 10^2-10^4 x the baselines'): whether MuJoCo then
+// gives up is chaotic (it does with xtol_rel 1e-3 or 16 substeps on example 3 mounted), so
+// those runs are reported, not asserted.
+class LocalDefaultTest : public MujocoTest, public ::testing::WithParamInterface<Case> {};
+
+TEST_P(LocalDefaultTest, RunsAndIsComparedWithBaselines) {
+  auto [example, base] = GetParam();
+  auto local = RunExample(example, "local", base);
+  if (TwoRedundantDof(example)) TakeMujocoWarningText();  // reported below, not asserted
+  auto unoptimized = RunExample(example, "unoptimized", base);
+  auto pseudoinverse = RunExample(example, "pseudoinverse", base);
+  std::cout << "example" << example << " " << base << "\n"
+            << "  " << Line("local (defaults)", *local) << "\n"
+            << "  " << Line("unoptimized", *unoptimized) << "\n"
+            << "  " << Line("pseudoinverse", *pseudoinverse) << "\n";
+  RecordProperty("local_cost_integral", std::to_string(local->stats.cost_integral()));
+  RecordProperty("local_cost_step_sum", std::to_string(local->stats.cost_step_sum()));
+  RecordProperty("unoptimized_cost_integral", std::to_string(unoptimized->stats.cost_integral()));
+  RecordProperty("pseudoinverse_cost_integral",
+                 std::to_string(pseudoinverse->stats.cost_integral()));
+  ASSERT_TRUE(unoptimized->result.ok && pseudoinverse->result.ok);
+  if (!TwoRedundantDof(example)) {
+    ASSERT_TRUE(local->result.ok) << local->result.reason;
+    EXPECT_LT(local->stats.max_path_err(), 1e-3);
+    EXPECT_LT(local->stats.max_ori_err(), 1e-3);
+    // one optimization per plan, with evaluations and a valid NLopt code
+    const auto& evals = local->recorder.columns["evals"];
+    const auto& status = local->recorder.columns["nlopt_status"];
+    ASSERT_FALSE(evals.empty());
+    EXPECT_GE(*std::min_element(evals.begin(), evals.end()), 1);
+    EXPECT_GE(*std::min_element(status.begin(), status.end()), NLOPT_FORCED_STOP);
+    EXPECT_LE(*std::max_element(status.begin(), status.end()), NLOPT_MAXTIME_REACHED);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, LocalDefaultTest, ::testing::ValuesIn(AllCases()), CaseName);
+
+// The improvement (rest_weight) brings every example on both bases to rest on the path.
+class LocalRestTest : public MujocoTest, public ::testing::WithParamInterface<Case> {};
+
+TEST_P(LocalRestTest, FollowsPathAndEndsAtRest) {
+  auto [example, base] = GetParam();
+  auto local = RunExample(example, "local", base, {"rest_weight=" + std::to_string(kRestWeight)});
+  std::cout << "example" << example << " " << base << "  " << Line("local rest_weight=100", *local)
+            << "\n";
+  RecordProperty("cost_integral", std::to_string(local->stats.cost_integral()));
+  RecordProperty("cost_step_sum", std::to_string(local->stats.cost_step_sum()));
+  ASSERT_TRUE(local->result.ok) << local->result.reason;
+  EXPECT_LT(local->stats.max_path_err(), 1e-3);
+  EXPECT_LT(local->stats.max_ori_err(), 1e-3);
+  EXPECT_LT(local->stats.final_joint_speed(), 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, LocalRestTest, ::testing::ValuesIn(AllCases()), CaseName);
+
+// The paper's claim on example 3 (Sec. V.A.1): the optimized step-end reactions are far below
+// those of the non-optimal comparison. The defaults run away (reported); with rest_weight the
+// claim holds by more than an order of magnitude.
+TEST_F(MujocoTest, LocalExample3StepSumBelowUnoptimized) {
+  auto unoptimized = RunExample(3, "unoptimized", "mounted");
+  auto faithful = RunExample(3, "local", "mounted");
+  TakeMujocoWarningText();  // the defaults' run away is reported, not asserted
+  auto improved = RunExample(3, "local", "mounted", {"rest_weight=" + std::to_string(kRestWeight)});
+  std::cout << "example3 mounted, cost_step_sum: unoptimized " << unoptimized->stats.cost_step_sum()
+            << ", local (defaults) " << faithful->stats.cost_step_sum() << " ("
+            << (faithful->result.ok ? "ok" : faithful->result.reason) << "), local rest_weight=100 "
+            << improved->stats.cost_step_sum() << "\n";
+  ASSERT_TRUE(unoptimized->result.ok && improved->result.ok);
+  EXPECT_LT(improved->stats.cost_step_sum(), 0.1 * unoptimized->stats.cost_step_sum());
+}
+
+// Every algorithm, the integral cost, 2-4 shape functions and acceleration continuity run
+// example 1 on the path.
+TEST_F(MujocoTest, LocalVariantsRunExample1) {
+  const std::vector<std::vector<std::string>> variants = {
+      {"algorithm=\"LD_LBFGS\""},      {"algorithm=\"LD_SLSQP\""},
+      {"algorithm=\"LN_BOBYQA\""},     {"algorithm=\"LN_NEWUOA_BOUND\""},
+      {"cost=\"integral\""},           {"shape_functions=2"},
+      {"shape_functions=3"},           {"shape_functions=4"},
+      {"continuity=\"acceleration\""},
+  };
+  for (const auto& v : variants) {
+    SCOPED_TRACE(v[0]);
+    auto local = RunExample(1, "local", "mounted", v);
+    std::cout << "example1 mounted  " << Line("local " + v[0], *local) << "\n";
+    ASSERT_TRUE(local->result.ok) << local->result.reason;
+    EXPECT_LT(local->stats.max_path_err(), 1e-3);
+    const auto& evals = local->recorder.columns["evals"];
+    ASSERT_FALSE(evals.empty());
+    EXPECT_GE(*std::max_element(evals.begin(), evals.end()), 2);
+  }
+}
+
+// An exhausted evaluation budget is a diagnostic (NLOPT_MAXEVAL_REACHED = 5), not a failure.
+TEST_F(MujocoTest, LocalEvaluationBudgetIsADiagnostic) {
+  auto local = RunExample(1, "local", "mounted",
+                          {"max_evals=2", "rest_weight=" + std::to_string(kRestWeight)});
+  ASSERT_TRUE(local->result.ok) << local->result.reason;
+  const auto& status = local->recorder.columns["nlopt_status"];
+  EXPECT_GT(std::count(status.begin(), status.end(), 5.0), 0);
+  const auto& evals = local->recorder.columns["evals"];
+  EXPECT_LT(*std::max_element(evals.begin(), evals.end()), 20);  // defaults: ~50 per step
+  EXPECT_LT(local->stats.max_path_err(), 1e-3);
+}
+
+// The automatic partition of example 1 makes joint 2 redundant; `redundant` pins another.
+TEST_F(MujocoTest, LocalPinnedRedundantJointIsUsed) {
+  auto automatic = RunExample(1, "local", "mounted");
+  auto pinned = RunExample(1, "local", "mounted", {"redundant=[1]"});
+  ASSERT_TRUE(automatic->result.ok && pinned->result.ok) << pinned->result.reason;
+  const auto& a = automatic->recorder.columns["redundant_joint"];
+  const auto& p = pinned->recorder.columns["redundant_joint"];
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(p.empty());
+  EXPECT_EQ(std::count(a.begin(), a.end(), 2.0), static_cast<long>(a.size()));
+  EXPECT_EQ(std::count(p.begin(), p.end(), 1.0), static_cast<long>(p.size()));
+  EXPECT_LT(pinned->stats.max_path_err(), 1e-3);
+}
+
+std::string InputErrorMessage(int example, const std::vector<std::string>& settings) {
+  try {
+    auto run = PrepareRun(
+        LoadScenario("example" + std::to_string(example), Overrides("local", "mounted", settings)));
+    run->planner->Reset(run->setup.planner);  // settings that depend on the model
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LocalSettingsTest, BadSettingsAreInputErrors) {
+  EXPECT_NE(InputErrorMessage(1, {"no_such_key=1"}).find("no_such_key"), std::string::npos);
+  std::string algorithm = InputErrorMessage(1, {"algorithm=\"LD_NEWTON\""});
+  EXPECT_NE(algorithm.find("LD_NEWTON"), std::string::npos);
+  EXPECT_NE(algorithm.find("LD_LBFGS, LD_SLSQP, LN_BOBYQA, LN_NEWUOA_BOUND"), std::string::npos);
+  EXPECT_NE(InputErrorMessage(1, {"shape_functions=1"}).find("shape_functions"), std::string::npos);
+  EXPECT_NE(
+      InputErrorMessage(1, {"shape_functions=2", "continuity=\"acceleration\""}).find("continuity"),
+      std::string::npos);
+  EXPECT_NE(InputErrorMessage(1, {"cost=\"peak\""}).find("cost"), std::string::npos);
+  EXPECT_NE(InputErrorMessage(1, {"eval_substeps=0"}).find("eval_substeps"), std::string::npos);
+  // redundancy 1 on example 1, 2 on example 3; example 2 locks joint 1
+  EXPECT_NE(InputErrorMessage(1, {"redundant=[1, 2]"}).find("redundant"), std::string::npos);
+  EXPECT_NE(InputErrorMessage(3, {"redundant=[2]"}).find("redundant"), std::string::npos);
+  EXPECT_NE(InputErrorMessage(2, {"redundant=[1]"}).find("not a free joint"), std::string::npos);
+  EXPECT_NE(InputErrorMessage(1, {"redundant=[4]"}).find("not a free joint"), std::string::npos);
+  // and good ones pass
+  EXPECT_EQ(InputErrorMessage(1, {"redundant=[2]"}), "");
+  EXPECT_EQ(InputErrorMessage(3, {"redundant=[2, 4]", "cost=\"integral\""}), "");
+}
+
+// Joint limits: on example 1 (at rest_weight, so the run is repeatable) the redundant joint 2
+// swings one way; a range that cuts that swing in half is respected by the plan and the arm,
+// the simulator's own limit constraint disabled so that only the planner enforces it.
+TEST_F(MujocoTest, LocalRespectsJointLimits) {
+  const std::vector<std::string> settings = {"rest_weight=" + std::to_string(kRestWeight)};
+  auto free_run = RunExample(1, "local", "mounted", settings);
+  ASSERT_TRUE(free_run->result.ok);
+  const int j = 1;  // joint 2
+  double q0 = free_run->recorder.q_ref.front()(j), lo = q0, hi = q0;
+  for (const Eigen::VectorXd& q : free_run->recorder.q_ref) {
+    lo = std::min(lo, q(j));
+    hi = std::max(hi, q(j));
+  }
+  const bool up = hi - q0 > q0 - lo;
+  const double swing = up ? hi - q0 : q0 - lo;
+  ASSERT_GT(swing, 0.1) << "the unconstrained optimum should move joint 2";
+  const double limit_lo = up ? lo - 1 : q0 - 0.5 * swing;
+  const double limit_hi = up ? q0 + 0.5 * swing : hi + 1;
+
+  // the same run on a model that limits joint 2 (simulator's limit constraint off): with the
+  // penalty, and without it (limit_weight = 0) as the control that shows the limit matters
+  struct Limited {
+    Outcome outcome;
+    double violation_ref = 0, violation = 0;  // rad, planned and measured
+    std::string limited_joints;
+  };
+  auto run_limited = [&](double limit_weight) {
+    std::vector<std::string> s = settings;
+    s.push_back("limit_weight=" + std::to_string(limit_weight));
+    auto run = PrepareRun(LoadScenario("example1", Overrides("local", "mounted", s)));
+    mjModel* m = run->model.get();
+    const int jnt = run->arm.joints[j];
+    m->jnt_limited[jnt] = 1;
+    m->jnt_range[2 * jnt] = limit_lo;
+    m->jnt_range[2 * jnt + 1] = limit_hi;
+    m->opt.disableflags |= mjDSBL_LIMIT;
+    auto out = std::make_unique<Limited>();
+    out->outcome.result =
+        basereact::Run(run->setup, *run->planner, {&out->outcome.stats, &out->outcome.recorder});
+    const Recorder& r = out->outcome.recorder;
+    for (size_t k = 0; k < r.q.size(); ++k) {
+      out->violation_ref =
+          std::max({out->violation_ref, limit_lo - r.q_ref[k](j), r.q_ref[k](j) - limit_hi});
+      out->violation = std::max({out->violation, limit_lo - r.q[k](j), r.q[k](j) - limit_hi});
+    }
+    for (const auto& [key, value] : run->planner->Info()) {
+      if (key == "limited_joints") out->limited_joints = value;
+    }
+    return out;
+  };
+  auto limited = run_limited(1e6);
+  auto ignored = run_limited(0);
+  std::cout << "example1 joint 2: free swing " << swing << " rad, range cuts it in half; violation "
+            << "planned " << limited->violation_ref << " rad, measured " << limited->violation
+            << " rad (limit_weight 0: " << ignored->violation_ref << ", " << ignored->violation
+            << ")\n";
+  ASSERT_TRUE(limited->outcome.result.ok) << limited->outcome.result.reason;
+  EXPECT_EQ(limited->limited_joints, "[2]");
+  EXPECT_LT(limited->violation_ref, 0.02 * swing);
+  EXPECT_LT(limited->violation, 0.02 * swing);
+  EXPECT_LT(limited->outcome.stats.max_path_err(), 1e-3);
+  EXPECT_GT(ignored->violation_ref, 0.3 * swing);
+}
+
+// The log carries the planner's diagnostics; the summary its settings.
+TEST(LocalSettingsTest, DiagnosticColumnsAndInfo) {
+  auto run = PrepareRun(LoadScenario("example1", {"planner=local"}));
+  run->planner->Reset(run->setup.planner);
+  std::vector<std::string> names = run->planner->DiagnosticNames();
+  EXPECT_EQ(names,
+            std::vector<std::string>({"nlopt_status", "evals", "opt_cost", "redundant_joint"}));
+  std::vector<std::string> columns = LogColumns(run->arm, names);
+  EXPECT_NE(std::find(columns.begin(), columns.end(), "nlopt_status"), columns.end());
+  std::map<std::string, std::string> info;
+  for (const auto& [key, value] : run->planner->Info()) info[key] = value;
+  EXPECT_EQ(info["algorithm"], "LD_LBFGS");
+  EXPECT_EQ(info["shape_functions"], "3");
+  EXPECT_EQ(info["cost"], "end");
+  EXPECT_EQ(info["continuity"], "velocity");
+}
+
+}  // namespace
+}  // namespace basereact
