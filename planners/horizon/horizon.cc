@@ -1,5 +1,7 @@
 #include "planners/horizon/horizon.h"
 
+#include "planners/pseudoinverse/pseudoinverse.h"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <nlopt.h>
@@ -365,21 +367,10 @@ std::vector<double> HorizonPlanner::MinimumNormStart(const Problem& problem) {
   const int K = problem.K;
   const int nr = static_cast<int>(partition_.redundant.size());
   std::vector<int> free = FreeJoints(setup_);
-  const int nf = static_cast<int>(free.size());
   Eigen::MatrixXd Q(problem.ticks, nr);
   int k = 0;
   auto law = [&](const RolloutPoint& p) {
-    Eigen::MatrixXd A(rows_, nf);
-    Eigen::VectorXd qd(nf);
-    for (int c = 0; c < nf; ++c) {
-      A.col(c) = p.task.A.col(free[c]);
-      qd(c) = p.qd_a(free[c]);
-    }
-    Eigen::MatrixXd Ap = PseudoInverse(A);
-    Eigen::MatrixXd Nf = Eigen::MatrixXd::Identity(nf, nf) - Ap * A;
-    Eigen::VectorXd qdd_f = Ap * (p.xdd_cmd - p.task.h) - kStartDamping * (Nf * qd);
-    Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
-    for (int c = 0; c < nf; ++c) qdd(free[c]) = qdd_f(c);
+    Eigen::VectorXd qdd = MinimumNormAcceleration(p, free, kStartDamping);
     for (int c = 0; c < nr; ++c) Q(k, c) = qdd(partition_.redundant[c]);
     ++k;
     return qdd;

@@ -24,24 +24,32 @@ void PseudoinversePlanner::Reset(const PlannerSetup& setup) {
   }
 }
 
-Eigen::VectorXd PseudoinversePlanner::Law(const RolloutPoint& point) {
+Eigen::VectorXd MinimumNormAcceleration(const RolloutPoint& point, const std::vector<int>& free,
+                                        double null_damping, double* sigma_min) {
   // free columns of the task model
-  const int nf = static_cast<int>(free_.size());
+  const int nf = static_cast<int>(free.size());
   Eigen::MatrixXd A(point.task.A.rows(), nf);
   Eigen::VectorXd qd(nf);
   for (int c = 0; c < nf; ++c) {
-    A.col(c) = point.task.A.col(free_[c]);
-    qd(c) = point.qd_a(free_[c]);
+    A.col(c) = point.task.A.col(free[c]);
+    qd(c) = point.qd_a(free[c]);
   }
 
   // minimum-norm acceleration plus self-motion damping
   Eigen::MatrixXd Ap = PseudoInverse(A);
   Eigen::MatrixXd N = Eigen::MatrixXd::Identity(nf, nf) - Ap * A;
-  Eigen::VectorXd qdd_f = Ap * (point.xdd_cmd - point.task.h) - settings_.null_damping * (N * qd);
-  sigma_min_.Push(MinSingularValue(A));
+  Eigen::VectorXd qdd_f = Ap * (point.xdd_cmd - point.task.h) - null_damping * (N * qd);
+  if (sigma_min) *sigma_min = MinSingularValue(A);
 
-  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
-  for (int c = 0; c < nf; ++c) qdd(free_[c]) = qdd_f(c);
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(point.qd_a.size());
+  for (int c = 0; c < nf; ++c) qdd(free[c]) = qdd_f(c);
+  return qdd;
+}
+
+Eigen::VectorXd PseudoinversePlanner::Law(const RolloutPoint& point) {
+  double sigma = 0;
+  Eigen::VectorXd qdd = MinimumNormAcceleration(point, free_, settings_.null_damping, &sigma);
+  sigma_min_.Push(sigma);
   return qdd;
 }
 

@@ -24,6 +24,11 @@ struct PseudoinverseSettings {
   static PseudoinverseSettings Parse(Params& params);
 };
 
+// The law above for one rollout point: accelerations of all n arm joints (zero off `free`);
+// *sigma_min, when given, receives the smallest singular value of the free task matrix.
+Eigen::VectorXd MinimumNormAcceleration(const RolloutPoint& point, const std::vector<int>& free,
+                                        double null_damping, double* sigma_min = nullptr);
+
 class PseudoinversePlanner : public Planner {
  public:
   explicit PseudoinversePlanner(PseudoinverseSettings settings) : settings_(settings) {}

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -30,6 +31,7 @@ const std::vector<Strategy>& Strategies() {
       {"unoptimized", "unoptimized", {}},
       {"pseudoinverse", "pseudoinverse", {}},
       {"local", "local", {}},
+      {"local+rest", "local", {"planners.local.rest_weight=100"}},
       {"rns(λ=0)", "rns", {"planners.rns.damping=0"}},
       {"rns", "rns", {}},
       {"horizon", "horizon", {}},
@@ -93,6 +95,14 @@ Result RunOne(const std::string& example, const Strategy& strategy, const std::s
   return r;
 }
 
+// "rns(λ=0)" -> "rns-pure": directory names for the strategies.
+std::string Slug(const std::string& label) {
+  if (label == "rns(λ=0)") return "rns-pure";
+  std::string out;
+  for (char c : label) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  return out;
+}
+
 std::string Num(double x) { return fmt::format("{:.4g}", x); }
 
 std::string Cell(const Result& r, double value) { return r.ok ? Num(value) : "failed"; }
@@ -124,7 +134,7 @@ int Reproduce(const ReproduceOptions& options) {
     std::string e = "example" + std::to_string(k);
     for (const std::string& b : bases) {
       for (const Strategy& st : Strategies()) {
-        fs::path dir = out / "runs" / fmt::format("{}-{}-{}", e, b, st.planner + (st.overrides.empty() ? "" : "-pure"));
+        fs::path dir = out / "runs" / fmt::format("{}-{}-{}", e, b, Slug(st.label));
         Result r = RunOne(e, st, b, options.sets, dir);
         results[key(e, b, st.label)] = r;
         record(e, b, st.label, r);
@@ -210,13 +220,13 @@ int Reproduce(const ReproduceOptions& options) {
   const std::vector<std::string> configs = {"[108, -72.1, -38.1]", "[85.1, -24.2, -82.1]",
                                             "[62.2, 21.7, -106.1]", "[33.5, 75.9, -109.1]"};
   md += "\n(d) *the benefit depends on the initial configuration* (example 1, mounted, Fig. 4's "
-        "configurations):\n\n| q0 (deg) | unoptimized ∫G | local ∫G | rns ∫G | horizon ∫G | "
-        "unoptimized/local | unoptimized/horizon |\n|---|---|---|---|---|---|---|\n";
+        "configurations):\n\n| q0 (deg) | unoptimized ∫G | local ∫G | local+rest ∫G | rns ∫G | "
+        "horizon ∫G | unoptimized/local+rest | unoptimized/horizon |\n|---|---|---|---|---|---|---|---|\n";
   for (size_t c = 0; c < configs.size(); ++c) {
     std::map<std::string, Result> rc;
     for (const Strategy& st : Strategies()) {
-      if (st.label != "unoptimized" && st.label != "local" && st.label != "rns" &&
-          st.label != "horizon") {
+      if (st.label != "unoptimized" && st.label != "local" && st.label != "local+rest" &&
+          st.label != "rns" && st.label != "horizon") {
         continue;
       }
       std::vector<std::string> extra = options.sets;
@@ -226,32 +236,35 @@ int Reproduce(const ReproduceOptions& options) {
       rc[st.label] = r;
       record("example1-config" + std::to_string(c + 1), "mounted", st.label, r);
     }
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", configs[c],
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", configs[c],
                       Cell(rc["unoptimized"], rc["unoptimized"].cost_integral),
                       Cell(rc["local"], rc["local"].cost_integral),
+                      Cell(rc["local+rest"], rc["local+rest"].cost_integral),
                       Cell(rc["rns"], rc["rns"].cost_integral),
                       Cell(rc["horizon"], rc["horizon"].cost_integral),
-                      Cell(rc["local"], rc["unoptimized"].cost_integral / rc["local"].cost_integral),
+                      Cell(rc["local+rest"],
+                           rc["unoptimized"].cost_integral / rc["local+rest"].cost_integral),
                       Cell(rc["horizon"],
                            rc["unoptimized"].cost_integral / rc["horizon"].cost_integral));
   }
 
   // (e) number of planner steps
-  md += "\n(e) *more time steps smooth and slightly reduce the peaks* (`local`, mounted):\n\n"
-        "| example | steps | peak G | peak \\|F\\| | peak \\|M\\| | ∫G dt | step-sum G / steps |\n"
-        "|---|---|---|---|---|---|---|\n";
-  const Strategy* local = &Strategies()[2];
-  for (int k : {1, 3}) {
-    for (int steps : {10, 20, 40, 80}) {
-      std::vector<std::string> extra = options.sets;
-      extra.push_back("plan.steps=" + std::to_string(steps));
-      std::string e = "example" + std::to_string(k);
-      Result r = RunOne(e, *local, "mounted", extra,
-                        out / "runs" / fmt::format("{}-steps{}-local", e, steps));
-      record(e + "-steps" + std::to_string(steps), "mounted", "local", r);
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", k, steps, Cell(r, r.peak_cost),
-                        Cell(r, r.peak_force), Cell(r, r.peak_moment), Cell(r, r.cost_integral),
-                        Cell(r, r.cost_step_sum / steps));
+  md += "\n(e) *more time steps smooth and slightly reduce the peaks* (mounted):\n\n"
+        "| example | strategy | steps | peak G | peak \\|F\\| | peak \\|M\\| | ∫G dt | mean G at step ends |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (const Strategy* st : {&Strategies()[2], &Strategies()[3]}) {  // local, local+rest
+    for (int k : {1, 3}) {
+      for (int steps : {10, 20, 40, 80}) {
+        std::vector<std::string> extra = options.sets;
+        extra.push_back("plan.steps=" + std::to_string(steps));
+        std::string e = "example" + std::to_string(k);
+        Result r = RunOne(e, *st, "mounted", extra,
+                          out / "runs" / fmt::format("{}-steps{}-{}", e, steps, Slug(st->label)));
+        record(e + "-steps" + std::to_string(steps), "mounted", st->label, r);
+        md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", k, st->label, steps,
+                          Cell(r, r.peak_cost), Cell(r, r.peak_force), Cell(r, r.peak_moment),
+                          Cell(r, r.cost_integral), Cell(r, r.cost_step_sum / steps));
+      }
     }
   }
 
@@ -260,7 +273,7 @@ int Reproduce(const ReproduceOptions& options) {
         "the step ends (mounted):\n\n| example | strategy | peak G (continuous) | peak G (step ends) "
         "| ratio |\n|---|---|---|---|---|\n";
   for (int k = 1; k <= 6; ++k) {
-    for (const char* label : {"unoptimized", "local", "horizon"}) {
+    for (const char* label : {"unoptimized", "local", "local+rest", "horizon"}) {
       const Result& r = results[key("example" + std::to_string(k), "mounted", label)];
       md += fmt::format("| {} | {} | {} | {} | {} |\n", k, label, Cell(r, r.peak_cost),
                         Cell(r, r.peak_step_cost), Cell(r, r.peak_cost / r.peak_step_cost));
