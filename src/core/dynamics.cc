@@ -4,14 +4,15 @@
 
 namespace basereact {
 
-void ComputePosVel(const mjModel* m, mjData* d) {
+void ComputePosVel(const mjModel* m, mjData* d, bool with_inertia) {
   // the stages of mj_fwdPosition / mj_fwdVelocity that rigid-body dynamics needs; no tendons,
   // transmission, collision or constraints (the arms have none)
   mj_kinematics(m, d);
   mj_comPos(m, d);
+  mj_comVel(m, d);
+  if (!with_inertia) return;
   mj_crb(m, d);  // includes armature
   mj_factorM(m, d);
-  mj_comVel(m, d);
   mj_passive(m, d);
   mj_rne(m, d, 0, d->qfrc_bias);
 }

@@ -20,8 +20,10 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 // Position- and velocity-dependent quantities of the state in `d` (the caller set qpos, qvel):
 // kinematics, COM frames, M (with armature) and its factorization, COM velocities, passive and
 // bias forces. Skips tendons, transmissions, collisions and constraints, which basereact's arms
-// do not have. Runs no control callback.
-void ComputePosVel(const mjModel* m, mjData* d);
+// do not have. Runs no control callback. with_inertia = false stops after the COM velocities
+// (no M, no bias): enough for Jacobians, the end-effector drift and the force recursion, which
+// is all a mounted arm's kinematic rollout needs.
+void ComputePosVel(const mjModel* m, mjData* d, bool with_inertia = true);
 
 // Dense M (nv x nv) of the state in `d`; requires ComputePosVel.
 RowMatrix DenseInertia(const mjModel* m, const mjData* d);

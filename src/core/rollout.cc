@@ -21,7 +21,7 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   // state -> kinematics, dynamics, end-effector
   mju_copy(d->qpos, qpos.data(), m->nq);
   mju_copy(d->qvel, qvel.data(), m->nv);
-  ComputePosVel(m, d);
+  ComputePosVel(m, d, /*with_inertia=*/arm.floating);  // M and bias only for the base coupling
   point_.t = t;
   point_.qd_a.resize(arm.n());
   for (int i = 0; i < arm.n(); ++i) point_.qd_a(i) = qvel(arm.dofs[i]);
