@@ -71,7 +71,10 @@ void BM_HorizonManeuver(benchmark::State& state, int example, std::string base) 
   state.counters["eval_us"] = evals > 0 ? 1e6 * eval_s / evals : 0;
 }
 
-void Register() {
+}  // namespace
+
+// Explicit registration, called by bench_main.cc.
+void RegisterBenchmarks() {
   for (int example : {1, 3, 5, 6}) {
     for (const char* base : {"mounted", "floating"}) {
       std::string name = "example" + std::to_string(example) + "/" + base;
@@ -86,13 +89,4 @@ void Register() {
   }
 }
 
-}  // namespace
 }  // namespace basereact
-
-int main(int argc, char** argv) {
-  basereact::Register();
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

@@ -86,7 +86,10 @@ void BM_Step(benchmark::State& state, int example, std::string planner, std::str
   }
 }
 
-void Register() {
+}  // namespace
+
+// Explicit registration, called by bench_main.cc.
+void RegisterBenchmarks() {
   struct Variant {
     const char* label;
     std::string planner;
@@ -110,13 +113,4 @@ void Register() {
   }
 }
 
-}  // namespace
 }  // namespace basereact
-
-int main(int argc, char** argv) {
-  basereact::Register();
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

@@ -66,7 +66,10 @@ void BM_WholeRun(benchmark::State& state, int example, std::string planner, std:
   state.counters["maneuver_s"] = run->path->duration();
 }
 
-void Register() {
+}  // namespace
+
+// Explicit registration, called by bench_main.cc.
+void RegisterBenchmarks() {
   for (int example : {1, 3, 5, 6}) {
     for (const char* base : {"mounted", "floating"}) {
       for (const PlannerEntry& entry : PlannerList()) {
@@ -89,13 +92,4 @@ void Register() {
   }
 }
 
-}  // namespace
 }  // namespace basereact
-
-int main(int argc, char** argv) {
-  basereact::Register();
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
