@@ -11,8 +11,7 @@ void ComputePosVel(const mjModel* m, mjData* d, bool with_inertia) {
   mj_comPos(m, d);
   mj_comVel(m, d);
   if (!with_inertia) return;
-  mj_crb(m, d);  // includes armature
-  mj_factorM(m, d);
+  mj_crb(m, d);  // includes armature; only the dense M is used, so no factorization
   mj_passive(m, d);
   mj_rne(m, d, 0, d->qfrc_bias);
 }
@@ -30,15 +29,16 @@ BaseCoupling ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmInd
     out.g.resize(0);
     return out;
   }
+  // fixed-size 6 x 6 blocks: the LLT of a dynamic-size matrix costs several times more here
   RowMatrix M = DenseInertia(m, d);
-  Eigen::MatrixXd Mbb = M.block(arm.free_dof, arm.free_dof, 6, 6);
-  Eigen::MatrixXd Mba(6, arm.n());
-  Eigen::VectorXd cb(6);
+  Eigen::Matrix<double, 6, 6> Mbb = M.block<6, 6>(arm.free_dof, arm.free_dof);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Mba(6, arm.n());
+  Eigen::Matrix<double, 6, 1> cb;
   for (int k = 0; k < 6; ++k) {
-    cb(k) = d->qfrc_bias[arm.free_dof + k];
+    cb(k) = d->qfrc_bias[arm.free_dof + k] - d->qfrc_passive[arm.free_dof + k];
     for (int i = 0; i < arm.n(); ++i) Mba(k, i) = M(arm.free_dof + k, arm.dofs[i]);
   }
-  Eigen::LLT<Eigen::MatrixXd> llt(Mbb);
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(Mbb);
   out.G = -llt.solve(Mba);
   out.g = -llt.solve(cb);
   return out;
@@ -60,7 +60,10 @@ Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmI
   Eigen::VectorXd Mqdd(m->nv);
   mj_mulM(m, d, Mqdd.data(), qdd.data());
   Eigen::VectorXd tau(arm.n());
-  for (int i = 0; i < arm.n(); ++i) tau(i) = Mqdd(arm.dofs[i]) + d->qfrc_bias[arm.dofs[i]];
+  for (int i = 0; i < arm.n(); ++i) {
+    const int v = arm.dofs[i];
+    tau(i) = Mqdd(v) + d->qfrc_bias[v] - d->qfrc_passive[v];
+  }
   return tau;
 }
 

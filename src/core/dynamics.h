@@ -1,7 +1,8 @@
 // Rigid-body dynamics of an arm on its base, evaluated with MuJoCo on scratch mjData.
 //
 // Notation: n arm joints, nv = n (mounted) or n + 6 (floating). M (nv x nv) is the joint-space
-// inertia including armature, c (nv) the bias (Coriolis and centrifugal; gravity is zero).
+// inertia including armature, c (nv) the bias (Coriolis and centrifugal; gravity is zero) minus
+// any passive joint forces (damping, springs; basereact's arms have none).
 // Floating base, no external force: the base rows of M qdd + c = [0; tau] give
 //   qdd_b = G qdd_a + g,   G = -M_bb^-1 M_ba (6 x n),   g = -M_bb^-1 c_b (6).
 #ifndef BASEREACT_CORE_DYNAMICS_H_
@@ -18,8 +19,8 @@ namespace basereact {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Position- and velocity-dependent quantities of the state in `d` (the caller set qpos, qvel):
-// kinematics, COM frames, M (with armature) and its factorization, COM velocities, passive and
-// bias forces. Skips tendons, transmissions, collisions and constraints, which basereact's arms
+// kinematics, COM frames, COM velocities, M (with armature; not factorized), passive and bias
+// forces. Skips tendons, transmissions, collisions and constraints, which basereact's arms
 // do not have. Runs no control callback. with_inertia = false stops after the COM velocities
 // (no M, no bias): enough for Jacobians, the end-effector drift and the force recursion, which
 // is all a mounted arm's kinematic rollout needs.
@@ -40,7 +41,7 @@ Eigen::VectorXd FullAcceleration(const mjModel* m, const ArmIndex& arm,
                                  const BaseCoupling& coupling, const Eigen::VectorXd& qdd_a);
 
 // Arm joint torques (n, N m) that produce qdd_a at the state in `d` (requires ComputePosVel):
-// tau = (M qdd + c)_a with qdd = FullAcceleration(qdd_a).
+// tau = (M qdd + c - passive)_a with qdd = FullAcceleration(qdd_a).
 Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmIndex& arm,
                                    const Eigen::VectorXd& qdd_a);
 
