@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "core/redundancy.h"
 
 namespace basereact {
 
@@ -28,12 +29,9 @@ Eigen::VectorXd MinimumNormAcceleration(const RolloutPoint& point, const std::ve
                                         double null_damping, double* sigma_min) {
   // free columns of the task model
   const int nf = static_cast<int>(free.size());
-  Eigen::MatrixXd A(point.task.A.rows(), nf);
+  Eigen::MatrixXd A = Columns(point.task.A, free);
   Eigen::VectorXd qd(nf);
-  for (int c = 0; c < nf; ++c) {
-    A.col(c) = point.task.A.col(free[c]);
-    qd(c) = point.qd_a(free[c]);
-  }
+  for (int c = 0; c < nf; ++c) qd(c) = point.qd_a(free[c]);
 
   // minimum-norm acceleration plus self-motion damping
   Eigen::MatrixXd Ap = PseudoInverse(A);

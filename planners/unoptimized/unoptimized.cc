@@ -8,23 +8,10 @@
 #include <fmt/ranges.h>
 
 #include "core/errors.h"
+#include "core/redundancy.h"
 
 namespace basereact {
 namespace {
-
-// All size-r subsets of `items`, in lexicographic order.
-void Combinations(const std::vector<int>& items, size_t r, size_t start, std::vector<int>* current,
-                  std::vector<std::vector<int>>* out) {
-  if (current->size() == r) {
-    out->push_back(*current);
-    return;
-  }
-  for (size_t i = start; i < items.size(); ++i) {
-    current->push_back(items[i]);
-    Combinations(items, r, i + 1, current, out);
-    current->pop_back();
-  }
-}
 
 std::vector<int> OneBased(const std::vector<int>& joints) {
   std::vector<int> out;
@@ -44,8 +31,7 @@ UnoptimizedSettings UnoptimizedSettings::Parse(Params& params) {
 Eigen::VectorXd UnoptimizedPlanner::Law(const RolloutPoint& point, const std::vector<int>& solving,
                                         double* sigma) {
   const int ns = static_cast<int>(solving.size());
-  Eigen::MatrixXd An(point.task.A.rows(), ns);
-  for (int c = 0; c < ns; ++c) An.col(c) = point.task.A.col(solving[c]);
+  Eigen::MatrixXd An = Columns(point.task.A, solving);
   Eigen::VectorXd qdd_n = An.partialPivLu().solve(point.xdd_cmd - point.task.h);
   *sigma = MinSingularValue(An);
   Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
@@ -101,9 +87,7 @@ void UnoptimizedPlanner::Reset(const PlannerSetup& setup) {
     }
     choice_ = "set";
   } else {
-    std::vector<std::vector<int>> candidates;
-    std::vector<int> current;
-    Combinations(free, redundancy, 0, &current, &candidates);
+    std::vector<std::vector<int>> candidates = Subsets(free, static_cast<int>(redundancy));
     double best = -1;
     std::string scores;
     for (const std::vector<int>& c : candidates) {

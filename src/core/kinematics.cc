@@ -14,16 +14,6 @@ std::optional<TaskSpace> ParseTaskSpace(const std::string& name) {
   return std::nullopt;
 }
 
-std::string TaskSpaceName(TaskSpace space) {
-  switch (space) {
-    case TaskSpace::kPosition2d: return "position2d";
-    case TaskSpace::kPose2d: return "pose2d";
-    case TaskSpace::kPosition3d: return "position3d";
-    case TaskSpace::kPose3d: return "pose3d";
-  }
-  return "?";
-}
-
 std::vector<int> TaskRows(TaskSpace space) {
   switch (space) {
     case TaskSpace::kPosition2d: return {0, 1};

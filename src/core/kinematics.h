@@ -28,7 +28,6 @@ enum class TaskSpace {
   kPose3d,      // x, y, z, rx, ry, rz
 };
 std::optional<TaskSpace> ParseTaskSpace(const std::string& name);
-std::string TaskSpaceName(TaskSpace space);
 std::vector<int> TaskRows(TaskSpace space);  // indices into [x y z rx ry rz]
 bool HasOrientation(TaskSpace space);
 

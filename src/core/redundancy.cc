@@ -25,21 +25,29 @@ Partition PartitionWithRedundant(const Eigen::MatrixXd& A, const std::vector<int
   return p;
 }
 
+std::vector<std::vector<int>> Subsets(const std::vector<int>& items, int r) {
+  std::vector<std::vector<int>> out;
+  std::vector<bool> pick(items.size(), false);
+  std::fill(pick.begin(), pick.begin() + r, true);
+  do {
+    std::vector<int> subset;
+    for (size_t i = 0; i < items.size(); ++i) {
+      if (pick[i]) subset.push_back(items[i]);
+    }
+    out.push_back(subset);
+  } while (std::prev_permutation(pick.begin(), pick.end()));
+  return out;
+}
+
 Partition BestPartition(const Eigen::MatrixXd& A, const std::vector<int>& free) {
-  // enumerate the redundant subsets (at most C(7, 1) or C(5, 2) here)
+  // every redundant subset (at most C(7, 1) or C(5, 2) here)
   const int r = static_cast<int>(free.size()) - static_cast<int>(A.rows());
   Partition best;
   best.sigma_min = -1;
-  std::vector<bool> pick(free.size(), false);
-  std::fill(pick.begin(), pick.begin() + r, true);
-  do {
-    std::vector<int> redundant;
-    for (size_t i = 0; i < free.size(); ++i) {
-      if (pick[i]) redundant.push_back(free[i]);
-    }
+  for (const std::vector<int>& redundant : Subsets(free, r)) {
     Partition p = PartitionWithRedundant(A, free, redundant);
     if (p.sigma_min > best.sigma_min) best = p;
-  } while (std::prev_permutation(pick.begin(), pick.end()));
+  }
   return best;
 }
 

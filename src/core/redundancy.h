@@ -15,6 +15,9 @@ struct Partition {
   double sigma_min = 0;           // smallest singular value of A_n
 };
 
+// Every size-r subset of `items`, in lexicographic order (candidate redundant sets).
+std::vector<std::vector<int>> Subsets(const std::vector<int>& items, int r);
+
 // The partition of `free` whose A_n (columns of the task matrix A, rows x n) has the largest
 // smallest singular value. Requires |free| >= rows.
 Partition BestPartition(const Eigen::MatrixXd& A, const std::vector<int>& free);

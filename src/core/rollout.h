@@ -54,7 +54,6 @@ class KinematicRollout {
   // Scratch data at the last evaluated point (positions, velocities, M and the end-effector
   // computed), for laws that need more quantities there, e.g. the reaction model.
   mjData* scratch() { return scratch_.get(); }
-  const PlannerSetup& setup() const { return setup_; }
 
   // Arm joint angles (n) out of a full qpos.
   Eigen::VectorXd ArmPositions(const Eigen::VectorXd& qpos) const;

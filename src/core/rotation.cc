@@ -1,6 +1,5 @@
 #include "core/rotation.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace basereact {
@@ -21,13 +20,6 @@ Eigen::Matrix3d RpyToMatrix(const Eigen::Vector3d& rpy) {
           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
-}
-
-Eigen::Vector3d MatrixToRpy(const Eigen::Matrix3d& R) {
-  double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  double roll = std::atan2(R(2, 1), R(2, 2));
-  double yaw = std::atan2(R(1, 0), R(0, 0));
-  return {roll, pitch, yaw};
 }
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {

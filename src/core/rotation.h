@@ -17,9 +17,6 @@ Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& v);
 // world axes x, then y, then z (the URDF "rpy" convention).
 Eigen::Matrix3d RpyToMatrix(const Eigen::Vector3d& rpy);
 
-// Inverse of RpyToMatrix, pitch in [-pi/2, pi/2].
-Eigen::Vector3d MatrixToRpy(const Eigen::Matrix3d& R);
-
 // Skew-symmetric matrix [v]x with [v]x w = v x w.
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
 
