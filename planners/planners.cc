@@ -1,6 +1,8 @@
 #include "planners/planners.h"
 
 #include "core/errors.h"
+#include "planners/balancing_arm/balancing_arm.h"
+#include "planners/base_actuators/base_actuators.h"
 #include "planners/horizon/horizon.h"
 #include "planners/local/local.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
@@ -14,17 +16,43 @@ const std::vector<PlannerEntry>& PlannerList() {
       {"unoptimized", "paper's non-optimal comparison: redundant joints held, the rest solve the path",
        [](Params& p) {
          return std::make_unique<UnoptimizedPlanner>(UnoptimizedSettings::Parse(p));
-       }},
+       },
+       nullptr},
       {"pseudoinverse", "minimum-norm joint accelerations (Moore-Penrose), self-motion damped",
        [](Params& p) {
          return std::make_unique<PseudoinversePlanner>(PseudoinverseSettings::Parse(p));
-       }},
+       },
+       nullptr},
       {"local", "paper's local optimization (Sec. IV.B): Ritz redundant motion, least G at step ends",
-       [](Params& p) { return std::make_unique<LocalPlanner>(LocalSettings::Parse(p)); }},
+       [](Params& p) { return std::make_unique<LocalPlanner>(LocalSettings::Parse(p)); },
+       nullptr},
       {"rns", "analytic local optimum at every tick: least base reaction on the path, self-motion damped",
-       [](Params& p) { return std::make_unique<RnsPlanner>(RnsSettings::Parse(p)); }},
+       [](Params& p) { return std::make_unique<RnsPlanner>(RnsSettings::Parse(p)); },
+       nullptr},
       {"horizon", "receding horizon: redundant motion minimizing the predicted integral of G to the end",
-       [](Params& p) { return std::make_unique<HorizonPlanner>(HorizonSettings::Parse(p)); }},
+       [](Params& p) { return std::make_unique<HorizonPlanner>(HorizonSettings::Parse(p)); },
+       nullptr},
+      {"base-actuators", "paper Sec. III: reaction wheels + proof masses (or thrusters) cancel the arm's reaction",
+       nullptr,
+       [](Params& p) {
+         CompensatedStrategy s;
+         s.common = CompensatedSettings::Parse(p);
+         BaseActuatorsSettings settings = BaseActuatorsSettings::Parse(p, s.common);
+         s.variant = settings.devices == "thrusters" ? "thrusters" : "devices";
+         s.compensator = std::make_unique<BaseActuatorsCompensator>(settings);
+         p.Finish();
+         return s;
+       }},
+      {"balancing-arm", "paper Sec. III, Fig. 1: a counter-arm on the base cancels the arm's reaction",
+       nullptr,
+       [](Params& p) {
+         CompensatedStrategy s;
+         s.common = CompensatedSettings::Parse(p);
+         s.variant = "balancing";
+         s.compensator = std::make_unique<BalancingArmCompensator>(BalancingArmSettings::Parse(p, s.common));
+         p.Finish();
+         return s;
+       }},
   };
   return list;
 }

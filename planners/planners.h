@@ -1,6 +1,7 @@
-// The explicit list of planners, selected by name. To add one: a folder planners/<name>/ with
-// its settings struct (Parse from Params, unknown keys rejected) and its Planner subclass, and
-// one entry in planners.cc. README, "Adding a planner".
+// The explicit list of strategies, selected by name: arm planners, and compensated strategies
+// (an arm planner plus a compensator on a model variant; compensated.h). To add one: a folder
+// planners/<name>/ with its settings struct (Parse from Params, unknown keys rejected) and its
+// Planner or Compensator subclass, and one entry in planners.cc. README, "Adding a planner".
 #ifndef BASEREACT_PLANNERS_PLANNERS_H_
 #define BASEREACT_PLANNERS_PLANNERS_H_
 
@@ -11,17 +12,23 @@
 
 #include "core/planner.h"
 #include "io/params.h"
+#include "planners/compensated.h"
 
 namespace basereact {
 
 struct PlannerEntry {
   std::string name;
   std::string summary;  // one line, for `basereact list`
-  // Builds the planner from its settings table ([planners.<name>] of a scenario).
+  // Builds the planner from its settings table ([planners.<name>] of a scenario); set for arm
+  // planners.
   std::function<std::unique_ptr<Planner>(Params& settings)> make;
+  // Builds the compensated strategy from its settings table; set for compensated strategies.
+  std::function<CompensatedStrategy(Params& settings)> make_compensated;
+
+  bool compensated() const { return static_cast<bool>(make_compensated); }
 };
 
-// Every planner, in the order `basereact list` shows them.
+// Every strategy, in the order `basereact list` shows them: arm planners first.
 const std::vector<PlannerEntry>& PlannerList();
 
 // The entry named `name`; throws InputError listing the known names otherwise.

@@ -118,6 +118,7 @@ std::vector<Case> AllCases() {
   std::vector<Case> cases;
   for (int k = 1; k <= 6; ++k) {
     for (const PlannerEntry& planner : PlannerList()) {
+      if (planner.compensated()) continue;  // compensated_test.cc
       for (const char* base : {"mounted", "floating"}) {
         cases.emplace_back("example" + std::to_string(k), planner.name, base);
       }

@@ -1,5 +1,6 @@
 #include "core/arm.h"
 
+#include <Eigen/Core>
 #include <string>
 
 #include "core/errors.h"
@@ -16,9 +17,30 @@ int Require(const mjModel* m, mjtObj type, const char* name, const char* what) {
 int SensorAddress(const mjModel* m, const char* name, mjtSensor type, int site) {
   int id = Require(m, mjOBJ_SENSOR, name, "sensor");
   if (m->sensor_type[id] != type || m->sensor_objid[id] != site) {
-    throw InputError(std::string("sensor '") + name + "' must be of its kind on site 'mount'");
+    throw InputError(std::string("sensor '") + name + "' must be of its kind on site '" +
+                     mj_id2name(m, mjOBJ_SITE, site) + "'");
   }
   return m->sensor_adr[id];
+}
+
+bool InSubtree(const mjModel* m, int body, int root) {
+  while (body > root) body = m->body_parentid[body];
+  return body == root;
+}
+
+// The motor driving joint j: a gear-1, fixed-gain, bias-free joint actuator; -1 if none.
+int JointMotor(const mjModel* m, int j, const std::string& name) {
+  int found = -1;
+  for (int a = 0; a < m->nu; ++a) {
+    if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] == j) found = a;
+  }
+  if (found < 0) throw InputError("joint '" + name + "' has no actuator");
+  int a = found;
+  if (m->actuator_gear[6 * a] != 1 || m->actuator_gaintype[a] != mjGAIN_FIXED ||
+      m->actuator_gainprm[mjNGAIN * a] != 1 || m->actuator_biastype[a] != mjBIAS_NONE) {
+    throw InputError("actuator of joint '" + name + "' must be a motor with gear 1");
+  }
+  return a;
 }
 
 }  // namespace
@@ -32,9 +54,12 @@ ArmIndex IndexArm(const mjModel* m) {
   arm.force_adr = SensorAddress(m, "mount_force", mjSENS_FORCE, arm.mount_site);
   arm.torque_adr = SensorAddress(m, "mount_torque", mjSENS_TORQUE, arm.mount_site);
 
-  // joints: one optional free joint on the base, then the arm's hinges/slides
+  // joints: one optional free joint on the base, the arm's hinges/slides (link1 subtree), and
+  // any auxiliary joints elsewhere on the base
   for (int j = 0; j < m->njnt; ++j) {
     int type = m->jnt_type[j];
+    const char* jname = mj_id2name(m, mjOBJ_JOINT, j);
+    std::string name = jname ? jname : "joint" + std::to_string(j);
     if (type == mjJNT_FREE) {
       if (m->jnt_bodyid[j] != arm.base_body || arm.floating) {
         throw InputError("only the body 'base' may have a free joint");
@@ -43,35 +68,83 @@ ArmIndex IndexArm(const mjModel* m) {
       arm.free_qpos = m->jnt_qposadr[j];
       arm.free_dof = m->jnt_dofadr[j];
     } else if (type == mjJNT_HINGE || type == mjJNT_SLIDE) {
-      arm.joints.push_back(j);
-      arm.qpos.push_back(m->jnt_qposadr[j]);
-      arm.dofs.push_back(m->jnt_dofadr[j]);
-      const char* name = mj_id2name(m, mjOBJ_JOINT, j);
-      arm.names.push_back(name ? name : "joint" + std::to_string(j));
+      if (!InSubtree(m, m->jnt_bodyid[j], arm.base_body)) {
+        throw InputError("joint '" + name + "' is not on the robot (the 'base' subtree)");
+      }
+      bool on_arm = InSubtree(m, m->jnt_bodyid[j], arm.link1_body);
+      (on_arm ? arm.joints : arm.aux_joints).push_back(j);
+      (on_arm ? arm.qpos : arm.aux_qpos).push_back(m->jnt_qposadr[j]);
+      (on_arm ? arm.dofs : arm.aux_dofs).push_back(m->jnt_dofadr[j]);
+      (on_arm ? arm.names : arm.aux_names).push_back(name);
     } else {
       throw InputError("ball joints are not supported (use three hinges)");
     }
   }
-  if (arm.joints.empty()) throw InputError("model has no hinge or slide joints");
-  if (m->nv != arm.n() + (arm.floating ? 6 : 0)) throw InputError("unexpected number of DOFs");
-
-  // actuators: exactly one joint actuator per arm joint
-  arm.actuators.assign(arm.joints.size(), -1);
-  for (int a = 0; a < m->nu; ++a) {
-    if (m->actuator_trntype[a] != mjTRN_JOINT) continue;
-    for (int i = 0; i < arm.n(); ++i) {
-      if (m->actuator_trnid[2 * a] == arm.joints[i]) arm.actuators[i] = a;
-    }
+  if (arm.joints.empty()) throw InputError("model has no hinge or slide joints on 'link1'");
+  if (m->nv != arm.n() + arm.n_aux() + (arm.floating ? 6 : 0)) {
+    throw InputError("unexpected number of DOFs");
   }
-  for (int i = 0; i < arm.n(); ++i) {
-    if (arm.actuators[i] < 0) throw InputError("joint '" + arm.names[i] + "' has no actuator");
-    int a = arm.actuators[i];
-    if (m->actuator_gear[6 * a] != 1 || m->actuator_gaintype[a] != mjGAIN_FIXED ||
-        m->actuator_gainprm[mjNGAIN * a] != 1 || m->actuator_biastype[a] != mjBIAS_NONE) {
-      throw InputError("actuator of joint '" + arm.names[i] + "' must be a motor with gear 1");
+
+  // actuators: one motor per arm and auxiliary joint; site actuators on the base are thrusters
+  for (int i = 0; i < arm.n(); ++i) arm.actuators.push_back(JointMotor(m, arm.joints[i], arm.names[i]));
+  for (int i = 0; i < arm.n_aux(); ++i) {
+    arm.aux_actuators.push_back(JointMotor(m, arm.aux_joints[i], arm.aux_names[i]));
+  }
+  for (int a = 0; a < m->nu; ++a) {
+    if (m->actuator_trntype[a] == mjTRN_JOINT) continue;
+    const char* aname = mj_id2name(m, mjOBJ_ACTUATOR, a);
+    std::string name = aname ? aname : "actuator" + std::to_string(a);
+    if (m->actuator_trntype[a] != mjTRN_SITE || m->actuator_trnid[2 * a + 1] >= 0 ||
+        m->site_bodyid[m->actuator_trnid[2 * a]] != arm.base_body ||
+        m->actuator_gaintype[a] != mjGAIN_FIXED || m->actuator_gainprm[mjNGAIN * a] != 1 ||
+        m->actuator_biastype[a] != mjBIAS_NONE || m->actuator_dyntype[a] != mjDYN_NONE) {
+      throw InputError("actuator '" + name + "': only joint motors and thrusters (site "
+                       "actuators on 'base', gain 1, no bias, no refsite) are supported");
     }
+    arm.thrusters.push_back(a);
+  }
+
+  // the arm's own reaction (mounted compensated models) and the base IMU (floating ones)
+  arm.arm_site = mj_name2id(m, mjOBJ_SITE, "arm_mount");
+  if (arm.arm_site >= 0) {
+    if (m->site_bodyid[arm.arm_site] != arm.link1_body) {
+      throw InputError("site 'arm_mount' must be on body 'link1'");
+    }
+    arm.arm_force_adr = SensorAddress(m, "arm_force", mjSENS_FORCE, arm.arm_site);
+    arm.arm_torque_adr = SensorAddress(m, "arm_torque", mjSENS_TORQUE, arm.arm_site);
+  }
+  arm.imu_site = mj_name2id(m, mjOBJ_SITE, "base_com");
+  if (arm.imu_site >= 0) {
+    if (m->site_bodyid[arm.imu_site] != arm.base_body ||
+        (Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.imu_site) -
+         Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3 * arm.base_body)).norm() > 1e-9) {
+      throw InputError("site 'base_com' must be on body 'base' at its centre of mass");
+    }
+    auto imu = [&](const char* name, mjtSensor type) {
+      int id = Require(m, mjOBJ_SENSOR, name, "sensor");
+      if (m->sensor_type[id] != type || m->sensor_objtype[id] != mjOBJ_SITE ||
+          m->sensor_objid[id] != arm.imu_site) {
+        throw InputError(std::string("sensor '") + name + "' must be of its kind on site 'base_com'");
+      }
+      return m->sensor_adr[id];
+    };
+    arm.imu_linacc_adr = imu("base_linacc", mjSENS_FRAMELINACC);
+    arm.imu_angacc_adr = imu("base_angacc", mjSENS_FRAMEANGACC);
+    arm.imu_angvel_adr = imu("base_angvel", mjSENS_FRAMEANGVEL);
+  }
+  if (arm.floating && arm.compensated() && arm.imu_site < 0) {
+    throw InputError("a floating base with devices, thrusters or a second arm needs the base IMU "
+                     "(site 'base_com', sensors base_linacc, base_angacc, base_angvel)");
   }
   return arm;
+}
+
+double AddedMass(const mjModel* m, const ArmIndex& arm) {
+  double mass = 0;
+  for (int b = arm.base_body + 1; b < m->nbody; ++b) {
+    if (InSubtree(m, b, arm.base_body) && !InSubtree(m, b, arm.link1_body)) mass += m->body_mass[b];
+  }
+  return mass;
 }
 
 }  // namespace basereact

@@ -4,6 +4,13 @@
 // hinge joints `j1`..`jN` in chain order; an optional free joint on `base` (floating base);
 // site `ee` at the tip, site `mount` at joint 1's origin carrying sensors `mount_force` and
 // `mount_torque`; one motor per hinge.
+//
+// The arm is the `link1` subtree. Compensated models (models/*_devices, *_thrusters,
+// *_balancing; README "Compensated models") add, on the base: auxiliary joints outside that
+// subtree (reaction wheels, proof masses, a counter-arm), each with a motor; site actuators on
+// the base (thrusters); sensors `arm_force`/`arm_torque` at site `arm_mount` on link1 (the arm's
+// own reaction, mounted bases); and a base IMU (floating bases: `base_linacc`, `base_angacc`,
+// `base_angvel` on site `base_com`), from which the net wrench on the base is measured.
 #ifndef BASEREACT_CORE_ARM_H_
 #define BASEREACT_CORE_ARM_H_
 
@@ -32,11 +39,27 @@ struct ArmIndex {
   int force_adr = -1;   // sensordata address of mount_force (3)
   int torque_adr = -1;  // sensordata address of mount_torque (3)
 
+  // compensated models only (empty / -1 otherwise)
+  std::vector<int> aux_joints, aux_qpos, aux_dofs, aux_actuators;  // model order
+  std::vector<std::string> aux_names;
+  std::vector<int> thrusters;       // site actuators on the base
+  int arm_site = -1;                 // arm_mount on link1, at joint 1's origin (mounted)
+  int arm_force_adr = -1, arm_torque_adr = -1;  // its sensors arm_force / arm_torque
+  int imu_site = -1;                 // base_com (floating)
+  int imu_linacc_adr = -1, imu_angacc_adr = -1, imu_angvel_adr = -1;
+
   int n() const { return static_cast<int>(joints.size()); }
+  int n_aux() const { return static_cast<int>(aux_joints.size()); }
+  bool compensated() const { return !aux_joints.empty() || !thrusters.empty(); }
 };
 
 // Indexes `m` by the conventions above. Throws InputError naming what is missing.
+// A floating compensated model must have the base IMU (otherwise the net wrench on the base,
+// which devices and thrusters also act on, would not be measured).
 ArmIndex IndexArm(const mjModel* m);
+
+// Mass (kg) on the base that is not the arm: devices, a counter-arm (0 for the arm models).
+double AddedMass(const mjModel* m, const ArmIndex& arm);
 
 }  // namespace basereact
 

@@ -1,11 +1,42 @@
 #include "core/controller.h"
 
+#include <algorithm>
+
 #include "core/dynamics.h"
+#include "core/errors.h"
 
 namespace basereact {
 
-TrackingController::TrackingController(const mjModel* m, const ArmIndex& arm, TrackingGains gains)
-    : model_(m), arm_(arm), gains_(gains), scratch_(MakeData(m)) {}
+TrackingController::TrackingController(const mjModel* m, const ArmIndex& arm, TrackingGains gains,
+                                       Compensator* compensator)
+    : model_(m), arm_(arm), gains_(gains), compensator_(compensator), scratch_(MakeData(m)) {
+  if (!compensator_ && arm.compensated()) {
+    throw InputError("the model has devices, thrusters or a second arm: it needs a compensated "
+                     "strategy (base-actuators, balancing-arm)");
+  }
+  commanded_dofs_ = arm.dofs;
+  commanded_dofs_.insert(commanded_dofs_.end(), arm.aux_dofs.begin(), arm.aux_dofs.end());
+  if (arm.floating) {
+    for (int k = 0; k < 6; ++k) free_dofs_.push_back(arm.free_dof + k);
+  }
+}
+
+std::string TrackingController::TakeSaturation() {
+  std::string s;
+  s.swap(saturation_);
+  return s;
+}
+
+double TrackingController::Clip(int a, double u) {
+  if (!model_->actuator_ctrllimited[a]) return u;
+  double lo = model_->actuator_ctrlrange[2 * a], hi = model_->actuator_ctrlrange[2 * a + 1];
+  if (u >= lo && u <= hi) return u;
+  if (saturation_.empty()) {
+    const char* name = mj_id2name(model_, mjOBJ_ACTUATOR, a);
+    saturation_ = std::string(name ? name : "actuator") + " at its ctrlrange";
+  }
+  return std::clamp(u, lo, hi);
+}
 
 void TrackingController::Compute(const mjData* d, const JointPlan& plan, mjtNum* ctrl) {
   // reference and feedback
@@ -16,6 +47,10 @@ void TrackingController::Compute(const mjData* d, const JointPlan& plan, mjtNum*
     double ed = qd_ref_(i) - d->qvel[arm_.dofs[i]];
     qdd_cmd(i) = qdd_ref_(i) + gains_.kd * ed + gains_.kp * e;
   }
+  if (compensator_) {
+    ComputeCompensated(d, qdd_cmd, ctrl);
+    return;
+  }
 
   // inverse dynamics at the current state, on scratch data
   mjData* s = scratch_.get();
@@ -24,6 +59,45 @@ void TrackingController::Compute(const mjData* d, const JointPlan& plan, mjtNum*
   ComputePosVel(model_, s);
   Eigen::VectorXd tau = ArmInverseDynamics(model_, s, arm_, qdd_cmd);
   for (int i = 0; i < arm_.n(); ++i) ctrl[arm_.actuators[i]] = tau(i);
+}
+
+void TrackingController::ComputeCompensated(const mjData* d, const Eigen::VectorXd& qdd_cmd,
+                                            mjtNum* ctrl) {
+  const mjModel* m = model_;
+  // the compensator's accelerations and thrusts
+  compensator_->Command(d->qpos, d->qvel, qdd_cmd, &command_);
+  if (!command_.limit.empty() && saturation_.empty()) saturation_ = command_.limit;
+
+  mjData* s = scratch_.get();
+  mju_copy(s->qpos, d->qpos, m->nq);
+  mju_copy(s->qvel, d->qvel, m->nv);
+  ComputePosVel(m, s);
+
+  // thrusts, and the generalized forces they put on the free base: J' [f; t]
+  Eigen::VectorXd f_free = Eigen::VectorXd::Zero(free_dofs_.size());
+  RowMatrix jacp(3, m->nv), jacr(3, m->nv);
+  for (size_t k = 0; k < arm_.thrusters.size(); ++k) {
+    const int a = arm_.thrusters[k], site = m->actuator_trnid[2 * a];
+    double u = Clip(a, command_.thrust(k));
+    ctrl[a] = u;
+    if (free_dofs_.empty()) continue;
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(s->site_xmat + 9 * site);
+    Eigen::Vector3d f = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * a) * u;
+    Eigen::Vector3d t = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * a + 3) * u;
+    mj_jacSite(m, s, jacp.data(), jacr.data(), site);
+    for (size_t i = 0; i < free_dofs_.size(); ++i) {
+      f_free(i) += jacp.col(free_dofs_[i]).dot(f) + jacr.col(free_dofs_[i]).dot(t);
+    }
+  }
+
+  // one inverse dynamics over arm + auxiliary joints
+  Eigen::VectorXd qdd(commanded_dofs_.size());
+  qdd << qdd_cmd, command_.qdd_aux;
+  Eigen::VectorXd tau = InverseDynamicsWithFreeDofs(m, s, commanded_dofs_, qdd, free_dofs_, f_free);
+  for (int i = 0; i < arm_.n(); ++i) ctrl[arm_.actuators[i]] = Clip(arm_.actuators[i], tau(i));
+  for (int i = 0; i < arm_.n_aux(); ++i) {
+    ctrl[arm_.aux_actuators[i]] = Clip(arm_.aux_actuators[i], tau(arm_.n() + i));
+  }
 }
 
 }  // namespace basereact

@@ -2,14 +2,22 @@
 //   tau = ID(q, qd, qdd_ref + kd (qd_ref - qd) + kp (q_ref - q)),
 // where ID accounts for the base acceleration of a floating base (dynamics.h). It runs inside
 // MuJoCo's control callback, so under RK4 the torque is recomputed at every stage.
+//
+// With a compensator (compensator.h) the same callback also drives the auxiliary joints and
+// thrusters: the compensator turns the arm's commanded accelerations into theirs, and one
+// inverse dynamics over arm + auxiliary joints (the base free under the thrusts) gives every
+// motor torque. Commands beyond an actuator's ctrlrange are clipped and reported as saturation.
 #ifndef BASEREACT_CORE_CONTROLLER_H_
 #define BASEREACT_CORE_CONTROLLER_H_
 
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <string>
+#include <vector>
 
 #include "core/arm.h"
+#include "core/compensator.h"
 #include "core/joint_plan.h"
 #include "core/model.h"
 
@@ -22,17 +30,31 @@ struct TrackingGains {
 
 class TrackingController {
  public:
-  TrackingController(const mjModel* m, const ArmIndex& arm, TrackingGains gains);
+  // `compensator` may be null (the arm alone; the model then has no auxiliary joints or
+  // thrusters); it must outlive the controller.
+  TrackingController(const mjModel* m, const ArmIndex& arm, TrackingGains gains,
+                     Compensator* compensator = nullptr);
 
-  // Motor commands (N m) into ctrl (nu) for the state in `d` tracking `plan` at d->time.
+  // Motor commands into ctrl (nu) for the state in `d` tracking `plan` at d->time.
   void Compute(const mjData* d, const JointPlan& plan, mjtNum* ctrl);
 
+  // The saturation reported since the last call (empty if none): a device limit acted or a
+  // command was clipped to its ctrlrange. Clears it.
+  std::string TakeSaturation();
+
  private:
+  void ComputeCompensated(const mjData* d, const Eigen::VectorXd& qdd_cmd, mjtNum* ctrl);
+  double Clip(int actuator, double u);
+
   const mjModel* model_;
   const ArmIndex& arm_;
   TrackingGains gains_;
+  Compensator* compensator_;
   DataPtr scratch_;
   Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;
+  std::vector<int> commanded_dofs_, free_dofs_;
+  CompensatorCommand command_;
+  std::string saturation_;
 };
 
 }  // namespace basereact

@@ -67,4 +67,38 @@ Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmI
   return tau;
 }
 
+Eigen::VectorXd InverseDynamicsWithFreeDofs(const mjModel* m, const mjData* d,
+                                            const std::vector<int>& commanded,
+                                            const Eigen::VectorXd& qdd_c,
+                                            const std::vector<int>& free,
+                                            const Eigen::VectorXd& f_f) {
+  // c = bias - passive
+  Eigen::VectorXd c(m->nv);
+  for (int v = 0; v < m->nv; ++v) c(v) = d->qfrc_bias[v] - d->qfrc_passive[v];
+
+  // free DOFs' accelerations from their rows
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(m->nv);
+  for (size_t i = 0; i < commanded.size(); ++i) qdd(commanded[i]) = qdd_c(i);
+  if (!free.empty()) {
+    RowMatrix M = DenseInertia(m, d);
+    const int nf = static_cast<int>(free.size());
+    Eigen::MatrixXd Mff(nf, nf);
+    Eigen::VectorXd rhs(nf);
+    for (int i = 0; i < nf; ++i) {
+      rhs(i) = f_f(i) - c(free[i]);
+      for (int k = 0; k < nf; ++k) Mff(i, k) = M(free[i], free[k]);
+      for (size_t k = 0; k < commanded.size(); ++k) rhs(i) -= M(free[i], commanded[k]) * qdd_c(k);
+    }
+    Eigen::VectorXd qdd_f = Mff.llt().solve(rhs);
+    for (int i = 0; i < nf; ++i) qdd(free[i]) = qdd_f(i);
+  }
+
+  // commanded rows of M qdd + c
+  Eigen::VectorXd Mqdd(m->nv);
+  mj_mulM(m, d, Mqdd.data(), qdd.data());
+  Eigen::VectorXd tau(commanded.size());
+  for (size_t i = 0; i < commanded.size(); ++i) tau(i) = Mqdd(commanded[i]) + c(commanded[i]);
+  return tau;
+}
+
 }  // namespace basereact

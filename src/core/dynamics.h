@@ -11,6 +11,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "core/arm.h"
 
@@ -44,6 +45,17 @@ Eigen::VectorXd FullAcceleration(const mjModel* m, const ArmIndex& arm,
 // tau = (M qdd + c - passive)_a with qdd = FullAcceleration(qdd_a).
 Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmIndex& arm,
                                    const Eigen::VectorXd& qdd_a);
+
+// Computed torque with some DOFs left free (a floating base, under the thrusts it gets):
+// given accelerations qdd_c on `commanded` DOFs and generalized forces f_f on the `free` DOFs,
+// the free rows of M qdd + c = f give qdd_f = M_ff^-1 (f_f - c_f - M_fc qdd_c), and the
+// commanded DOFs need tau_c = M_cc qdd_c + M_cf qdd_f + c_c (N m or N). Every DOF must be in one
+// of the two lists. Requires ComputePosVel. Returns tau_c (size of `commanded`).
+Eigen::VectorXd InverseDynamicsWithFreeDofs(const mjModel* m, const mjData* d,
+                                            const std::vector<int>& commanded,
+                                            const Eigen::VectorXd& qdd_c,
+                                            const std::vector<int>& free,
+                                            const Eigen::VectorXd& f_f);
 
 }  // namespace basereact
 

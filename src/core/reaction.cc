@@ -46,14 +46,41 @@ Momentum ArmMomentum(const mjModel* m, mjData* d, const ArmIndex& arm, const dou
   return out;
 }
 
+// Minus the force/torque sensor pair at `site`, in the world frame.
+Wrench SensorPairReaction(const mjData* d, int site, int force_adr, int torque_adr) {
+  RowMat3 R = Eigen::Map<const RowMat3>(d->site_xmat + 9 * site);
+  Wrench w;
+  w.force = -R * Eigen::Map<const Eigen::Vector3d>(d->sensordata + force_adr);
+  w.moment = -R * Eigen::Map<const Eigen::Vector3d>(d->sensordata + torque_adr);
+  return w;
+}
+
 }  // namespace
 
 Wrench MeasuredReaction(const mjData* d, const ArmIndex& arm) {
-  RowMat3 R = Eigen::Map<const RowMat3>(d->site_xmat + 9 * arm.mount_site);
-  Wrench w;
-  w.force = -R * Eigen::Map<const Eigen::Vector3d>(d->sensordata + arm.force_adr);
-  w.moment = -R * Eigen::Map<const Eigen::Vector3d>(d->sensordata + arm.torque_adr);
-  return w;
+  return SensorPairReaction(d, arm.mount_site, arm.force_adr, arm.torque_adr);
+}
+
+Wrench MeasuredBaseReaction(const mjModel* m, const mjData* d, const ArmIndex& arm) {
+  if (arm.imu_site < 0) return MeasuredReaction(d, arm);
+  const int b = arm.base_body;
+  RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
+  Eigen::Matrix3d I = R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() *
+                      R.transpose();
+  Eigen::Map<const Eigen::Vector3d> a(d->sensordata + arm.imu_linacc_adr);
+  Eigen::Map<const Eigen::Vector3d> alpha(d->sensordata + arm.imu_angacc_adr);
+  Eigen::Map<const Eigen::Vector3d> w(d->sensordata + arm.imu_angvel_adr);
+  Eigen::Vector3d c = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b);
+  Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
+  Wrench out;
+  out.force = m->body_mass[b] * a;
+  out.moment = I * alpha + w.cross(I * w) + (c - O).cross(out.force);
+  return out;
+}
+
+Wrench MeasuredArmReaction(const mjData* d, const ArmIndex& arm) {
+  if (arm.arm_force_adr < 0) return MeasuredReaction(d, arm);
+  return SensorPairReaction(d, arm.arm_site, arm.arm_force_adr, arm.arm_torque_adr);
 }
 
 double ReactionCost(const Wrench& w, double w_force, double w_moment) {

@@ -24,6 +24,18 @@ struct Wrench {
 // frame; the reaction is its negative rotated to the world frame.
 Wrench MeasuredReaction(const mjData* d, const ArmIndex& arm);
 
+// The measured base reaction of any model (the run loop's measurement): the mount sensors, or on
+// a floating base with an IMU (compensated models) the net wrench that everything attached to
+// the base (arms, devices, thrusters) exerts on it, from the base's measured motion:
+//   F = m a_c,   M_O = I_w alpha + w x I_w w + (c - O) x F,
+// with a_c, alpha, w the IMU readings at the base COM c (world frame), I_w the base's inertia
+// in the world frame, O the mount point. Without devices both give the same wrench.
+Wrench MeasuredBaseReaction(const mjModel* m, const mjData* d, const ArmIndex& arm);
+
+// The arm's own measured reaction: sensors arm_force/arm_torque when the model has them
+// (mounted compensated models), the mount sensors otherwise.
+Wrench MeasuredArmReaction(const mjData* d, const ArmIndex& arm);
+
 // Eq. 4 with scalar weights: G = w_force |F|^2 + w_moment |M|^2.
 double ReactionCost(const Wrench& w, double w_force, double w_moment);
 

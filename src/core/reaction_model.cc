@@ -53,4 +53,55 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
   return out;
 }
 
+BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmIndex& arm) {
+  using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  BaseWrenchModel out;
+  const Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
+
+  // w0: the force recursion at qacc = 0; cfrc_int[c] is [torque; force] that the base exerts on
+  // child c's subtree, torque about the subtree COM of the root body
+  mju_zero(d->qacc, m->nv);
+  mj_rnePostConstraint(m, d);
+  out.w0.setZero();
+  for (int c = arm.base_body + 1; c < m->nbody; ++c) {
+    if (m->body_parentid[c] != arm.base_body) continue;
+    Eigen::Map<const Eigen::Vector3d> torque(d->cfrc_int + 6 * c), force(d->cfrc_int + 6 * c + 3);
+    Eigen::Vector3d C = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * m->body_rootid[c]);
+    out.w0.head<3>() -= force;
+    out.w0.tail<3>() -= torque + (C - O).cross(force);
+  }
+
+  // joint columns: minus the momentum rate's acceleration part, over every body on the base
+  RowMatrix full = RowMatrix::Zero(6, m->nv);
+  RowMatrix jacp(3, m->nv), jacr(3, m->nv);
+  for (int b = arm.base_body + 1; b < m->nbody; ++b) {
+    int a = b;
+    while (a > arm.base_body) a = m->body_parentid[a];
+    if (a != arm.base_body) continue;
+    mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
+    Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - O;
+    RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
+    Eigen::Matrix3d I = R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() *
+                        R.transpose();
+    full.topRows<3>() -= m->body_mass[b] * jacp;
+    full.bottomRows<3>() -= m->body_mass[b] * Skew(r) * jacp + I * jacr;
+  }
+  out.B_arm.resize(6, arm.n());
+  for (int i = 0; i < arm.n(); ++i) out.B_arm.col(i) = full.col(arm.dofs[i]);
+  out.B_aux.resize(6, arm.n_aux());
+  for (int i = 0; i < arm.n_aux(); ++i) out.B_aux.col(i) = full.col(arm.aux_dofs[i]);
+
+  // thrusters: force R g_f at the site and torque R g_t, about O
+  out.T.resize(6, arm.thrusters.size());
+  for (size_t k = 0; k < arm.thrusters.size(); ++k) {
+    const int a = arm.thrusters[k], site = m->actuator_trnid[2 * a];
+    RowMat3 R = Eigen::Map<const RowMat3>(d->site_xmat + 9 * site);
+    Eigen::Vector3d f = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * a);
+    Eigen::Vector3d t = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * a + 3);
+    Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
+    out.T.col(k) << f, t + (p - O).cross(f);
+  }
+  return out;
+}
+
 }  // namespace basereact

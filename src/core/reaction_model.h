@@ -41,6 +41,23 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
 // (nv); requires ComputePosVel; overwrites qacc and the acceleration stage of `d`.
 Wrench ReactionAt(const mjModel* m, mjData* d, const ArmIndex& arm, const Eigen::VectorXd& qacc);
 
+// Compensated models (arm.h): the wrench that everything on the base (arm, devices, counter-arm,
+// thrusters) exerts on it when the base is held still (zero base acceleration, which is what a
+// compensator aims for), affine in the joint accelerations and the thrusts u:
+//   w = B_arm qdd_arm + B_aux qdd_aux + T u + w0,   6 x n, 6 x n_aux, 6 x n_thrusters, 6,
+// world frame, moment about the mount point O. B_* are columns of -[sum m J_c; sum (c - O) x
+// m J_c + I J_w] over every body on the base; w0 comes from MuJoCo's force recursion at
+// qacc = 0 (the base's children's cfrc_int); column k of T is the wrench of thruster k per unit
+// ctrl. On a mounted base w is what the mount sensors measure.
+struct BaseWrenchModel {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> B_arm, B_aux, T;
+  Eigen::Matrix<double, 6, 1> w0;
+};
+
+// The model at the state in `d` (scratch; requires ComputePosVel, with or without inertia;
+// overwrites qacc and the acceleration stage of `d`).
+BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmIndex& arm);
+
 }  // namespace basereact
 
 #endif  // BASEREACT_CORE_REACTION_MODEL_H_

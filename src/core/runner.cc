@@ -71,22 +71,51 @@ void CheckState(const mjModel* m, const mjData* d, const ActiveControl& active, 
   }
 }
 
+// The planner's view of the simulated state: arm joints by index, the free base only when both
+// models float (a compensated strategy plans the arm on its mounted model).
+void ToPlannerState(const mjModel* sim, const ArmIndex& sim_arm, const mjData* d,
+                    const mjModel* pm, const ArmIndex& plan_arm, PlannerState* state) {
+  state->time = d->time;
+  if (sim == pm) {
+    state->qpos = Eigen::Map<const Eigen::VectorXd>(d->qpos, sim->nq);
+    state->qvel = Eigen::Map<const Eigen::VectorXd>(d->qvel, sim->nv);
+    return;
+  }
+  state->qpos = Eigen::Map<const Eigen::VectorXd>(pm->qpos0, pm->nq);
+  state->qvel = Eigen::VectorXd::Zero(pm->nv);
+  for (int i = 0; i < plan_arm.n(); ++i) {
+    state->qpos(plan_arm.qpos[i]) = d->qpos[sim_arm.qpos[i]];
+    state->qvel(plan_arm.dofs[i]) = d->qvel[sim_arm.dofs[i]];
+  }
+  if (plan_arm.floating && sim_arm.floating) {
+    for (int k = 0; k < 7; ++k) state->qpos(plan_arm.free_qpos + k) = d->qpos[sim_arm.free_qpos + k];
+    for (int k = 0; k < 6; ++k) state->qvel(plan_arm.free_dof + k) = d->qvel[sim_arm.free_dof + k];
+  }
+}
+
 }  // namespace
 
 RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObserver*>& observers) {
   const mjModel* m = setup.model;
   const PlannerSetup& ps = setup.planner;
-  const ArmIndex& arm = *ps.arm;
+  const ArmIndex& arm = setup.arm ? *setup.arm : *ps.arm;
+  const ArmIndex& plan_arm = *ps.arm;
+  Compensator* compensator = setup.compensator;
   const double dt = m->opt.timestep;
   RunResult result;
   Clock::time_point run_start = Clock::now();
+  if (plan_arm.n() != arm.n()) throw InputError("the planner's model has a different arm");
+  if (plan_arm.compensated()) throw InputError("the planner's model must be the arm alone");
 
   // initial state
   InstallMujocoHandlers();
   DataPtr data = MakeData(m);
   mjData* d = data.get();
-  mju_copy(d->qpos, ps.qpos0.data(), m->nq);
-  mju_copy(d->qvel, ps.qvel0.data(), m->nv);
+  const Eigen::VectorXd& qpos0 = setup.qpos0.size() ? setup.qpos0 : ps.qpos0;
+  const Eigen::VectorXd& qvel0 = setup.qvel0.size() ? setup.qvel0 : ps.qvel0;
+  if (qpos0.size() != m->nq || qvel0.size() != m->nv) throw InputError("initial state has the wrong size");
+  mju_copy(d->qpos, qpos0.data(), m->nq);
+  mju_copy(d->qvel, qvel0.data(), m->nv);
   mj_forward(m, d);
   Eigen::Vector3d base_p0 = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * arm.base_body);
   Eigen::Matrix3d base_R0 =
@@ -97,10 +126,25 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
   planner.Reset(ps);  // InputError propagates: bad settings are bad input
   result.reset_wall_s = Seconds(Clock::now() - t0);
 
+  if (compensator) {
+    CompensatorSetup cs;
+    cs.model = m;
+    cs.arm = &arm;
+    cs.w_force = ps.w_force;
+    cs.w_moment = ps.w_moment;
+    cs.dt = dt;
+    compensator->Reset(cs);
+  }
+
   RunInfo info;
   info.setup = &setup;
+  info.arm = &arm;
   info.diagnostic_names = planner.DiagnosticNames();
   info.planner_info = planner.Info();
+  if (compensator) {
+    info.compensator_diagnostic_names = compensator->DiagnosticNames();
+    info.compensator_info = compensator->Info();
+  }
   for (RunObserver* o : observers) o->OnStart(info);
 
   // ends of the paper's planner steps, as tick indices
@@ -111,7 +155,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
     return it == step_ends.end() ? 0 : it->second;
   };
 
-  TrackingController controller(m, arm, setup.tracking);
+  TrackingController controller(m, arm, setup.tracking, compensator);
   JointPlan plan;
   ActiveControl active;
   active.data = d;
@@ -124,6 +168,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
   const long ticks = std::lround(setup.duration / dt);
   Sample sample;
   sample.floating = arm.floating;
+  sample.compensated = compensator != nullptr;
   sample.data = d;
   PlannerState state;
   Eigen::VectorXd qd_ref, qdd_ref;
@@ -135,9 +180,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
 
       // 1. re-plan when the plan runs out
       if (plan.size() == 0 || d->time >= plan.end_time() - 0.5 * dt) {
-        state.time = d->time;
-        state.qpos = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
-        state.qvel = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+        ToPlannerState(m, arm, d, ps.model, plan_arm, &state);
         if (setup.check_planner_isolation) {
           snapshot.assign(static_cast<const char*>(d->buffer),
                           static_cast<const char*>(d->buffer) + d->nbuffer);
@@ -170,7 +213,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
         sample.qdd(i) = d->qacc[arm.dofs[i]];
       }
       plan.Evaluate(d->time, &sample.q_ref, &qd_ref, &qdd_ref);
-      sample.reaction = MeasuredReaction(d, arm);
+      sample.reaction = MeasuredBaseReaction(m, d, arm);
       sample.cost = ReactionCost(sample.reaction, ps.w_force, ps.w_moment);
       if (arm.floating) sample.base = MeasureBaseMotion(d, arm, base_p0, base_R0);
       PoseSample ref = ps.path->Evaluate(d->time);
@@ -191,6 +234,36 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
       }
       planner.Diagnostics(d->time, &sample.diagnostics);
       sample.step_end = step_end_at(k);
+      if (compensator) {
+        // saturation since the last tick (the previous step's stages and this forward)
+        std::string saturation = controller.TakeSaturation();
+        sample.saturated = !saturation.empty();
+        if (sample.saturated) {
+          if (result.saturated_ticks++ == 0) {
+            result.first_saturation_t = d->time;
+            result.first_saturation = saturation;
+          }
+          if (setup.stop_on_saturation) {
+            throw RunError("device saturated at t = " + std::to_string(d->time) + " s: " + saturation);
+          }
+        }
+        sample.arm_reaction = MeasuredArmReaction(d, arm);
+        const int na = arm.n_aux(), nt = static_cast<int>(arm.thrusters.size());
+        sample.aux_q.resize(na);
+        sample.aux_qd.resize(na);
+        sample.aux_qdd.resize(na);
+        sample.aux_ctrl.resize(na);
+        for (int i = 0; i < na; ++i) {
+          sample.aux_q(i) = d->qpos[arm.aux_qpos[i]];
+          sample.aux_qd(i) = d->qvel[arm.aux_dofs[i]];
+          sample.aux_qdd(i) = d->qacc[arm.aux_dofs[i]];
+          sample.aux_ctrl(i) = d->ctrl[arm.aux_actuators[i]];
+        }
+        sample.thrust.resize(nt);
+        for (int i = 0; i < nt; ++i) sample.thrust(i) = d->ctrl[arm.thrusters[i]];
+        compensator->Diagnostics(&sample.compensator_diagnostics);
+        compensator->Observe(d->time, sample.reaction, sample.saturated);
+      }
       for (RunObserver* o : observers) o->OnSample(sample);
       if (k == ticks) break;
 

@@ -5,8 +5,12 @@
 //   1. re-plan if t reached the current plan's end (the planner sees a copy of the state);
 //   2. mj_forward: the control callback computes the torques; sensors and qacc describe t;
 //   3. fail on any MuJoCo warning or non-finite number;
-//   4. measure and hand a Sample to every observer;
+//   4. measure, let the compensator (if any) observe the measured reaction, and hand a Sample
+//      to every observer;
 //   5. mj_step (RK4 or Euler, as the model says) to t + dt.
+// With a compensated strategy the simulated model (devices, thrusters or a second arm on the
+// base) differs from the planner's model (the arm alone): the planner sees the arm joints of the
+// simulated state mapped into its model, and a floating base's pose only if its model floats.
 // Observers (CSV log, summary, renderers) never change the simulation.
 #ifndef BASEREACT_CORE_RUNNER_H_
 #define BASEREACT_CORE_RUNNER_H_
@@ -19,6 +23,7 @@
 #include <vector>
 
 #include "core/arm.h"
+#include "core/compensator.h"
 #include "core/controller.h"
 #include "core/planner.h"
 #include "core/reaction.h"
@@ -27,7 +32,11 @@ namespace basereact {
 
 struct RunSetup {
   const mjModel* model = nullptr;  // the caller owns it; its options (timestep, integrator) hold
+  const ArmIndex* arm = nullptr;   // index of `model`; null: planner.arm (the same model)
   PlannerSetup planner;            // model, arm, path, task, locked, initial state, weights
+  Eigen::VectorXd qpos0, qvel0;    // initial state of `model`; empty: planner.qpos0/qvel0
+  Compensator* compensator = nullptr;  // compensated strategies; Reset by Run
+  bool stop_on_saturation = false;     // end the run (failed, with the reason) on saturation
   double duration = 0;             // simulated time (s): the maneuver plus any hold after it
   TrackingGains tracking;
   // Fail the run if a planner call changes the simulated mjData (a byte-wise comparison of its
@@ -50,12 +59,23 @@ struct Sample {
   double ori_err = 0;              // orientation error on the task's rotation rows (rad)
   std::vector<double> diagnostics; // planner diagnostics (Planner::DiagnosticNames)
   int step_end = 0;                // i >= 1 at PlannerSetup::StepEndTick(i), else 0
+
+  // compensated strategies only
+  bool compensated = false;
+  Wrench arm_reaction;                 // the arm's own measured reaction (reaction.h)
+  Eigen::VectorXd aux_q, aux_qd, aux_qdd;  // auxiliary joints (rad or m, /s, /s^2)
+  Eigen::VectorXd aux_ctrl, thrust;    // their motor commands and the thrusts (N m, N)
+  bool saturated = false;              // a device limit acted or a command was clipped
+  std::vector<double> compensator_diagnostics;
 };
 
 struct RunInfo {
   const RunSetup* setup = nullptr;
   std::vector<std::string> diagnostic_names;
   std::vector<std::pair<std::string, std::string>> planner_info;
+  std::vector<std::string> compensator_diagnostic_names;
+  std::vector<std::pair<std::string, std::string>> compensator_info;
+  const ArmIndex* arm = nullptr;  // the simulated model's index
 };
 
 struct RunResult {
@@ -66,6 +86,9 @@ struct RunResult {
   double plan_wall_s = 0;      // inside Planner::Plan
   int plan_calls = 0;
   long sim_steps = 0;
+  long saturated_ticks = 0;     // ticks in which a device saturated
+  double first_saturation_t = -1;
+  std::string first_saturation;  // what saturated first
 };
 
 class RunObserver {

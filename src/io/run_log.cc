@@ -5,15 +5,22 @@
 #include <fstream>
 
 #include "core/errors.h"
+#include "core/reaction.h"
 
 namespace basereact {
 
-std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics) {
+std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics,
+                                    const mjModel* m,
+                                    const std::vector<std::string>& compensator_diagnostics) {
   std::vector<std::string> c = {"t"};
   for (const char* prefix : {"q_", "qd_", "qdd_"}) {
     for (const std::string& n : arm.names) c.push_back(prefix + n);
+    for (const std::string& n : arm.aux_names) c.push_back(prefix + n);  // devices, arm 2
   }
   for (const char* n : {"fx", "fy", "fz", "mx", "my", "mz"}) c.push_back(n);
+  if (arm.compensated()) {
+    for (const char* n : {"arm_fx", "arm_fy", "arm_fz", "arm_mx", "arm_my", "arm_mz"}) c.push_back(n);
+  }
   if (arm.floating) {
     for (const char* n : {"base_x", "base_y", "base_z", "base_rx", "base_ry", "base_rz", "base_ax",
                           "base_ay", "base_az", "base_alx", "base_aly", "base_alz"}) {
@@ -27,7 +34,17 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
   // diagnostics: the run loop's, then the planner's
   for (const std::string& n : arm.names) c.push_back("qref_" + n);
   c.push_back("step_end");
+  if (arm.compensated()) {
+    auto actuator = [&](int a) {
+      const char* name = m ? mj_id2name(m, mjOBJ_ACTUATOR, a) : nullptr;
+      return std::string("u_") + (name ? name : "actuator" + std::to_string(a));
+    };
+    for (int a : arm.aux_actuators) c.push_back(actuator(a));
+    for (int a : arm.thrusters) c.push_back(actuator(a));
+    c.push_back("saturated");
+  }
   for (const std::string& n : diagnostics) c.push_back(n);
+  for (const std::string& n : compensator_diagnostics) c.push_back(n);
   return c;
 }
 
@@ -40,7 +57,8 @@ CsvLog::~CsvLog() {
 void CsvLog::OnStart(const RunInfo& info) {
   file_ = std::fopen(path_.c_str(), "w");
   if (!file_) throw InputError(path_.string() + ": cannot write");
-  std::vector<std::string> columns = LogColumns(*info.setup->planner.arm, info.diagnostic_names);
+  std::vector<std::string> columns = LogColumns(*info.arm, info.diagnostic_names, info.setup->model,
+                                                info.compensator_diagnostic_names);
   std::fputs(fmt::format("{}\n", fmt::join(columns, ",")).c_str(), file_);
   std::fflush(file_);
 }
@@ -57,10 +75,17 @@ void CsvLog::WriteRow(const Sample& s) {
   };
   add(s.t);
   add_vec(s.q);
+  add_vec(s.aux_q);
   add_vec(s.qd);
+  add_vec(s.aux_qd);
   add_vec(s.qdd);
+  add_vec(s.aux_qdd);
   add_vec(s.reaction.force);
   add_vec(s.reaction.moment);
+  if (s.compensated) {
+    add_vec(s.arm_reaction.force);
+    add_vec(s.arm_reaction.moment);
+  }
   if (s.floating) {
     add_vec(s.base.displacement);
     add_vec(s.base.rotation);
@@ -74,7 +99,13 @@ void CsvLog::WriteRow(const Sample& s) {
   add(s.cost);
   add_vec(s.q_ref);
   add(s.step_end);
+  if (s.compensated) {
+    add_vec(s.aux_ctrl);
+    add_vec(s.thrust);
+    add(s.saturated ? 1 : 0);
+  }
   add_vec(s.diagnostics);
+  add_vec(s.compensator_diagnostics);
   line_ += '\n';
   std::fputs(line_.c_str(), file_);
   std::fflush(file_);
@@ -93,14 +124,63 @@ void CsvLog::OnFinish(const RunResult& /*result*/) {
   file_ = nullptr;
 }
 
+void SummaryStats::Channel::Add(double v, double dt, bool first) {
+  if (first) {
+    min = max = v;
+  } else {
+    abs_integral += 0.5 * dt * (std::abs(v) + std::abs(last));
+  }
+  peak_abs = std::max(peak_abs, std::abs(v));
+  min = std::min(min, v);
+  max = std::max(max, v);
+  last = final = v;
+}
+
+void SummaryStats::OnStart(const RunInfo& info) {
+  const ArmIndex& arm = *info.arm;
+  compensated_ = arm.compensated();
+  w_force_ = info.setup->planner.w_force;
+  w_moment_ = info.setup->planner.w_moment;
+  if (!compensated_) return;
+  const mjModel* m = info.setup->model;
+  auto name = [&](mjtObj type, int id) {
+    const char* n = mj_id2name(m, type, id);
+    return std::string(n ? n : "unnamed");
+  };
+  for (const std::string& n : arm.aux_names) {
+    aux_q_.push_back({n});
+    aux_qd_.push_back({n});
+  }
+  for (int a : arm.aux_actuators) aux_ctrl_.push_back({name(mjOBJ_ACTUATOR, a)});
+  for (int a : arm.thrusters) thrust_.push_back({name(mjOBJ_ACTUATOR, a)});
+  for (const std::string& n : info.compensator_diagnostic_names) diagnostics_.push_back({n});
+}
+
 void SummaryStats::OnSample(const Sample& s) {
   // running peaks and integrals (trapezoidal in time)
   double f = s.reaction.force.norm(), m = s.reaction.moment.norm();
+  double dt = samples_ == 0 ? 0 : s.t - t_last_;
   if (samples_ == 0) {
     t_first_ = s.t;
   } else {
-    double dt = s.t - t_last_;
     cost_integral_ += 0.5 * dt * (s.cost + cost_last_);
+  }
+  if (compensated_) {
+    double arm_cost = ReactionCost(s.arm_reaction, w_force_, w_moment_);
+    if (samples_ > 0) arm_cost_integral_ += 0.5 * dt * (arm_cost + arm_cost_last_);
+    arm_cost_last_ = arm_cost;
+    arm_peak_force_ = std::max(arm_peak_force_, s.arm_reaction.force.norm());
+    arm_peak_moment_ = std::max(arm_peak_moment_, s.arm_reaction.moment.norm());
+    const bool first = samples_ == 0;
+    for (size_t i = 0; i < aux_q_.size(); ++i) {
+      aux_q_[i].Add(s.aux_q(i), dt, first);
+      aux_qd_[i].Add(s.aux_qd(i), dt, first);
+      aux_ctrl_[i].Add(s.aux_ctrl(i), dt, first);
+    }
+    for (size_t i = 0; i < thrust_.size(); ++i) thrust_[i].Add(s.thrust(i), dt, first);
+    for (size_t i = 0; i < diagnostics_.size() && i < s.compensator_diagnostics.size(); ++i) {
+      diagnostics_[i].Add(s.compensator_diagnostics[i], dt, first);
+    }
   }
   ++samples_;
   t_last_ = s.t;
@@ -149,6 +229,37 @@ nlohmann::json SummaryStats::ToJson() const {
     j["base_max_rotation"] = max_base_rot_;
     j["base_peak_lin_acc"] = peak_base_acc_;
     j["base_peak_ang_acc"] = peak_base_alpha_;
+  }
+  if (compensated_) {
+    // what the compensator cancelled, and what it cost
+    j["arm_peak_force"] = arm_peak_force_;
+    j["arm_peak_moment"] = arm_peak_moment_;
+    j["arm_cost_integral"] = arm_cost_integral_;
+    nlohmann::json joints = nlohmann::json::object(), thrusters = nlohmann::json::object();
+    for (size_t i = 0; i < aux_q_.size(); ++i) {
+      joints[aux_q_[i].name] = {{"peak_abs_q", aux_q_[i].peak_abs},      {"final_q", aux_q_[i].final},
+                                {"peak_abs_qd", aux_qd_[i].peak_abs},    {"final_qd", aux_qd_[i].final},
+                                {"motor", aux_ctrl_[i].name},            {"peak_abs_ctrl", aux_ctrl_[i].peak_abs},
+                                {"ctrl_abs_integral", aux_ctrl_[i].abs_integral}};
+    }
+    double impulse = 0;
+    for (const Channel& c : thrust_) {
+      thrusters[c.name] = {{"peak_abs_ctrl", c.peak_abs}, {"impulse", c.abs_integral}};
+      impulse += c.abs_integral;
+    }
+    j["device_joints"] = joints;
+    if (!thrust_.empty()) {
+      j["thrusters"] = thrusters;
+      j["thruster_impulse"] = impulse;
+    }
+    nlohmann::json diag = nlohmann::json::object();
+    for (const Channel& c : diagnostics_) {
+      diag[c.name] = {{"min", c.min}, {"max", c.max}, {"peak_abs", c.peak_abs}, {"final", c.final}};
+    }
+    j["compensator_diagnostics"] = diag;
+    j["saturation"] = {{"ticks", result_.saturated_ticks},
+                       {"first_t", result_.first_saturation_t},
+                       {"first", result_.first_saturation}};
   }
   j["plan_calls"] = result_.plan_calls;
   j["plan_time_per_step_us"] =

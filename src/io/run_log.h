@@ -14,8 +14,11 @@
 
 namespace basereact {
 
-// Column names of log.csv for an arm, in order (README, "log.csv").
-std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics);
+// Column names of log.csv for a model, in order (README, "log.csv"). `m` names the actuators of
+// compensated models (may be null otherwise).
+std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics,
+                                    const mjModel* m = nullptr,
+                                    const std::vector<std::string>& compensator_diagnostics = {});
 
 // Writes log.csv: every `every`-th sample, and always the last. Rows are flushed as written so a
 // crash or a kill loses at most the row being written.
@@ -41,6 +44,7 @@ class CsvLog : public RunObserver {
 // Accumulates the run's statistics of the measured base reaction and tracking.
 class SummaryStats : public RunObserver {
  public:
+  void OnStart(const RunInfo& info) override;
   void OnSample(const Sample& sample) override;
   void OnFinish(const RunResult& result) override { result_ = result; }
 
@@ -54,6 +58,10 @@ class SummaryStats : public RunObserver {
   double max_path_err() const { return max_path_err_; }
   double max_ori_err() const { return max_ori_err_; }
   double final_joint_speed() const { return final_joint_speed_; }
+  // compensated strategies: the arm's own reaction, which the compensator cancels
+  double arm_cost_integral() const { return arm_cost_integral_; }
+  double arm_peak_force() const { return arm_peak_force_; }
+  double arm_peak_moment() const { return arm_peak_moment_; }
 
  private:
   long samples_ = 0;
@@ -64,6 +72,17 @@ class SummaryStats : public RunObserver {
   double max_base_disp_ = 0, max_base_rot_ = 0, peak_base_acc_ = 0, peak_base_alpha_ = 0;
   bool floating_ = false;
   RunResult result_;
+
+  // compensated strategies: devices' effort and state (README, "summary.json")
+  struct Channel {
+    std::string name;
+    double peak_abs = 0, abs_integral = 0, last = 0, final = 0, min = 0, max = 0;
+    void Add(double v, double dt, bool first);
+  };
+  bool compensated_ = false;
+  double w_force_ = 1, w_moment_ = 1;
+  double arm_cost_integral_ = 0, arm_cost_last_ = 0, arm_peak_force_ = 0, arm_peak_moment_ = 0;
+  std::vector<Channel> aux_q_, aux_qd_, aux_ctrl_, thrust_, diagnostics_;
 };
 
 // Writes `value` to `path` atomically (temporary file, then rename).

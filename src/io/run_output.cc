@@ -67,6 +67,14 @@ RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& ou
   nlohmann::json info = nlohmann::json::object();
   for (const auto& [key, value] : run->planner->Info()) info[key] = value;
   j["planner_info"] = info;
+  if (scenario.compensated) {
+    j["arm_planner"] = scenario.arm_planner;
+    j["plan_model"] = scenario.plan_model.string();
+    j["added_mass"] = AddedMass(run->model.get(), run->arm);
+    nlohmann::json cinfo = nlohmann::json::object();
+    for (const auto& [key, value] : run->compensator->Info()) cinfo[key] = value;
+    j["compensator_info"] = cinfo;
+  }
   j.update(stats.ToJson());
   WriteFileAtomically(out / "summary.json", j.dump(2) + "\n");
 

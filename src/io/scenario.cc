@@ -142,8 +142,23 @@ void CheckPlannerTables(const toml::table* planners, const std::string& file) {
     const PlannerEntry& entry = FindPlanner(n);
     if (!node.is_table()) throw InputError(file + ": [planners." + n + "] must be a table");
     Params settings(node.as_table(), file + ": [planners." + n + "]");
-    entry.make(settings);
+    if (entry.compensated()) {
+      entry.make_compensated(settings);
+    } else {
+      entry.make(settings);
+    }
   }
+}
+
+// Settings table of strategy `name` (may be null).
+const toml::table* StrategyTable(const Scenario& s, const std::string& name) {
+  const toml::table* planners = s.table["planners"].as_table();
+  return planners ? (*planners)[name].as_table() : nullptr;
+}
+
+CompensatedStrategy MakeCompensated(const Scenario& s) {
+  Params params(StrategyTable(s, s.planner), s.file.string() + ": [planners." + s.planner + "]");
+  return FindPlanner(s.planner).make_compensated(params);
 }
 
 }  // namespace
@@ -188,14 +203,47 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
   s.base = top.String("base", "mounted");
   s.planner = top.String("planner", "pseudoinverse");
   std::string model = top.String("model", "");
+  std::string plan_model = top.String("plan_model", "");
   if (s.base != "mounted" && s.base != "floating") top.Fail("base", "mounted or floating");
+  const PlannerEntry& strategy = FindPlanner(s.planner);
+  s.compensated = strategy.compensated();
+  s.arm_planner = s.planner;
+  CheckPlannerTables(top.Table("planners"), file);
+  if (s.compensated) {
+    CompensatedStrategy c = MakeCompensated(s);
+    s.arm_planner = c.common.arm_planner;
+    s.variant = c.variant;
+    if (FindPlanner(s.arm_planner).compensated()) {
+      throw InputError(file + ": [planners." + s.planner + "] arm_planner must be an arm planner, not '" +
+                       s.arm_planner + "'");
+    }
+    if (s.variant == "thrusters" && s.base != "floating") {
+      throw InputError(file + ": thrusters are modelled on floating bases only (MuJoCo applies no "
+                       "force from a site actuator on a welded base); use base = \"floating\"");
+    }
+  }
+  auto resolve = [&](const std::string& path) {
+    return fs::path(path).is_absolute() ? fs::path(path) : s.file.parent_path() / path;
+  };
   if (model.empty()) {
     if (s.arm.empty()) top.Fail("arm", "give arm (model family) or model (an MJCF path)");
-    s.model = DataDir() / "models" / (s.arm + "_" + s.base + ".xml");
+    std::string suffix = s.compensated ? "_" + s.variant : "";
+    s.model = DataDir() / "models" / (s.arm + "_" + s.base + suffix + ".xml");
   } else {
-    s.model = fs::path(model).is_absolute() ? fs::path(model) : s.file.parent_path() / model;
+    s.model = resolve(model);
   }
-  FindPlanner(s.planner);
+  if (s.compensated) {
+    if (!plan_model.empty()) {
+      s.plan_model = resolve(plan_model);
+    } else if (!s.arm.empty()) {
+      s.plan_model = DataDir() / "models" / (s.arm + "_mounted.xml");
+    } else {
+      top.Fail("plan_model", "a compensated strategy with an explicit model needs plan_model "
+                             "(the arm alone) or arm");
+    }
+  } else if (!plan_model.empty()) {
+    top.Fail("plan_model", "only compensated strategies (base-actuators, balancing-arm) use it");
+  }
 
   // tables
   auto table = [&](const char* key, void (*parse)(Params&, Scenario*), bool required) {
@@ -210,7 +258,6 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
   table("plan", ParsePlan, false);
   table("control", ParseControl, false);
   table("floating", ParseFloating, false);
-  CheckPlannerTables(top.Table("planners"), file);
   top.Finish();
   return s;
 }
@@ -221,7 +268,7 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   const Scenario& s = run->scenario;
   const std::string file = s.file.string();
 
-  // model and its options
+  // the simulated model and its options
   run->model = LoadModel(s.model);
   mjModel* m = run->model.get();
   run->arm = IndexArm(m);
@@ -229,11 +276,35 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   if (arm.floating != (s.base == "floating")) {
     throw InputError(s.model.string() + ": model base does not match base = '" + s.base + "'");
   }
-  m->opt.timestep = s.dt;
-  m->opt.integrator = s.integrator == "RK4" ? mjINT_RK4 : mjINT_EULER;
-  if (arm.floating) {
-    if (s.base_mass) m->body_mass[arm.base_body] = *s.base_mass;
-    if (s.base_inertia) mju_copy(m->body_inertia + 3 * arm.base_body, s.base_inertia->data(), 3);
+  if (arm.compensated() != s.compensated) {
+    throw InputError(s.model.string() + (s.compensated
+        ? ": strategy '" + s.planner + "' needs a model with its devices or second arm"
+        : ": this model has devices, thrusters or a second arm; run it with base-actuators or "
+          "balancing-arm"));
+  }
+  auto apply_options = [&](mjModel* model, const ArmIndex& index) {
+    model->opt.timestep = s.dt;
+    model->opt.integrator = s.integrator == "RK4" ? mjINT_RK4 : mjINT_EULER;
+    if (index.floating) {
+      if (s.base_mass) model->body_mass[index.base_body] = *s.base_mass;
+      if (s.base_inertia) mju_copy(model->body_inertia + 3 * index.base_body, s.base_inertia->data(), 3);
+    }
+  };
+  apply_options(m, arm);
+
+  // the planner's model: the arm alone (compensated strategies), else the simulated model
+  const mjModel* pm = m;
+  const ArmIndex* plan_arm = &run->arm;
+  if (s.compensated) {
+    run->plan_model = LoadModel(s.plan_model);
+    run->plan_arm = IndexArm(run->plan_model.get());
+    if (run->plan_arm.compensated() || run->plan_arm.names != arm.names) {
+      throw InputError(s.plan_model.string() + ": plan_model must be the arm of " +
+                       s.model.filename().string() + " alone (same joints, no devices)");
+    }
+    apply_options(run->plan_model.get(), run->plan_arm);
+    pm = run->plan_model.get();
+    plan_arm = &run->plan_arm;
   }
 
   // initial configuration: given angles, or IK to the task's start pose from a seed
@@ -284,15 +355,36 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
     throw InputError(file + ": [task]: " + e.what());
   }
 
-  // planner and run setup
-  const toml::table* planners = s.table["planners"].as_table();
-  const toml::table* settings = planners ? (*planners)[s.planner].as_table() : nullptr;
-  Params params(settings, file + ": [planners." + s.planner + "]");
-  run->planner = FindPlanner(s.planner).make(params);
+  // the arm planner (the strategy itself, or the one a compensated strategy runs)
+  Params params(StrategyTable(s, s.arm_planner), file + ": [planners." + s.arm_planner + "]");
+  run->planner = FindPlanner(s.arm_planner).make(params);
 
+  // compensator: its auxiliary joints start where it wants them
+  if (s.compensated) {
+    CompensatedStrategy c = MakeCompensated(s);
+    run->compensator = std::move(c.compensator);
+    run->setup.compensator = run->compensator.get();
+    run->setup.stop_on_saturation = c.common.stop_on_saturation;
+    CompensatorSetup cs;
+    cs.model = m;
+    cs.arm = &run->arm;
+    cs.w_force = s.w_force;
+    cs.w_moment = s.w_moment;
+    cs.dt = s.dt;
+    run->compensator->Reset(cs);
+    Eigen::VectorXd aux = run->compensator->InitialAux();
+    for (int i = 0; i < arm.n_aux(); ++i) qpos(arm.aux_qpos[i]) = aux(i);
+  }
+
+  // run setup; the planner sees its model's coordinates
+  Eigen::VectorXd plan_qpos = qpos;
+  if (pm != m) {
+    plan_qpos = Eigen::Map<const Eigen::VectorXd>(pm->qpos0, pm->nq);
+    for (int i = 0; i < arm.n(); ++i) plan_qpos(plan_arm->qpos[i]) = qpos(arm.qpos[i]);
+  }
   PlannerSetup& ps = run->setup.planner;
-  ps.model = m;
-  ps.arm = &run->arm;
+  ps.model = pm;
+  ps.arm = plan_arm;
   ps.path = run->path.get();
   ps.task = s.space;
   ps.locked.assign(arm.n(), false);
@@ -302,9 +394,12 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   ps.w_force = s.w_force;
   ps.w_moment = s.w_moment;
   ps.gains = s.path_gains;
-  ps.qpos0 = qpos;
-  ps.qvel0 = Eigen::VectorXd::Zero(m->nv);
+  ps.qpos0 = plan_qpos;
+  ps.qvel0 = Eigen::VectorXd::Zero(pm->nv);
   run->setup.model = m;
+  run->setup.arm = &run->arm;
+  run->setup.qpos0 = qpos;
+  run->setup.qvel0 = Eigen::VectorXd::Zero(m->nv);
   run->setup.duration = run->path->duration() + s.hold;
   run->setup.tracking = s.tracking;
   return run;

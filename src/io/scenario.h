@@ -13,6 +13,7 @@
 
 #include <toml++/toml.h>
 
+#include "core/compensator.h"
 #include "core/controller.h"
 #include "core/kinematics.h"
 #include "core/model.h"
@@ -30,8 +31,14 @@ struct Scenario {
   std::string description;
   std::string arm;              // model family: planar3, planar4, planar5, spatial7
   std::string base;             // mounted | floating
-  std::filesystem::path model;  // MJCF run (default models/<arm>_<base>.xml)
-  std::string planner;
+  std::filesystem::path model;  // MJCF run (default models/<arm>_<base>[_<variant>].xml)
+  std::string planner;          // the strategy: an arm planner or a compensated strategy
+  // compensated strategies (planners.h): the arm planner they run, their model variant, and the
+  // planner's model of the arm (key plan_model, default models/<arm>_mounted.xml)
+  bool compensated = false;
+  std::string arm_planner;      // == planner for arm planners
+  std::string variant;
+  std::filesystem::path plan_model;
 
   // [initial]
   std::vector<double> q_deg;        // initial joint angles (deg), or
@@ -74,8 +81,11 @@ Scenario LoadScenario(const std::string& name_or_path,
 // planner and the run setup (which points into this object, so it is not copyable).
 struct PreparedRun {
   Scenario scenario;
-  ModelPtr model;
-  ArmIndex arm;
+  ModelPtr model;   // the simulated model
+  ArmIndex arm;     // its index
+  ModelPtr plan_model;  // compensated strategies: the arm alone, the planner's model
+  ArmIndex plan_arm;
+  std::unique_ptr<Compensator> compensator;
   std::unique_ptr<CartesianPath> path;
   std::unique_ptr<Planner> planner;
   RunSetup setup;

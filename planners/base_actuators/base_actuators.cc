@@ -1,0 +1,125 @@
+#include "planners/base_actuators/base_actuators.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "core/errors.h"
+
+namespace basereact {
+
+BaseActuatorsSettings BaseActuatorsSettings::Parse(Params& p, const CompensatedSettings& common) {
+  BaseActuatorsSettings s;
+  s.cancel = common.cancel;
+  s.devices = p.String("devices", s.devices);
+  if (s.devices != "momentum" && s.devices != "thrusters") p.Fail("devices", "momentum or thrusters");
+  s.wheel_max_speed = p.Number("wheel_max_speed", s.wheel_max_speed);
+  if (!(s.wheel_max_speed > 0)) p.Fail("wheel_max_speed", "must be > 0");
+  s.stroke_margin = p.Number("stroke_margin", s.stroke_margin);
+  if (!(s.stroke_margin >= 0)) p.Fail("stroke_margin", "must be >= 0");
+  return s;
+}
+
+void BaseActuatorsCompensator::Reset(const CompensatorSetup& setup) {
+  setup_ = setup;
+  const mjModel* m = setup.model;
+  const ArmIndex& arm = *setup.arm;
+  if (settings_.devices == "momentum" && (arm.n_aux() == 0 || !arm.thrusters.empty())) {
+    throw InputError("base-actuators (devices = momentum) needs a model with wheels and proof "
+                     "masses and no thrusters (models/*_devices.xml)");
+  }
+  if (settings_.devices == "thrusters" && (arm.thrusters.empty() || arm.n_aux() != 0)) {
+    throw InputError("base-actuators (devices = thrusters) needs a model with thrusters only "
+                     "(models/*_floating_thrusters.xml)");
+  }
+  canceller_.Reset(setup, settings_.cancel);
+
+  // per device: inertia about its axis (wheels) or mass (proof masses), braking capability
+  spin_inertia_.assign(arm.n_aux(), 0);
+  brake_accel_.assign(arm.n_aux(), std::numeric_limits<double>::infinity());
+  momentum_.assign(arm.n_aux(), 0);
+  for (int i = 0; i < arm.n_aux(); ++i) {
+    const int j = arm.aux_joints[i], b = m->jnt_bodyid[j], a = arm.aux_actuators[i];
+    double inertia = m->body_mass[b];
+    if (m->jnt_type[j] == mjJNT_HINGE) {
+      // axis in the body's inertial frame: rotate by the inverse of body_iquat
+      double q_inv[4], axis[3];
+      mju_negQuat(q_inv, m->body_iquat + 4 * b);
+      mju_rotVecQuat(axis, m->jnt_axis + 3 * j, q_inv);
+      inertia = 0;
+      for (int k = 0; k < 3; ++k) inertia += m->body_inertia[3 * b + k] * axis[k] * axis[k];
+    }
+    inertia += m->dof_armature[arm.aux_dofs[i]];
+    spin_inertia_[i] = inertia;
+    if (m->actuator_ctrllimited[a]) {
+      double limit = std::min(-m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
+      brake_accel_[i] = 0.5 * limit / inertia;
+    }
+  }
+}
+
+Eigen::VectorXd BaseActuatorsCompensator::InitialAux() const {
+  return Eigen::VectorXd::Zero(setup_.arm->n_aux());
+}
+
+void BaseActuatorsCompensator::Command(const double* qpos, const double* qvel,
+                                       const Eigen::VectorXd& qdd_arm, CompensatorCommand* out) {
+  const mjModel* m = setup_.model;
+  const ArmIndex& arm = *setup_.arm;
+  canceller_.Solve(qpos, qvel, qdd_arm, out);
+
+  // device limits
+  for (int i = 0; i < arm.n_aux(); ++i) {
+    const int j = arm.aux_joints[i];
+    const double q = qpos[arm.aux_qpos[i]], v = qvel[arm.aux_dofs[i]];
+    double& a = out->qdd_aux(i);
+    momentum_[i] = spin_inertia_[i] * v;
+    if (m->jnt_type[j] == mjJNT_HINGE) {
+      // wheel speed: no acceleration that speeds a wheel at its limit further up
+      if (std::abs(v) >= settings_.wheel_max_speed && a * v > 0) {
+        a = 0;
+        out->limit = arm.aux_names[i] + " at its speed limit";
+      }
+    } else if (m->jnt_limited[j]) {
+      // proof-mass stroke: brake when it could no longer stop before the margin
+      const double hi = m->jnt_range[2 * j + 1] - settings_.stroke_margin;
+      const double lo = m->jnt_range[2 * j] + settings_.stroke_margin;
+      const double dir = v > 0 ? 1 : -1;
+      const double room = dir > 0 ? hi - q : q - lo;
+      const double need = v * v / (2 * std::max(room, 1e-9));
+      if ((need >= brake_accel_[i] && dir * a > -need) || (room <= 0 && dir * a > 0)) {
+        a = -dir * std::min(need, 2 * brake_accel_[i]);
+        out->limit = arm.aux_names[i] + " at the end of its stroke";
+      }
+    }
+  }
+}
+
+void BaseActuatorsCompensator::Observe(double /*t*/, const Wrench& measured, bool saturated) {
+  canceller_.Observe(measured, saturated);
+}
+
+std::vector<std::string> BaseActuatorsCompensator::DiagnosticNames() const {
+  std::vector<std::string> names;
+  for (const std::string& n : setup_.arm->aux_names) names.push_back("h_" + n);
+  for (const char* n : {"corr_fx", "corr_fy", "corr_fz", "corr_mx", "corr_my", "corr_mz"}) {
+    names.push_back(n);
+  }
+  return names;
+}
+
+void BaseActuatorsCompensator::Diagnostics(std::vector<double>* values) const {
+  values->assign(momentum_.begin(), momentum_.end());
+  for (int k = 0; k < 6; ++k) values->push_back(canceller_.correction()(k));
+}
+
+std::vector<std::pair<std::string, std::string>> BaseActuatorsCompensator::Info() const {
+  return {{"devices", settings_.devices},
+          {"wheel_max_speed", fmt::format("{} rad/s", settings_.wheel_max_speed)},
+          {"stroke_margin", fmt::format("{} m", settings_.stroke_margin)},
+          {"feedback_gain", fmt::format("{}", settings_.cancel.feedback_gain)},
+          {"mass_error", fmt::format("{}", settings_.cancel.mass_error)}};
+}
+
+}  // namespace basereact

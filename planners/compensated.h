@@ -1,0 +1,34 @@
+// Settings every compensated strategy shares (paper Sec. III): `base-actuators` and
+// `balancing-arm`. Such a strategy is an arm planner for the arm plus a compensator
+// (compensator.h) for what else is on the base, run on a model variant with that hardware.
+#ifndef BASEREACT_PLANNERS_COMPENSATED_H_
+#define BASEREACT_PLANNERS_COMPENSATED_H_
+
+#include <memory>
+#include <string>
+
+#include "core/cancellation.h"
+#include "core/compensator.h"
+#include "io/params.h"
+
+namespace basereact {
+
+struct CompensatedSettings {
+  std::string arm_planner = "unoptimized";  // any arm planner (planners.h), by name
+  bool stop_on_saturation = false;          // on_saturation = "stop" | "continue"
+  CancellationSettings cancel;              // feedback_gain, mass_error
+
+  // Reads arm_planner, on_saturation, feedback_gain and mass_error.
+  static CompensatedSettings Parse(Params& params);
+};
+
+// A compensated strategy built from its settings.
+struct CompensatedStrategy {
+  std::unique_ptr<Compensator> compensator;
+  CompensatedSettings common;
+  std::string variant;  // model variant: models/<arm>_<base>_<variant>.xml
+};
+
+}  // namespace basereact
+
+#endif  // BASEREACT_PLANNERS_COMPENSATED_H_
