@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev liblodepng-dev
+  python3                                        # tests: the generated models are up to date
 )
 
 missing=()

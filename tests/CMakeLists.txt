@@ -17,3 +17,7 @@ foreach(model ${MODEL_FILES})
   get_filename_component(name ${model} NAME_WE)
   add_test(NAME MujocoTestXml.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_testxml.sh ${model})
 endforeach()
+
+# The compensated model variants are generated: fail when they are out of date.
+add_test(NAME GeneratedModelsUpToDate
+  COMMAND python3 ${CMAKE_SOURCE_DIR}/models/generate_variants.py --check)

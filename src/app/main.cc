@@ -2,6 +2,7 @@
 //
 // Exit status: 0 success; 2 bad input (unknown scenario/planner/key, malformed MJCF or scenario);
 // 1 a run that started and failed (its partial log and a summary with the reason are kept).
+#include <algorithm>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -61,6 +62,39 @@ struct CompareArgs {
   std::vector<std::string> sets;
 };
 
+// Device effort of a compensated run, from its summary: added mass, wheel momentum, proof-mass
+// stroke, thruster impulse, counter-arm motion, saturation. Zeros for arm planners.
+struct Effort {
+  double added_mass = 0, wheel_momentum = 0, stroke = 0, impulse = 0, arm2_speed = 0;
+  long saturated_ticks = 0;
+  std::string text = "-";
+};
+
+Effort DeviceEffort(const nlohmann::json& j) {
+  Effort e;
+  if (!j.contains("added_mass")) return e;
+  e.added_mass = j["added_mass"];
+  for (const auto& [name, v] : j["compensator_diagnostics"].items()) {
+    if (name.rfind("h_rw_", 0) == 0) e.wheel_momentum = std::max(e.wheel_momentum, v["peak_abs"].get<double>());
+  }
+  for (const auto& [name, v] : j["device_joints"].items()) {
+    if (name.rfind("pm_", 0) == 0) e.stroke = std::max(e.stroke, v["peak_abs_q"].get<double>());
+    if (name.rfind("arm2_", 0) == 0) e.arm2_speed = std::max(e.arm2_speed, v["peak_abs_qd"].get<double>());
+  }
+  if (j.contains("thruster_impulse")) e.impulse = j["thruster_impulse"];
+  e.saturated_ticks = j["saturation"]["ticks"];
+  if (j.contains("thruster_impulse")) {
+    e.text = fmt::format("{:.3g} kg; impulse {:.3g} N s", e.added_mass, e.impulse);
+  } else if (e.arm2_speed > 0) {
+    e.text = fmt::format("{:.3g} kg; arm 2 up to {:.3g} rad/s", e.added_mass, e.arm2_speed);
+  } else {
+    e.text = fmt::format("{:.3g} kg; wheel {:.3g} N m s, stroke {:.3g} m", e.added_mass,
+                         e.wheel_momentum, e.stroke);
+  }
+  if (e.saturated_ticks > 0) e.text += fmt::format("; saturated {} ticks", e.saturated_ticks);
+  return e;
+}
+
 // Runs every scenario x planner x base into OUT/<scenario>-<planner>-<base>/ and writes
 // OUT/table.md and OUT/table.csv with the headline numbers of each run.
 int Compare(const CompareArgs& args) {
@@ -72,10 +106,12 @@ int Compare(const CompareArgs& args) {
   fs::create_directories(args.out);
   std::string md =
       "| scenario | base | planner | status | peak F (N) | peak M (N m) | int G dt | step-sum G | "
-      "max path err (m) | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      "max path err (m) | added mass, device effort | wall (s) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string csv =
       "scenario,base,planner,status,peak_force,peak_moment,rms_force,rms_moment,cost_integral,"
-      "cost_step_sum,max_path_err,max_ori_err,maneuver_time,wall_s\n";
+      "cost_step_sum,max_path_err,max_ori_err,maneuver_time,added_mass,wheel_momentum,stroke,"
+      "thruster_impulse,arm2_peak_speed,saturated_ticks,wall_s\n";
   bool all_ok = true;
   for (const std::string& scenario : scenarios) {
     for (const std::string& base : bases) {
@@ -87,18 +123,20 @@ int Compare(const CompareArgs& args) {
         std::cout << o.line << std::endl;
         const nlohmann::json& j = o.summary;
         all_ok = all_ok && o.ok;
-        md += fmt::format("| {} | {} | {} | {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.2g} | {:.2f} |\n",
+        Effort e = DeviceEffort(j);
+        md += fmt::format("| {} | {} | {} | {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.2g} | {} | {:.2f} |\n",
                           s.name, base, planner, o.ok ? "ok" : "failed", j["peak_force"].get<double>(),
                           j["peak_moment"].get<double>(), j["cost_integral"].get<double>(),
-                          j["cost_step_sum"].get<double>(), j["max_path_err"].get<double>(),
+                          j["cost_step_sum"].get<double>(), j["max_path_err"].get<double>(), e.text,
                           j["wall_s"].get<double>());
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.name, base, planner,
-                           o.ok ? "ok" : "failed", j["peak_force"].get<double>(),
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.name,
+                           base, planner, o.ok ? "ok" : "failed", j["peak_force"].get<double>(),
                            j["peak_moment"].get<double>(), j["rms_force"].get<double>(),
                            j["rms_moment"].get<double>(), j["cost_integral"].get<double>(),
                            j["cost_step_sum"].get<double>(), j["max_path_err"].get<double>(),
                            j["max_ori_err"].get<double>(), j["maneuver_time"].get<double>(),
-                           j["wall_s"].get<double>());
+                           e.added_mass, e.wheel_momentum, e.stroke, e.impulse, e.arm2_speed,
+                           e.saturated_ticks, j["wall_s"].get<double>());
       }
     }
   }

@@ -173,6 +173,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
   PlannerState state;
   Eigen::VectorXd qd_ref, qdd_ref;
   std::vector<char> snapshot;
+  std::string stop_reason;
 
   try {
     for (long k = 0; k <= ticks; ++k) {
@@ -243,9 +244,9 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
             result.first_saturation_t = d->time;
             result.first_saturation = saturation;
           }
-          if (setup.stop_on_saturation) {
-            throw RunError("device saturated at t = " + std::to_string(d->time) + " s: " + saturation);
-          }
+        }
+        if (sample.saturated && setup.stop_on_saturation) {
+          stop_reason = "device saturated at t = " + std::to_string(d->time) + " s: " + saturation;
         }
         sample.arm_reaction = MeasuredArmReaction(d, arm);
         const int na = arm.n_aux(), nt = static_cast<int>(arm.thrusters.size());
@@ -265,6 +266,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
         compensator->Observe(d->time, sample.reaction, sample.saturated);
       }
       for (RunObserver* o : observers) o->OnSample(sample);
+      if (!stop_reason.empty()) throw RunError(stop_reason);  // after logging the instant
       if (k == ticks) break;
 
       // 5. integrate to t + dt
