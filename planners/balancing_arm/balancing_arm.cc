@@ -101,22 +101,24 @@ void BalancingArmCompensator::Observe(double /*t*/, const Wrench& measured, bool
 }
 
 std::vector<std::string> BalancingArmCompensator::DiagnosticNames() const {
-  return {"arm2_limit_margin", "arm2_sigma_min", "arm2_home_dist", "corr_fx", "corr_fy",
-          "corr_fz", "corr_mx", "corr_my", "corr_mz"};
+  std::vector<std::string> names = {"arm2_limit_margin", "arm2_sigma_min", "arm2_home_dist"};
+  for (const std::string& n : ReactionCanceller::CorrectionNames()) names.push_back(n);
+  return names;
 }
 
 void BalancingArmCompensator::Diagnostics(std::vector<double>* values) const {
   values->assign({limit_margin_, canceller_.sigma_min(), home_dist_});
-  for (int k = 0; k < 6; ++k) values->push_back(canceller_.correction()(k));
+  canceller_.AppendCorrection(values);
 }
 
 std::vector<std::pair<std::string, std::string>> BalancingArmCompensator::Info() const {
   std::vector<double> deg(home_.data(), home_.data() + home_.size());
   for (double& d : deg) d /= kDeg;
-  return {{"home_deg", fmt::format("{:.4g}", fmt::join(deg, ", "))},
-          {"home_weight", fmt::format("{}", settings_.home_weight)},
-          {"feedback_gain", fmt::format("{}", settings_.cancel.feedback_gain)},
-          {"mass_error", fmt::format("{}", settings_.cancel.mass_error)}};
+  std::vector<std::pair<std::string, std::string>> info = {
+      {"home_deg", fmt::format("{:.4g}", fmt::join(deg, ", "))},
+      {"home_weight", fmt::format("{}", settings_.home_weight)}};
+  for (auto& entry : canceller_.Info()) info.push_back(std::move(entry));
+  return info;
 }
 
 }  // namespace basereact

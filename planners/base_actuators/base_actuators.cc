@@ -103,23 +103,22 @@ void BaseActuatorsCompensator::Observe(double /*t*/, const Wrench& measured, boo
 std::vector<std::string> BaseActuatorsCompensator::DiagnosticNames() const {
   std::vector<std::string> names;
   for (const std::string& n : setup_.arm->aux_names) names.push_back("h_" + n);
-  for (const char* n : {"corr_fx", "corr_fy", "corr_fz", "corr_mx", "corr_my", "corr_mz"}) {
-    names.push_back(n);
-  }
+  for (const std::string& n : ReactionCanceller::CorrectionNames()) names.push_back(n);
   return names;
 }
 
 void BaseActuatorsCompensator::Diagnostics(std::vector<double>* values) const {
   values->assign(momentum_.begin(), momentum_.end());
-  for (int k = 0; k < 6; ++k) values->push_back(canceller_.correction()(k));
+  canceller_.AppendCorrection(values);
 }
 
 std::vector<std::pair<std::string, std::string>> BaseActuatorsCompensator::Info() const {
-  return {{"devices", settings_.devices},
-          {"wheel_max_speed", fmt::format("{} rad/s", settings_.wheel_max_speed)},
-          {"stroke_margin", fmt::format("{} m", settings_.stroke_margin)},
-          {"feedback_gain", fmt::format("{}", settings_.cancel.feedback_gain)},
-          {"mass_error", fmt::format("{}", settings_.cancel.mass_error)}};
+  std::vector<std::pair<std::string, std::string>> info = {
+      {"devices", settings_.devices},
+      {"wheel_max_speed", fmt::format("{} rad/s", settings_.wheel_max_speed)},
+      {"stroke_margin", fmt::format("{} m", settings_.stroke_margin)}};
+  for (auto& entry : canceller_.Info()) info.push_back(std::move(entry));
+  return info;
 }
 
 }  // namespace basereact

@@ -56,10 +56,9 @@ class BaseActuatorsCompensator : public Compensator {
   BaseActuatorsSettings settings_;
   CompensatorSetup setup_;
   ReactionCanceller canceller_;
-  std::vector<double> spin_inertia_;  // per aux joint: kg m^2 about a hinge (0 for slides)
+  std::vector<double> spin_inertia_;  // per aux joint: kg m^2 about a hinge, kg on a slide
   std::vector<double> brake_accel_;   // per aux joint: half its motor's limit / its inertia
   std::vector<double> momentum_;      // per aux joint at the last Command: I w or m v
-  std::string last_limit_;
 };
 
 }  // namespace basereact

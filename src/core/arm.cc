@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/model.h"
 
 namespace basereact {
 namespace {
@@ -23,11 +24,6 @@ int SensorAddress(const mjModel* m, const char* name, mjtSensor type, int site) 
   return m->sensor_adr[id];
 }
 
-bool InSubtree(const mjModel* m, int body, int root) {
-  while (body > root) body = m->body_parentid[body];
-  return body == root;
-}
-
 // The motor driving joint j: a gear-1, fixed-gain, bias-free joint actuator; -1 if none.
 int JointMotor(const mjModel* m, int j, const std::string& name) {
   int found = -1;
@@ -45,6 +41,11 @@ int JointMotor(const mjModel* m, int j, const std::string& name) {
 
 }  // namespace
 
+bool InSubtree(const mjModel* m, int body, int root) {
+  while (body > root) body = m->body_parentid[body];
+  return body == root;
+}
+
 ArmIndex IndexArm(const mjModel* m) {
   ArmIndex arm;
   arm.base_body = Require(m, mjOBJ_BODY, "base", "body");
@@ -58,8 +59,7 @@ ArmIndex IndexArm(const mjModel* m) {
   // any auxiliary joints elsewhere on the base
   for (int j = 0; j < m->njnt; ++j) {
     int type = m->jnt_type[j];
-    const char* jname = mj_id2name(m, mjOBJ_JOINT, j);
-    std::string name = jname ? jname : "joint" + std::to_string(j);
+    std::string name = ObjectName(m, mjOBJ_JOINT, j);
     if (type == mjJNT_FREE) {
       if (m->jnt_bodyid[j] != arm.base_body || arm.floating) {
         throw InputError("only the body 'base' may have a free joint");
@@ -92,8 +92,7 @@ ArmIndex IndexArm(const mjModel* m) {
   }
   for (int a = 0; a < m->nu; ++a) {
     if (m->actuator_trntype[a] == mjTRN_JOINT) continue;
-    const char* aname = mj_id2name(m, mjOBJ_ACTUATOR, a);
-    std::string name = aname ? aname : "actuator" + std::to_string(a);
+    std::string name = ObjectName(m, mjOBJ_ACTUATOR, a);
     if (m->actuator_trntype[a] != mjTRN_SITE || m->actuator_trnid[2 * a + 1] >= 0 ||
         m->site_bodyid[m->actuator_trnid[2 * a]] != arm.base_body ||
         m->actuator_gaintype[a] != mjGAIN_FIXED || m->actuator_gainprm[mjNGAIN * a] != 1 ||

@@ -58,6 +58,9 @@ struct ArmIndex {
 // which devices and thrusters also act on, would not be measured).
 ArmIndex IndexArm(const mjModel* m);
 
+// Whether `body` is `root` or below it (MuJoCo numbers a parent before its children).
+bool InSubtree(const mjModel* m, int body, int root);
+
 // Mass (kg) on the base that is not the arm: devices, a counter-arm (0 for the arm models).
 double AddedMass(const mjModel* m, const ArmIndex& arm);
 

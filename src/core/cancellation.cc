@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <cmath>
+#include <fmt/format.h>
 
 #include "core/dynamics.h"
 #include "core/errors.h"
@@ -28,9 +29,7 @@ void ReactionCanceller::Reset(const CompensatorSetup& setup, const CancellationS
   // the canceller's model: the simulated one, arm links scaled by (1 + mass_error)
   model_.reset(mj_copyModel(nullptr, setup.model));
   for (int b = arm.link1_body; b < model_->nbody; ++b) {
-    int a = b;
-    while (a > arm.link1_body) a = model_->body_parentid[a];
-    if (a != arm.link1_body) continue;
+    if (!InSubtree(model_.get(), b, arm.link1_body)) continue;
     model_->body_mass[b] *= 1 + settings.mass_error;
     for (int k = 0; k < 3; ++k) model_->body_inertia[3 * b + k] *= 1 + settings.mass_error;
   }
@@ -77,6 +76,19 @@ void ReactionCanceller::Solve(const double* qpos, const double* qvel,
   out->thrust = x.tail(nt);
   out->limit.clear();
   sigma_min_ = na + nt > 0 ? Eigen::JacobiSVD<Eigen::MatrixXd>(WA).singularValues().minCoeff() : 0;
+}
+
+std::vector<std::string> ReactionCanceller::CorrectionNames() {
+  return {"corr_fx", "corr_fy", "corr_fz", "corr_mx", "corr_my", "corr_mz"};
+}
+
+void ReactionCanceller::AppendCorrection(std::vector<double>* values) const {
+  values->insert(values->end(), correction_.data(), correction_.data() + 6);
+}
+
+std::vector<std::pair<std::string, std::string>> ReactionCanceller::Info() const {
+  return {{"feedback_gain", fmt::format("{}", settings_.feedback_gain)},
+          {"mass_error", fmt::format("{}", settings_.mass_error)}};
 }
 
 void ReactionCanceller::Observe(const Wrench& measured, bool saturated) {

@@ -20,6 +20,9 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/compensator.h"
 #include "core/model.h"
@@ -51,6 +54,11 @@ class ReactionCanceller {
   void Observe(const Wrench& measured, bool saturated);
 
   const Eigen::Matrix<double, 6, 1>& correction() const { return correction_; }
+  // Diagnostic columns of the correction (corr_fx .. corr_mz), their values appended to
+  // `values`, and the settings every compensator reports (feedback_gain, mass_error).
+  static std::vector<std::string> CorrectionNames();
+  void AppendCorrection(std::vector<double>* values) const;
+  std::vector<std::pair<std::string, std::string>> Info() const;
   // Smallest singular value of W [B_aux T] at the last Solve (N or N m per unit command).
   double sigma_min() const { return sigma_min_; }
   // The predicted arm reaction r at the last Solve (world frame, about O).

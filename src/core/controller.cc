@@ -4,6 +4,7 @@
 
 #include "core/dynamics.h"
 #include "core/errors.h"
+#include "core/reaction_model.h"
 
 namespace basereact {
 
@@ -31,10 +32,7 @@ double TrackingController::Clip(int a, double u) {
   if (!model_->actuator_ctrllimited[a]) return u;
   double lo = model_->actuator_ctrlrange[2 * a], hi = model_->actuator_ctrlrange[2 * a + 1];
   if (u >= lo && u <= hi) return u;
-  if (saturation_.empty()) {
-    const char* name = mj_id2name(model_, mjOBJ_ACTUATOR, a);
-    saturation_ = std::string(name ? name : "actuator") + " at its ctrlrange";
-  }
+  if (saturation_.empty()) saturation_ = ObjectName(model_, mjOBJ_ACTUATOR, a) + " at its ctrlrange";
   return std::clamp(u, lo, hi);
 }
 
@@ -81,12 +79,11 @@ void TrackingController::ComputeCompensated(const mjData* d, const Eigen::Vector
     double u = Clip(a, command_.thrust(k));
     ctrl[a] = u;
     if (free_dofs_.empty()) continue;
-    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(s->site_xmat + 9 * site);
-    Eigen::Vector3d f = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * a) * u;
-    Eigen::Vector3d t = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * a + 3) * u;
+    Eigen::Vector3d f, t;
+    ThrusterUnitWrench(m, s, a, &f, &t);
     mj_jacSite(m, s, jacp.data(), jacr.data(), site);
     for (size_t i = 0; i < free_dofs_.size(); ++i) {
-      f_free(i) += jacp.col(free_dofs_[i]).dot(f) + jacr.col(free_dofs_[i]).dot(t);
+      f_free(i) += u * (jacp.col(free_dofs_[i]).dot(f) + jacr.col(free_dofs_[i]).dot(t));
     }
   }
 

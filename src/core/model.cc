@@ -62,6 +62,11 @@ DataPtr MakeData(const mjModel* m) {
   return DataPtr(d);
 }
 
+std::string ObjectName(const mjModel* m, int type, int id) {
+  const char* name = mj_id2name(m, type, id);
+  return name ? name : mju_type2Str(type) + std::to_string(id);
+}
+
 std::string MujocoVersion() { return mj_versionString(); }
 
 void InstallMujocoHandlers() {

@@ -30,6 +30,9 @@ ModelPtr LoadModelFromString(const std::string& xml);
 // Allocates mjData for `m`; never null.
 DataPtr MakeData(const mjModel* m);
 
+// The name of object `id` of `type` (mjtObj), or e.g. "actuator3" when it has none.
+std::string ObjectName(const mjModel* m, int type, int id);
+
 // "2.2.2": the version of the MuJoCo library linked at run time.
 std::string MujocoVersion();
 

@@ -29,10 +29,7 @@ Momentum ArmMomentum(const mjModel* m, mjData* d, const ArmIndex& arm, const dou
   mj_jacSite(m, d, jacp.data(), nullptr, arm.mount_site);
   out.vO = jacp * qd;
   for (int b = 1; b < m->nbody; ++b) {
-    // bodies in the link1 subtree
-    int a = b;
-    while (a != 0 && a != arm.link1_body) a = m->body_parentid[a];
-    if (a != arm.link1_body) continue;
+    if (!InSubtree(m, b, arm.link1_body)) continue;
 
     mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
     Eigen::Vector3d v = jacp * qd, w = jacr * qd;

@@ -33,9 +33,7 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
   RowMatrix full = RowMatrix::Zero(6, m->nv);
   RowMatrix jacp(3, m->nv), jacr(3, m->nv);
   for (int b = arm.link1_body; b < m->nbody; ++b) {
-    int a = b;
-    while (a > arm.link1_body) a = m->body_parentid[a];
-    if (a != arm.link1_body) continue;  // not in the arm's subtree
+    if (!InSubtree(m, b, arm.link1_body)) continue;
     mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
     double mass = m->body_mass[b];
     Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - O;
@@ -75,9 +73,7 @@ BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmInd
   RowMatrix full = RowMatrix::Zero(6, m->nv);
   RowMatrix jacp(3, m->nv), jacr(3, m->nv);
   for (int b = arm.base_body + 1; b < m->nbody; ++b) {
-    int a = b;
-    while (a > arm.base_body) a = m->body_parentid[a];
-    if (a != arm.base_body) continue;
+    if (!InSubtree(m, b, arm.base_body)) continue;
     mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
     Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - O;
     RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
@@ -95,13 +91,20 @@ BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmInd
   out.T.resize(6, arm.thrusters.size());
   for (size_t k = 0; k < arm.thrusters.size(); ++k) {
     const int a = arm.thrusters[k], site = m->actuator_trnid[2 * a];
-    RowMat3 R = Eigen::Map<const RowMat3>(d->site_xmat + 9 * site);
-    Eigen::Vector3d f = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * a);
-    Eigen::Vector3d t = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * a + 3);
+    Eigen::Vector3d f, t;
+    ThrusterUnitWrench(m, d, a, &f, &t);
     Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
     out.T.col(k) << f, t + (p - O).cross(f);
   }
   return out;
+}
+
+void ThrusterUnitWrench(const mjModel* m, const mjData* d, int actuator, Eigen::Vector3d* force,
+                        Eigen::Vector3d* torque) {
+  using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  RowMat3 R = Eigen::Map<const RowMat3>(d->site_xmat + 9 * m->actuator_trnid[2 * actuator]);
+  *force = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * actuator);
+  *torque = R * Eigen::Map<const Eigen::Vector3d>(m->actuator_gear + 6 * actuator + 3);
 }
 
 }  // namespace basereact

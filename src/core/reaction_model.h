@@ -58,6 +58,11 @@ struct BaseWrenchModel {
 // overwrites qacc and the acceleration stage of `d`).
 BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmIndex& arm);
 
+// Force (N) and torque (N m) per unit ctrl of thruster `actuator` (a site actuator), world
+// frame, applied at its site: R gear[0:3] and R gear[3:6], R the site's orientation.
+void ThrusterUnitWrench(const mjModel* m, const mjData* d, int actuator, Eigen::Vector3d* force,
+                        Eigen::Vector3d* torque);
+
 }  // namespace basereact
 
 #endif  // BASEREACT_CORE_REACTION_MODEL_H_

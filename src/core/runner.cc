@@ -71,29 +71,27 @@ void CheckState(const mjModel* m, const mjData* d, const ActiveControl& active, 
   }
 }
 
-// The planner's view of the simulated state: arm joints by index, the free base only when both
-// models float (a compensated strategy plans the arm on its mounted model).
-void ToPlannerState(const mjModel* sim, const ArmIndex& sim_arm, const mjData* d,
-                    const mjModel* pm, const ArmIndex& plan_arm, PlannerState* state) {
-  state->time = d->time;
+}  // namespace
+
+void ToPlannerCoordinates(const mjModel* sim, const ArmIndex& sim_arm, const double* qpos,
+                          const double* qvel, const mjModel* pm, const ArmIndex& plan_arm,
+                          Eigen::VectorXd* plan_qpos, Eigen::VectorXd* plan_qvel) {
   if (sim == pm) {
-    state->qpos = Eigen::Map<const Eigen::VectorXd>(d->qpos, sim->nq);
-    state->qvel = Eigen::Map<const Eigen::VectorXd>(d->qvel, sim->nv);
+    *plan_qpos = Eigen::Map<const Eigen::VectorXd>(qpos, sim->nq);
+    *plan_qvel = Eigen::Map<const Eigen::VectorXd>(qvel, sim->nv);
     return;
   }
-  state->qpos = Eigen::Map<const Eigen::VectorXd>(pm->qpos0, pm->nq);
-  state->qvel = Eigen::VectorXd::Zero(pm->nv);
+  *plan_qpos = Eigen::Map<const Eigen::VectorXd>(pm->qpos0, pm->nq);
+  *plan_qvel = Eigen::VectorXd::Zero(pm->nv);
   for (int i = 0; i < plan_arm.n(); ++i) {
-    state->qpos(plan_arm.qpos[i]) = d->qpos[sim_arm.qpos[i]];
-    state->qvel(plan_arm.dofs[i]) = d->qvel[sim_arm.dofs[i]];
+    (*plan_qpos)(plan_arm.qpos[i]) = qpos[sim_arm.qpos[i]];
+    (*plan_qvel)(plan_arm.dofs[i]) = qvel[sim_arm.dofs[i]];
   }
   if (plan_arm.floating && sim_arm.floating) {
-    for (int k = 0; k < 7; ++k) state->qpos(plan_arm.free_qpos + k) = d->qpos[sim_arm.free_qpos + k];
-    for (int k = 0; k < 6; ++k) state->qvel(plan_arm.free_dof + k) = d->qvel[sim_arm.free_dof + k];
+    for (int k = 0; k < 7; ++k) (*plan_qpos)(plan_arm.free_qpos + k) = qpos[sim_arm.free_qpos + k];
+    for (int k = 0; k < 6; ++k) (*plan_qvel)(plan_arm.free_dof + k) = qvel[sim_arm.free_dof + k];
   }
 }
-
-}  // namespace
 
 RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObserver*>& observers) {
   const mjModel* m = setup.model;
@@ -181,7 +179,8 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
 
       // 1. re-plan when the plan runs out
       if (plan.size() == 0 || d->time >= plan.end_time() - 0.5 * dt) {
-        ToPlannerState(m, arm, d, ps.model, plan_arm, &state);
+        state.time = d->time;
+        ToPlannerCoordinates(m, arm, d->qpos, d->qvel, ps.model, plan_arm, &state.qpos, &state.qvel);
         if (setup.check_planner_isolation) {
           snapshot.assign(static_cast<const char*>(d->buffer),
                           static_cast<const char*>(d->buffer) + d->nbuffer);

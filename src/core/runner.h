@@ -99,6 +99,14 @@ class RunObserver {
   virtual void OnFinish(const RunResult& /*result*/) {}
 };
 
+// The planner's coordinates (nq, nv of `pm`) of a state (qpos, qvel) of the simulated model
+// `sim`: a copy when the models are the same; else the arm joints by index, the free base only
+// when both models float (a compensated strategy plans the arm on its mounted model), and the
+// rest of pm's qpos0.
+void ToPlannerCoordinates(const mjModel* sim, const ArmIndex& sim_arm, const double* qpos,
+                          const double* qvel, const mjModel* pm, const ArmIndex& plan_arm,
+                          Eigen::VectorXd* plan_qpos, Eigen::VectorXd* plan_qvel);
+
 // Runs `planner` on the setup. Failures (MuJoCo warnings, NaN, planner errors) end the run with
 // result.ok = false and a reason; observers still get OnFinish. Throws InputError when the
 // planner rejects its settings at Reset.

@@ -36,8 +36,7 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
   c.push_back("step_end");
   if (arm.compensated()) {
     auto actuator = [&](int a) {
-      const char* name = m ? mj_id2name(m, mjOBJ_ACTUATOR, a) : nullptr;
-      return std::string("u_") + (name ? name : "actuator" + std::to_string(a));
+      return "u_" + (m ? ObjectName(m, mjOBJ_ACTUATOR, a) : "actuator" + std::to_string(a));
     };
     for (int a : arm.aux_actuators) c.push_back(actuator(a));
     for (int a : arm.thrusters) c.push_back(actuator(a));
@@ -133,7 +132,7 @@ void SummaryStats::Channel::Add(double v, double dt, bool first) {
   peak_abs = std::max(peak_abs, std::abs(v));
   min = std::min(min, v);
   max = std::max(max, v);
-  last = final = v;
+  last = v;
 }
 
 void SummaryStats::OnStart(const RunInfo& info) {
@@ -143,16 +142,12 @@ void SummaryStats::OnStart(const RunInfo& info) {
   w_moment_ = info.setup->planner.w_moment;
   if (!compensated_) return;
   const mjModel* m = info.setup->model;
-  auto name = [&](mjtObj type, int id) {
-    const char* n = mj_id2name(m, type, id);
-    return std::string(n ? n : "unnamed");
-  };
   for (const std::string& n : arm.aux_names) {
     aux_q_.push_back({n});
     aux_qd_.push_back({n});
   }
-  for (int a : arm.aux_actuators) aux_ctrl_.push_back({name(mjOBJ_ACTUATOR, a)});
-  for (int a : arm.thrusters) thrust_.push_back({name(mjOBJ_ACTUATOR, a)});
+  for (int a : arm.aux_actuators) aux_ctrl_.push_back({ObjectName(m, mjOBJ_ACTUATOR, a)});
+  for (int a : arm.thrusters) thrust_.push_back({ObjectName(m, mjOBJ_ACTUATOR, a)});
   for (const std::string& n : info.compensator_diagnostic_names) diagnostics_.push_back({n});
 }
 
@@ -237,8 +232,8 @@ nlohmann::json SummaryStats::ToJson() const {
     j["arm_cost_integral"] = arm_cost_integral_;
     nlohmann::json joints = nlohmann::json::object(), thrusters = nlohmann::json::object();
     for (size_t i = 0; i < aux_q_.size(); ++i) {
-      joints[aux_q_[i].name] = {{"peak_abs_q", aux_q_[i].peak_abs},      {"final_q", aux_q_[i].final},
-                                {"peak_abs_qd", aux_qd_[i].peak_abs},    {"final_qd", aux_qd_[i].final},
+      joints[aux_q_[i].name] = {{"peak_abs_q", aux_q_[i].peak_abs},      {"final_q", aux_q_[i].last},
+                                {"peak_abs_qd", aux_qd_[i].peak_abs},    {"final_qd", aux_qd_[i].last},
                                 {"motor", aux_ctrl_[i].name},            {"peak_abs_ctrl", aux_ctrl_[i].peak_abs},
                                 {"ctrl_abs_integral", aux_ctrl_[i].abs_integral}};
     }
@@ -254,7 +249,7 @@ nlohmann::json SummaryStats::ToJson() const {
     }
     nlohmann::json diag = nlohmann::json::object();
     for (const Channel& c : diagnostics_) {
-      diag[c.name] = {{"min", c.min}, {"max", c.max}, {"peak_abs", c.peak_abs}, {"final", c.final}};
+      diag[c.name] = {{"min", c.min}, {"max", c.max}, {"peak_abs", c.peak_abs}, {"final", c.last}};
     }
     j["compensator_diagnostics"] = diag;
     j["saturation"] = {{"ticks", result_.saturated_ticks},

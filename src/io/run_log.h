@@ -76,7 +76,7 @@ class SummaryStats : public RunObserver {
   // compensated strategies: devices' effort and state (README, "summary.json")
   struct Channel {
     std::string name;
-    double peak_abs = 0, abs_integral = 0, last = 0, final = 0, min = 0, max = 0;
+    double peak_abs = 0, abs_integral = 0, last = 0, min = 0, max = 0;  // last: the final value
     void Add(double v, double dt, bool first);
   };
   bool compensated_ = false;

@@ -377,12 +377,9 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   }
 
   // run setup; the planner sees its model's coordinates
-  Eigen::VectorXd plan_qpos = qpos;
-  if (pm != m) {
-    plan_qpos = Eigen::Map<const Eigen::VectorXd>(pm->qpos0, pm->nq);
-    for (int i = 0; i < arm.n(); ++i) plan_qpos(plan_arm->qpos[i]) = qpos(arm.qpos[i]);
-  }
+  const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(m->nv);
   PlannerSetup& ps = run->setup.planner;
+  ToPlannerCoordinates(m, arm, qpos.data(), qvel.data(), pm, *plan_arm, &ps.qpos0, &ps.qvel0);
   ps.model = pm;
   ps.arm = plan_arm;
   ps.path = run->path.get();
@@ -394,12 +391,10 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   ps.w_force = s.w_force;
   ps.w_moment = s.w_moment;
   ps.gains = s.path_gains;
-  ps.qpos0 = plan_qpos;
-  ps.qvel0 = Eigen::VectorXd::Zero(pm->nv);
   run->setup.model = m;
   run->setup.arm = &run->arm;
   run->setup.qpos0 = qpos;
-  run->setup.qvel0 = Eigen::VectorXd::Zero(m->nv);
+  run->setup.qvel0 = qvel;
   run->setup.duration = run->path->duration() + s.hold;
   run->setup.tracking = s.tracking;
   return run;
