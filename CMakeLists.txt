@@ -47,9 +47,21 @@ target_compile_definitions(basereact_lib PUBLIC
   BASEREACT_DATA_DIR="${CMAKE_SOURCE_DIR}"
   BASEREACT_GIT_SHA="${BASEREACT_GIT_SHA}")
 
+# ---- rendering and plots: src/render (OSMesa offscreen, lodepng, gnuplot at run time) --------
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_library(LODEPNG_LIBRARY lodepng REQUIRED)
+find_path(LODEPNG_INCLUDE_DIR lodepng.h REQUIRED)
+file(GLOB BASEREACT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/render/*.cc)
+add_library(basereact_render STATIC ${BASEREACT_RENDER_SOURCES})
+target_include_directories(basereact_render PUBLIC ${LODEPNG_INCLUDE_DIR})
+find_package(ZLIB REQUIRED)
+target_link_libraries(basereact_render PUBLIC basereact_lib PkgConfig::OSMESA ${LODEPNG_LIBRARY} ZLIB::ZLIB)
+
 # ---- command-line tool ----------------------------------------------------------
-add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc)
-target_link_libraries(basereact PRIVATE basereact_lib CLI11::CLI11)
+add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
+  ${CMAKE_SOURCE_DIR}/src/app/visuals.cc)
+target_link_libraries(basereact PRIVATE basereact_render CLI11::CLI11)
 
 if(BASEREACT_BUILD_TESTS)
   enable_testing()

@@ -31,6 +31,8 @@
     <site rgba="1 1 1 1" />
   </default>
   <worldbody>
+    <camera name="top" pos="1 1 7.846" xyaxes="1 0 0 0 1 0" fovy="45" />
+    <camera name="oblique" pos="1 -3.218 6.616" quat="0.96 0.28 0 0" fovy="45" />
     <geom name="floor" type="plane" size="6 6 0.1" pos="1 1 -0.6" material="grid" contype="0" conaffinity="0" />
     <body name="base" pos="1 1 0">
       <freejoint name="base_free" />

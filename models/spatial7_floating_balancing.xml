@@ -34,6 +34,9 @@
     <site rgba="1 1 1 1" />
   </default>
   <worldbody>
+    <camera name="iso" pos="5.017 -2.634 3.251" quat="0.72 0.44 0.24 0.48" fovy="45" />
+    <camera name="top" pos="0 0 6.533" xyaxes="1 0 0 0 1 0" fovy="45" />
+    <camera name="front" pos="6.533 0 0" quat="0.5 0.5 0.5 0.5" fovy="45" />
     <geom name="floor" type="plane" size="6 6 0.1" pos="0 0 -2.5" material="grid" contype="0" conaffinity="0" />
     <body name="base" pos="0 0 0">
       <freejoint name="base_free" />

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs basereact's Debian 12 build and test dependencies; does nothing when all are present.
-# Used by `make run`, `make test` and .ci/run. Must run as root (or with sudo) when something is missing.
+# ffmpeg is optional (MP4/GIF from rendered frames): `apt-get install ffmpeg`.
+# Used by scripts/run.sh, scripts/test.sh and .ci/run. Must run as root (or with sudo) when something is missing.
 set -euo pipefail
 
 packages=(
@@ -9,7 +10,8 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libosmesa6-dev liblodepng-dev
+  libosmesa6-dev liblodepng-dev zlib1g-dev       # offscreen rendering, PNG (src/render)
+  gnuplot-nox fonts-dejavu-core                  # plots (pngcairo, svg); one fixed font
   python3                                        # tests: the generated models are up to date
 )
 

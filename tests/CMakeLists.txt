@@ -3,7 +3,7 @@ include(GoogleTest)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(basereact_tests ${TEST_SOURCES})
-target_link_libraries(basereact_tests PRIVATE basereact_lib GTest::gtest GTest::gtest_main GTest::gmock)
+target_link_libraries(basereact_tests PRIVATE basereact_render GTest::gtest GTest::gtest_main GTest::gmock)
 target_compile_definitions(basereact_tests PRIVATE
   BASEREACT_CLI="$<TARGET_FILE:basereact>")
 add_dependencies(basereact_tests basereact)

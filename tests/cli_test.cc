@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -12,6 +14,8 @@
 
 #include "core/arm.h"
 #include "core/reaction.h"
+#include "io/log_reader.h"
+#include "render/image.h"
 #include "tests/fixture.h"
 
 namespace basereact {
@@ -73,7 +77,8 @@ std::vector<std::string> DocumentedColumns(bool floating) {
       c.push_back(n);
     }
   }
-  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "path_err",
+  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "ee_ax", "ee_ay",
+                        "ee_az", "ee_ref_ax", "ee_ref_ay", "ee_ref_az", "path_err",
                         "ori_err", "cost", "qref_j1", "qref_j2", "qref_j3", "step_end"}) {
     c.push_back(n);
   }
@@ -120,6 +125,39 @@ TEST(CliTest, RunWritesDocumentedFiles) {
                               (out / "replay").string());
     EXPECT_EQ(replay.status, 0) << replay.output;
     EXPECT_EQ(ReadJson(out / "replay" / "summary.json")["cost_integral"], s["cost_integral"]);
+  }
+}
+
+// The logged tip acceleration (MuJoCo's, mj_objectAcceleration) is the second time derivative
+// of the logged tip position, and follows the desired one (the path's), on both bases.
+TEST(CliTest, LoggedTipAccelerationIsTheTipsMotion) {
+  for (const char* base : {"mounted", "floating"}) {
+    fs::path out = TempDir(std::string("tip_acc_") + base);
+    ASSERT_EQ(RunCli(std::string("run example1 --planner pseudoinverse --base ") + base +
+                     " --out " + out.string()).status, 0);
+    RunLog log = ReadRunLog(out / "log.csv");
+    const int t = log.Require("t"), p = log.Require("ee_x"), a = log.Require("ee_ax"),
+              ref = log.Require("ee_ref_ax");
+    double peak = 0, fd_err = 0, track_err = 0;
+    for (size_t r = 1; r + 1 < log.rows.size(); ++r) {
+      const std::vector<double>&prev = log.rows[r - 1], &row = log.rows[r], &next = log.rows[r + 1];
+      const double h = row[t] - prev[t];
+      ASSERT_NEAR(next[t] - row[t], h, 1e-9);
+      Eigen::Vector3d fd, logged, desired;
+      for (int i = 0; i < 3; ++i) {
+        fd(i) = (next[p + i] - 2 * row[p + i] + prev[p + i]) / (h * h);
+        logged(i) = row[a + i];
+        desired(i) = row[ref + i];
+      }
+      peak = std::max(peak, desired.norm());
+      fd_err = std::max(fd_err, (fd - logged).norm());
+      track_err = std::max(track_err, (desired - logged).norm());
+    }
+    EXPECT_NEAR(peak, 7.0, 0.01) << base;  // example 1: a_max = 7 m/s^2
+    EXPECT_LT(fd_err, 0.02 * peak) << base;
+    EXPECT_LT(track_err, 0.05 * peak) << base;
+    std::cout << base << ": peak " << peak << " m/s^2, |fd - logged| <= " << fd_err
+              << ", |desired - logged| <= " << track_err << "\n";
   }
 }
 
@@ -200,6 +238,70 @@ TEST(CliTest, FailedRunExitsWithOne) {
   auto rows = ReadCsv(out / "log.csv");
   EXPECT_GT(rows.size(), 1u);
   EXPECT_LT(rows.size(), 700u);
+}
+
+}  // namespace
+}  // namespace basereact
+
+namespace basereact {
+namespace {
+
+// `run --frames --timelapse --plots`, then `render` and `plot` on the run directory.
+TEST(CliVisualsTest, RunRenderAndPlot) {
+  fs::path dir = TempDir("visuals");
+  fs::path run = dir / "run one";  // a space in the path
+  CliResult r = RunCli("run example1 --planner unoptimized --out '" + run.string() +
+                       "' --frames --fps 10 --size 160x120 --video none --timelapse --poses 3 "
+                       "--timelapse-size 320x240 --plots");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(run / "frames" / "000000.png")) << r.output;
+  EXPECT_TRUE(fs::exists(run / "timelapse.png"));
+  EXPECT_TRUE(fs::exists(run / "plots" / "cost.png"));
+  EXPECT_TRUE(fs::exists(run / "plots" / "cost.svg"));
+  EXPECT_EQ(ReadPng(run / "timelapse.png").width, 320);
+
+  // render from the directory: a time-lapse at another size, frames again from the log
+  fs::remove(run / "timelapse.png");
+  r = RunCli("render '" + run.string() + "' --timelapse --timelapse-size 200x150 --camera oblique");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(ReadPng(run / "timelapse.png").height, 150);
+  r = RunCli("render '" + run.string() + "' --frames --fps 5 --size 80x60 --video none");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(ReadPng(run / "frames" / "000000.png").width, 80);
+
+  // plot two runs overlaid
+  fs::path second = dir / "second";
+  ASSERT_EQ(RunCli("run example1 --planner pseudoinverse --quiet --out '" + second.string() + "'").status, 0);
+  r = RunCli("plot '" + run.string() + "' '" + second.string() + "' --labels first,second --out '" +
+             (dir / "overlay").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream svg(dir / "overlay" / "cost.svg");
+  std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("first"), std::string::npos);
+  EXPECT_NE(text.find("second"), std::string::npos);
+}
+
+TEST(CliVisualsTest, BadVisualOptionsExitWithTwo) {
+  fs::path dir = TempDir("visuals_bad");
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"run example1 --frames --size 0x10", "image size"},
+           {"run example1 --frames --fps 0", "--fps"},
+           {"run example1 --frames --video avi", "--video"},
+           {"run example1 --frames --camera nope", "unknown camera 'nope'"},
+           {"render " + dir.string(), "nothing to do"},
+           {"render " + dir.string() + " --timelapse", "model.xml"},
+           {"plot " + dir.string(), "log.csv"},
+       }) {
+    CliResult r = RunCli(c.args + " --out " + (dir / "out").string());
+    if (c.args.rfind("run", 0) != 0) r = RunCli(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+  }
+  // a run rejected before it starts leaves no run directory behind
+  EXPECT_FALSE(fs::exists(dir / "out" / "log.csv"));
 }
 
 }  // namespace

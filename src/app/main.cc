@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/reproduce.h"
+#include "app/visuals.h"
 #include "core/errors.h"
 #include "core/model.h"
 #include "io/run_log.h"
@@ -150,6 +151,7 @@ struct RunArgs {
   std::string scenario, planner, base, out;
   std::vector<std::string> sets;
   bool quiet = false;
+  VisualArgs visuals;
 };
 
 int RunCommand(const RunArgs& args) {
@@ -157,17 +159,38 @@ int RunCommand(const RunArgs& args) {
   if (!args.planner.empty()) overrides.push_back("planner=" + args.planner);
   if (!args.base.empty()) overrides.push_back("base=" + args.base);
   overrides.insert(overrides.end(), args.sets.begin(), args.sets.end());
+  ValidateVisualArgs(args.visuals);
   Scenario scenario = LoadScenario(args.scenario, overrides);
   fs::path out = args.out.empty()
                      ? fs::path("runs") / fmt::format("{}-{}-{}", scenario.name, scenario.planner,
                                                       scenario.base)
                      : fs::path(args.out);
-  RunOutcome outcome = RunScenario(scenario, out);
+  CheckCamera(args.visuals, scenario.model);
+  std::unique_ptr<RunObserver> frames = MakeFrameObserver(args.visuals, out);
+  std::vector<RunObserver*> observers;
+  if (frames) observers.push_back(frames.get());
+  RunOutcome outcome = RunScenario(scenario, out, observers);
   if (!args.quiet) std::cout << outcome.line << "\n";
   if (!outcome.ok) {
     std::cerr << "basereact: run failed: " << outcome.reason << "\n";
     return 1;
   }
+  WriteVisuals(args.visuals, out, /*frames_rendered=*/true);
+  return 0;
+}
+
+struct RenderArgs {
+  std::string dir;
+  VisualArgs visuals;
+};
+
+int RenderCommand(const RenderArgs& args) {
+  ValidateVisualArgs(args.visuals);
+  if (!args.visuals.frames && !args.visuals.timelapse && !args.visuals.plots) {
+    throw InputError("render: nothing to do; give --timelapse, --frames and/or --plots");
+  }
+  CheckCamera(args.visuals, fs::path(args.dir) / "model.xml");
+  WriteVisuals(args.visuals, args.dir, /*frames_rendered=*/false);
   return 0;
 }
 
@@ -186,6 +209,24 @@ int main(int argc, char** argv) {
   run->add_option("--out", args.out, "output directory (default runs/<scenario>-<planner>-<base>)");
   run->add_option("--set", args.sets, "override a scenario key, e.g. --set plan.steps=40 (repeatable)");
   run->add_flag("--quiet", args.quiet, "print nothing on success");
+  AddVisualOptions(run, &args.visuals);
+
+  RenderArgs render_args;
+  CLI::App* render = app.add_subcommand(
+      "render", "draw a finished run from its directory: --timelapse, --frames (and video), --plots");
+  render->add_option("dir", render_args.dir, "run directory (model.xml, log.csv, summary.json)")->required();
+  AddVisualOptions(render, &render_args.visuals);
+
+  PlotArgs plot_args;
+  CLI::App* plot = app.add_subcommand(
+      "plot", "figures of one or more runs overlaid: cost, base reaction, end-effector acceleration vs time");
+  plot->add_option("runs", plot_args.runs, "run directories")->required();
+  plot->add_option("--out", plot_args.out, "output directory (default: FIRST_RUN/plots)");
+  plot->add_option("--labels", plot_args.labels, "legend labels, one per run")->delimiter(',');
+  plot->add_option("--formats", plot_args.formats, "png, svg, pdf (comma-separated)")->capture_default_str();
+  plot->add_option("--size", plot_args.size, "figure size WxH (pixels)")->capture_default_str();
+  plot->add_option("--title", plot_args.title, "title prefix");
+  plot->add_flag("--log-cost", plot_args.log_cost, "cost figure on a logarithmic axis");
   CLI::App* list = app.add_subcommand("list", "list built-in scenarios, planners and bases");
 
   CompareArgs cmp;
@@ -214,6 +255,8 @@ int main(int argc, char** argv) {
     if (list->parsed()) return List();
     if (compare->parsed()) return Compare(cmp);
     if (reproduce->parsed()) return Reproduce(rep);
+    if (render->parsed()) return RenderCommand(render_args);
+    if (plot->parsed()) return PlotCommand(plot_args);
     return RunCommand(args);
   } catch (const InputError& e) {
     std::cerr << "basereact: error: " << e.what() << "\n";

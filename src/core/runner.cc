@@ -163,6 +163,8 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
 
   const std::vector<int> rows = TaskRows(ps.task);
   const bool has_orientation = HasOrientation(ps.task);
+  bool has_acc_sensor = false;
+  for (int i = 0; i < m->nsensor; ++i) has_acc_sensor |= m->sensor_needstage[i] == mjSTAGE_ACC;
   const long ticks = std::lround(setup.duration / dt);
   Sample sample;
   sample.floating = arm.floating;
@@ -223,6 +225,13 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
       Vector6d e = PoseError(ref, p, R);
       sample.ee = p;
       sample.ee_ref = ref.p;
+      sample.ee_ref_acc = ref.a;
+      // the tip's linear acceleration from MuJoCo's body accelerations (cacc, computed by the
+      // acceleration-stage sensors' mj_rnePostConstraint, or here for a model without them)
+      if (!has_acc_sensor) mj_rnePostConstraint(m, d);
+      mjtNum acc[6];
+      mj_objectAcceleration(m, d, mjOBJ_SITE, arm.ee_site, acc, 0);
+      sample.ee_acc = Eigen::Vector3d(acc[3], acc[4], acc[5]);
       sample.path_err = e.head<3>().norm();
       sample.ori_err = 0;
       if (has_orientation) {

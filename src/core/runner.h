@@ -55,6 +55,7 @@ struct Sample {
   bool floating = false;
   BaseMotion base;                 // floating only
   Eigen::Vector3d ee, ee_ref;      // measured and desired tip position (m)
+  Eigen::Vector3d ee_acc, ee_ref_acc;  // measured and desired tip acceleration (m/s^2, world)
   double path_err = 0;             // |ee_ref - ee| (m)
   double ori_err = 0;              // orientation error on the task's rotation rows (rad)
   std::vector<double> diagnostics; // planner diagnostics (Planner::DiagnosticNames)

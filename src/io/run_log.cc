@@ -27,8 +27,8 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
       c.push_back(n);
     }
   }
-  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "path_err",
-                        "ori_err", "cost"}) {
+  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "ee_ax", "ee_ay",
+                        "ee_az", "ee_ref_ax", "ee_ref_ay", "ee_ref_az", "path_err", "ori_err", "cost"}) {
     c.push_back(n);
   }
   // diagnostics: the run loop's, then the planner's
@@ -93,6 +93,8 @@ void CsvLog::WriteRow(const Sample& s) {
   }
   add_vec(s.ee);
   add_vec(s.ee_ref);
+  add_vec(s.ee_acc);
+  add_vec(s.ee_ref_acc);
   add(s.path_err);
   add(s.ori_err);
   add(s.cost);

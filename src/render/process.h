@@ -1,0 +1,26 @@
+// Running an external program (gnuplot, ffmpeg) without a shell.
+#ifndef BASEREACT_RENDER_PROCESS_H_
+#define BASEREACT_RENDER_PROCESS_H_
+
+#include <string>
+#include <vector>
+
+namespace basereact {
+
+struct ProgramResult {
+  bool found = false;   // the executable exists (PATH lookup for a bare name)
+  int exit_code = -1;   // its exit status; -1 when it did not run or died of a signal
+  std::string output;   // its stdout and stderr, interleaved (truncated to 64 KiB)
+  bool ok() const { return found && exit_code == 0; }
+};
+
+// True when `program` (a path, or a name looked up in PATH) is an executable file.
+bool ProgramAvailable(const std::string& program);
+
+// Runs argv[0] with arguments argv[1..] (posix_spawnp; no shell, so paths need no quoting),
+// stdin from /dev/null, and waits for it.
+ProgramResult RunProgram(const std::vector<std::string>& argv);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_RENDER_PROCESS_H_
