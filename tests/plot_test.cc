@@ -3,6 +3,7 @@
 #include "render/plot.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -29,8 +30,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // A fresh directory under the temporary directory; its name has spaces, as user paths may.
+// Per process: ctest runs tests in parallel processes, each with its own tree.
 fs::path TempDir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / "basereact plot test" / name;
+  fs::path dir = fs::temp_directory_path() / ("basereact plot test " + std::to_string(getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
