@@ -166,13 +166,17 @@ int RunCommand(const RunArgs& args) {
                                                       scenario.base)
                      : fs::path(args.out);
   CheckCamera(args.visuals, scenario.model);
-  std::unique_ptr<RunObserver> frames = MakeFrameObserver(args.visuals, out);
+  std::unique_ptr<FrameRecorder> frames = MakeFrameObserver(args.visuals, out);
   std::vector<RunObserver*> observers;
   if (frames) observers.push_back(frames.get());
   RunOutcome outcome = RunScenario(scenario, out, observers);
   if (!args.quiet) std::cout << outcome.line << "\n";
   if (!outcome.ok) {
     std::cerr << "basereact: run failed: " << outcome.reason << "\n";
+    return 1;
+  }
+  if (frames && !frames->error().empty()) {
+    std::cerr << "basereact: writing frames failed: " << frames->error() << "\n";
     return 1;
   }
   WriteVisuals(args.visuals, out, /*frames_rendered=*/true);

@@ -76,7 +76,7 @@ void CheckCamera(const VisualArgs& args, const fs::path& model) {
   }
 }
 
-std::unique_ptr<RunObserver> MakeFrameObserver(const VisualArgs& args, const fs::path& dir) {
+std::unique_ptr<FrameRecorder> MakeFrameObserver(const VisualArgs& args, const fs::path& dir) {
   if (!args.frames) return nullptr;
   return std::make_unique<FrameRecorder>(dir / "frames", ToFrameOptions(args));
 }

@@ -125,7 +125,12 @@ void FrameRecorder::Stop() {
 
 void FrameRecorder::OnFinish(const RunResult& /*result*/) {
   Stop();  // every queued frame is on disk
-  if (error_) std::rethrow_exception(error_);
+  if (!error_) return;
+  try {
+    std::rethrow_exception(error_);
+  } catch (const std::exception& e) {
+    error_text_ = e.what();
+  }
 }
 
 int RenderFramesFromLog(const RunReplay& run, const FrameOptions& options, const fs::path& dir) {

@@ -43,6 +43,9 @@ class FrameRecorder : public RunObserver {
   void OnFinish(const RunResult& result) override;
 
   int frames() const { return frames_; }
+  // Why writing a frame failed (e.g. a full disk), or empty. A failure while the run goes on
+  // ends the run (OnSample throws); one found at OnFinish is only recorded here.
+  const std::string& error() const { return error_text_; }
   const std::string& camera_name() const { return camera_name_; }
   const std::filesystem::path& dir() const { return dir_; }
 
@@ -65,6 +68,7 @@ class FrameRecorder : public RunObserver {
   std::deque<std::pair<int, Image>> queue_;
   bool done_ = false;
   std::exception_ptr error_;
+  std::string error_text_;
 };
 
 // Renders the frames of a past run from its log (frame k: the row nearest t = k / fps) into
