@@ -60,7 +60,7 @@ target_link_libraries(basereact_render PUBLIC basereact_lib PkgConfig::OSMESA ${
 
 # ---- command-line tool ----------------------------------------------------------
 add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
-  ${CMAKE_SOURCE_DIR}/src/app/visuals.cc)
+  ${CMAKE_SOURCE_DIR}/src/app/visuals.cc ${CMAKE_SOURCE_DIR}/src/app/bench.cc)
 target_link_libraries(basereact PRIVATE basereact_render CLI11::CLI11)
 
 if(BASEREACT_BUILD_TESTS)

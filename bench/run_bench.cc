@@ -47,6 +47,7 @@ void BM_ControllerTorque(benchmark::State& state, int example, std::string base)
   TrackingController controller(run->model.get(), run->arm, run->setup.tracking);
   DataPtr d = MakeData(run->model.get());
   mju_copy(d->qpos, s.qpos.data(), run->model->nq);
+  mj_forward(run->model.get(), d.get());  // Compute uses d's position and velocity stages
   for (auto _ : state) {
     controller.Compute(d.get(), plan, d->ctrl);
     benchmark::DoNotOptimize(d->ctrl[0]);

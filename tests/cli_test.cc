@@ -16,6 +16,7 @@
 #include "core/reaction.h"
 #include "io/log_reader.h"
 #include "render/image.h"
+#include "tests/cli_util.h"
 #include "tests/fixture.h"
 
 namespace basereact {
@@ -23,27 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-CliResult RunCli(const std::string& args) {
-  std::string command = std::string(BASEREACT_CLI) + " " + args + " 2>&1";
-  std::FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
-
-fs::path TempDir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / ("basereact_cli_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const std::string& name) { return FreshDir("basereact_cli_test_", name); }
 
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> out;

@@ -11,9 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "app/bench.h"
 #include "app/reproduce.h"
+#include "io/results.h"
 #include "app/visuals.h"
 #include "core/errors.h"
+#include "io/params.h"
 #include "core/model.h"
 #include "io/run_log.h"
 #include "io/run_output.h"
@@ -41,19 +44,6 @@ int List() {
   return 0;
 }
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::string item;
-  for (char c : text + ",") {
-    if (c == ',') {
-      if (!item.empty()) out.push_back(item);
-      item.clear();
-    } else {
-      item += c;
-    }
-  }
-  return out;
-}
 
 struct CompareArgs {
   std::string scenarios = "example1,example2,example3,example4,example5,example6";
@@ -63,38 +53,6 @@ struct CompareArgs {
   std::vector<std::string> sets;
 };
 
-// Device effort of a compensated run, from its summary: added mass, wheel momentum, proof-mass
-// stroke, thruster impulse, counter-arm motion, saturation. Zeros for arm planners.
-struct Effort {
-  double added_mass = 0, wheel_momentum = 0, stroke = 0, impulse = 0, arm2_speed = 0;
-  long saturated_ticks = 0;
-  std::string text = "-";
-};
-
-Effort DeviceEffort(const nlohmann::json& j) {
-  Effort e;
-  if (!j.contains("added_mass")) return e;
-  e.added_mass = j["added_mass"];
-  for (const auto& [name, v] : j["compensator_diagnostics"].items()) {
-    if (name.rfind("h_rw_", 0) == 0) e.wheel_momentum = std::max(e.wheel_momentum, v["peak_abs"].get<double>());
-  }
-  for (const auto& [name, v] : j["device_joints"].items()) {
-    if (name.rfind("pm_", 0) == 0) e.stroke = std::max(e.stroke, v["peak_abs_q"].get<double>());
-    if (name.rfind("arm2_", 0) == 0) e.arm2_speed = std::max(e.arm2_speed, v["peak_abs_qd"].get<double>());
-  }
-  if (j.contains("thruster_impulse")) e.impulse = j["thruster_impulse"];
-  e.saturated_ticks = j["saturation"]["ticks"];
-  if (j.contains("thruster_impulse")) {
-    e.text = fmt::format("{:.3g} kg; impulse {:.3g} N s", e.added_mass, e.impulse);
-  } else if (e.arm2_speed > 0) {
-    e.text = fmt::format("{:.3g} kg; arm 2 up to {:.3g} rad/s", e.added_mass, e.arm2_speed);
-  } else {
-    e.text = fmt::format("{:.3g} kg; wheel {:.3g} N m s, stroke {:.3g} m", e.added_mass,
-                         e.wheel_momentum, e.stroke);
-  }
-  if (e.saturated_ticks > 0) e.text += fmt::format("; saturated {} ticks", e.saturated_ticks);
-  return e;
-}
 
 // Runs every scenario x planner x base into OUT/<scenario>-<planner>-<base>/ and writes
 // OUT/table.md and OUT/table.csv with the headline numbers of each run.
@@ -242,6 +200,21 @@ int main(int argc, char** argv) {
   compare->add_option("--out", cmp.out, "output directory")->capture_default_str();
   compare->add_option("--set", cmp.sets, "override a key in every scenario (repeatable)");
 
+  BenchArgs bench_args;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "the head-to-head benchmark: scenarios x sweep points x bases x planners in parallel; "
+               "writes OUT/results.{csv,md,json}, OUT/figures/");
+  bench->add_option("scenarios", bench_args.scenarios, "scenarios (default: every built-in one)");
+  bench->add_option("--planners", bench_args.planners, "comma-separated planners (default: all)");
+  bench->add_option("--bases", bench_args.bases, "comma-separated bases")->capture_default_str();
+  bench->add_option("--out", bench_args.out, "output directory")->capture_default_str();
+  bench->add_option("--jobs,-j", bench_args.jobs, "runs at a time (default: the number of cores)");
+  bench->add_option("--shard", bench_args.shard, "run only part I of N of the list (1 <= I <= N)");
+  bench->add_option("--sweep", bench_args.sweeps, "sweep a key: KEY=[v1, v2, ...] (TOML array; repeatable: a grid)");
+  bench->add_option("--set", bench_args.sets, "override a key in every run (repeatable)");
+  bench->add_flag("!--no-figures", bench_args.figures, "skip the plots and time-lapses");
+  bench->add_option("--merge", bench_args.merge, "merge these shard directories into --out")->expected(1, -1);
+
   ReproduceOptions rep;
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "the paper's Section V: every example, base and strategy, claims (a)-(f); writes OUT/report.md");
@@ -258,6 +231,7 @@ int main(int argc, char** argv) {
   try {
     if (list->parsed()) return List();
     if (compare->parsed()) return Compare(cmp);
+    if (bench->parsed()) return Bench(bench_args);
     if (reproduce->parsed()) return Reproduce(rep);
     if (render->parsed()) return RenderCommand(render_args);
     if (plot->parsed()) return PlotCommand(plot_args);

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "core/errors.h"
+#include "io/params.h"
 #include "core/model.h"
 #include "render/frames.h"
 #include "render/plot.h"
@@ -17,19 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> out;
-  std::string item;
-  for (char c : text + ",") {
-    if (c != ',') {
-      item += c;
-    } else if (!item.empty()) {
-      out.push_back(item);
-      item.clear();
-    }
-  }
-  return out;
-}
 
 FrameOptions ToFrameOptions(const VisualArgs& args) {
   FrameOptions o;
@@ -121,7 +109,7 @@ int PlotCommand(const PlotArgs& args) {
   }
   PlotOptions o;
   o.out = args.out.empty() ? fs::path(args.runs[0]) / "plots" : fs::path(args.out);
-  o.formats = SplitCommas(args.formats);
+  o.formats = SplitList(args.formats);
   ParseImageSize(args.size, &o.width, &o.height);
   o.title = args.title;
   o.log_cost = args.log_cost;

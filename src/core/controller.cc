@@ -10,7 +10,7 @@ namespace basereact {
 
 TrackingController::TrackingController(const mjModel* m, const ArmIndex& arm, TrackingGains gains,
                                        Compensator* compensator)
-    : model_(m), arm_(arm), gains_(gains), compensator_(compensator), scratch_(MakeData(m)) {
+    : model_(m), arm_(arm), gains_(gains), compensator_(compensator) {
   if (!compensator_ && arm.compensated()) {
     throw InputError("the model has devices, thrusters or a second arm: it needs a compensated "
                      "strategy (base-actuators, balancing-arm)");
@@ -50,12 +50,9 @@ void TrackingController::Compute(const mjData* d, const JointPlan& plan, mjtNum*
     return;
   }
 
-  // inverse dynamics at the current state, on scratch data
-  mjData* s = scratch_.get();
-  mju_copy(s->qpos, d->qpos, model_->nq);
-  mju_copy(s->qvel, d->qvel, model_->nv);
-  ComputePosVel(model_, s);
-  Eigen::VectorXd tau = ArmInverseDynamics(model_, s, arm_, qdd_cmd);
+  // inverse dynamics at the current state: d's own M, bias and passive forces (the position
+  // and velocity stages have run)
+  Eigen::VectorXd tau = ArmInverseDynamics(model_, d, arm_, qdd_cmd);
   for (int i = 0; i < arm_.n(); ++i) ctrl[arm_.actuators[i]] = tau(i);
 }
 
@@ -66,10 +63,7 @@ void TrackingController::ComputeCompensated(const mjData* d, const Eigen::Vector
   compensator_->Command(d->qpos, d->qvel, qdd_cmd, &command_);
   if (!command_.limit.empty() && saturation_.empty()) saturation_ = command_.limit;
 
-  mjData* s = scratch_.get();
-  mju_copy(s->qpos, d->qpos, m->nq);
-  mju_copy(s->qvel, d->qvel, m->nv);
-  ComputePosVel(m, s);
+  const mjData* s = d;  // positions, M, bias and passive forces of the current state
 
   // thrusts, and the generalized forces they put on the free base: J' [f; t]
   Eigen::VectorXd f_free = Eigen::VectorXd::Zero(free_dofs_.size());

@@ -35,7 +35,9 @@ class TrackingController {
   TrackingController(const mjModel* m, const ArmIndex& arm, TrackingGains gains,
                      Compensator* compensator = nullptr);
 
-  // Motor commands into ctrl (nu) for the state in `d` tracking `plan` at d->time.
+  // Motor commands into ctrl (nu) for the state in `d` tracking `plan` at d->time. `d` must have
+  // MuJoCo's position and velocity stages computed for its state (as inside mjcb_control, or
+  // after mj_forward): its mass matrix, bias and passive forces are used as they are.
   void Compute(const mjData* d, const JointPlan& plan, mjtNum* ctrl);
 
   // The saturation reported since the last call (empty if none): a device limit acted or a
@@ -50,7 +52,6 @@ class TrackingController {
   const ArmIndex& arm_;
   TrackingGains gains_;
   Compensator* compensator_;
-  DataPtr scratch_;
   Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;
   std::vector<int> commanded_dofs_, free_dofs_;
   CompensatorCommand command_;

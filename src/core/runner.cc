@@ -175,6 +175,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
   std::vector<char> snapshot;
   std::string stop_reason;
 
+  Clock::time_point loop_start = Clock::now();
   try {
     for (long k = 0; k <= ticks; ++k) {
       d->time = k * dt;  // no drift of the clock over long runs
@@ -200,8 +201,12 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
         }
       }
 
-      // 2-3. forward dynamics at t with the controller's torques
+      // 2-3. forward dynamics at t with the controller's torques: the first half of mj_step
+      //      (state checks, forward, acceleration check), done once per tick
+      mj_checkPos(m, d);
+      mj_checkVel(m, d);
       mj_forward(m, d);
+      mj_checkAcc(m, d);
       CheckState(m, d, active, "forward");
 
       // 4. measure
@@ -277,8 +282,15 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
       if (!stop_reason.empty()) throw RunError(stop_reason);  // after logging the instant
       if (k == ticks) break;
 
-      // 5. integrate to t + dt
-      mj_step(m, d);
+      // 5. integrate to t + dt from that forward pass: mj_step's second half (the implicit
+      //    integrator has no public entry point in MuJoCo 2.2.2: mj_step repeats the pass)
+      if (m->opt.integrator == mjINT_RK4) {
+        mj_RungeKutta(m, d, 4);
+      } else if (m->opt.integrator == mjINT_EULER) {
+        mj_Euler(m, d);
+      } else {
+        mj_step(m, d);
+      }
       ++result.sim_steps;
       CheckState(m, d, active, "step");
     }
@@ -288,6 +300,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
     result.ok = false;
     result.reason = e.what();
   }
+  result.loop_wall_s = Seconds(Clock::now() - loop_start) - result.plan_wall_s;
   result.wall_s = Seconds(Clock::now() - run_start);
   for (RunObserver* o : observers) o->OnFinish(result);
   return result;

@@ -3,11 +3,14 @@
 //
 // Per control tick k (t = k dt):
 //   1. re-plan if t reached the current plan's end (the planner sees a copy of the state);
-//   2. mj_forward: the control callback computes the torques; sensors and qacc describe t;
+//   2. mj_forward (with mj_step's state checks): the control callback computes the torques;
+//      sensors and qacc describe t;
 //   3. fail on any MuJoCo warning or non-finite number;
 //   4. measure, let the compensator (if any) observe the measured reaction, and hand a Sample
 //      to every observer;
-//   5. mj_step (RK4 or Euler, as the model says) to t + dt.
+//   5. integrate to t + dt from that forward pass (mj_RungeKutta or mj_Euler, as the model
+//      says: mj_step without repeating its forward pass). The compensator's observation at t
+//      thus acts from the next tick's commands on.
 // With a compensated strategy the simulated model (devices, thrusters or a second arm on the
 // base) differs from the planner's model (the arm alone): the planner sees the arm joints of the
 // simulated state mapped into its model, and a floating base's pose only if its model floats.
@@ -85,6 +88,7 @@ struct RunResult {
   double wall_s = 0;           // whole run
   double reset_wall_s = 0;     // inside Planner::Reset
   double plan_wall_s = 0;      // inside Planner::Plan
+  double loop_wall_s = 0;      // the tick loop (step, control, measurement, observers) less Plan
   int plan_calls = 0;
   long sim_steps = 0;
   long saturated_ticks = 0;     // ticks in which a device saturated

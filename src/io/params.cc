@@ -4,6 +4,20 @@
 
 namespace basereact {
 
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::string item;
+  for (char c : text + ",") {
+    if (c != ',') {
+      item += c;
+    } else if (!item.empty()) {
+      out.push_back(item);
+      item.clear();
+    }
+  }
+  return out;
+}
+
 Params::Params(const toml::table* table, std::string context)
     : table_(table), context_(std::move(context)) {}
 

@@ -11,6 +11,9 @@
 
 namespace basereact {
 
+// The non-empty items of a comma-separated list ("a,b,,c" -> a, b, c).
+std::vector<std::string> SplitList(const std::string& text);
+
 class Params {
  public:
   // `table` may be null (every key absent). `context` prefixes messages, e.g.

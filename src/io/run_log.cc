@@ -63,11 +63,12 @@ void CsvLog::OnStart(const RunInfo& info) {
 }
 
 void CsvLog::WriteRow(const Sample& s) {
-  // shortest round-trip representation of every number
-  line_.clear();
-  auto add = [this](double v) {
-    if (!line_.empty()) line_ += ',';
-    line_ += fmt::format("{}", v);
+  // shortest round-trip representation of every number, appended to the pending rows
+  bool first = true;
+  auto add = [this, &first](double v) {
+    if (!first) line_ += ',';
+    first = false;
+    fmt::format_to(std::back_inserter(line_), "{}", v);
   };
   auto add_vec = [&](const auto& v) {
     for (int i = 0; i < static_cast<int>(v.size()); ++i) add(v[i]);
@@ -108,19 +109,31 @@ void CsvLog::WriteRow(const Sample& s) {
   add_vec(s.diagnostics);
   add_vec(s.compensator_diagnostics);
   line_ += '\n';
-  std::fputs(line_.c_str(), file_);
+  if (++pending_rows_ >= kFlushRows) Flush();
+}
+
+void CsvLog::Flush() {
+  // whole rows in one write, so the file always ends with a complete row
+  if (!file_ || line_.empty()) return;
+  std::fwrite(line_.data(), 1, line_.size(), file_);
   std::fflush(file_);
+  line_.clear();
+  pending_rows_ = 0;
 }
 
 void CsvLog::OnSample(const Sample& sample) {
   last_written_ = count_ % every_ == 0;
-  if (last_written_) WriteRow(sample);
+  if (last_written_) {
+    WriteRow(sample);
+  } else {
+    last_ = sample;  // kept for OnFinish: the last sample is always logged
+  }
   ++count_;
-  last_ = sample;
 }
 
 void CsvLog::OnFinish(const RunResult& /*result*/) {
   if (count_ > 0 && !last_written_) WriteRow(last_);
+  Flush();
   if (file_) std::fclose(file_);
   file_ = nullptr;
 }
@@ -264,6 +277,8 @@ nlohmann::json SummaryStats::ToJson() const {
   j["plan_reset_ms"] = 1e3 * result_.reset_wall_s;
   j["sim_steps"] = result_.sim_steps;
   j["sim_steps_per_s"] = result_.wall_s > 0 ? result_.sim_steps / result_.wall_s : 0.0;
+  // the simulation loop alone: stepping, control, measurement and observers, planning excluded
+  j["loop_steps_per_s"] = result_.loop_wall_s > 0 ? result_.sim_steps / result_.loop_wall_s : 0.0;
   j["wall_s"] = result_.wall_s;
   return j;
 }

@@ -20,8 +20,9 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
                                     const mjModel* m = nullptr,
                                     const std::vector<std::string>& compensator_diagnostics = {});
 
-// Writes log.csv: every `every`-th sample, and always the last. Rows are flushed as written so a
-// crash or a kill loses at most the row being written.
+// Writes log.csv: every `every`-th sample, and always the last. Rows are written whole, in
+// batches of kFlushRows (and at the end), so the file always ends with a complete row and a
+// crash or a kill loses at most the last batch.
 class CsvLog : public RunObserver {
  public:
   CsvLog(std::filesystem::path path, int every);
@@ -31,14 +32,17 @@ class CsvLog : public RunObserver {
   void OnFinish(const RunResult& result) override;
 
  private:
+  static constexpr int kFlushRows = 50;
   void WriteRow(const Sample& sample);
+  void Flush();
   std::filesystem::path path_;
   int every_;
   std::FILE* file_ = nullptr;
   long count_ = 0;
   bool last_written_ = false;
   Sample last_;
-  std::string line_;
+  std::string line_;  // rows not yet written
+  int pending_rows_ = 0;
 };
 
 // Accumulates the run's statistics of the measured base reaction and tracking.

@@ -161,6 +161,30 @@ CompensatedStrategy MakeCompensated(const Scenario& s) {
   return FindPlanner(s.planner).make_compensated(params);
 }
 
+// A sweep axis from `key = [values]` (context names the source in messages).
+SweepAxis SweepFromNode(const std::string& key, const toml::node& node, const std::string& context) {
+  const toml::array* values = node.as_array();
+  if (!values || values->empty()) {
+    throw InputError(context + ": '" + key + "' must be a non-empty array of the values to sweep");
+  }
+  if (key.empty() || key == "sweep" || key.rfind("sweep.", 0) == 0) {
+    throw InputError(context + ": '" + key + "' cannot be swept");
+  }
+  SweepAxis axis{key, {}};
+  for (const toml::node& v : *values) {
+    std::ostringstream text;
+    if (const toml::array* a = v.as_array()) {
+      text << *a;
+    } else if (const toml::table* t = v.as_table()) {
+      text << *t;
+    } else {
+      v.visit([&text](const auto& value) { text << value; });
+    }
+    axis.values.push_back(text.str());
+  }
+  return axis;
+}
+
 }  // namespace
 
 std::vector<std::string> BuiltinScenarios() {
@@ -258,8 +282,25 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
   table("plan", ParsePlan, false);
   table("control", ParseControl, false);
   table("floating", ParseFloating, false);
+  if (const toml::table* sweep = top.Table("sweep")) {
+    for (const auto& [key, node] : *sweep) {
+      s.sweep.push_back(SweepFromNode(std::string(key.str()), node, file + ": [sweep]"));
+    }
+  }
   top.Finish();
   return s;
+}
+
+SweepAxis ParseSweepAxis(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--sweep '" + text + "': expected KEY=[v1, v2, ...]");
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text.substr(eq + 1));
+  } catch (const toml::parse_error& e) {
+    throw InputError("--sweep '" + text + "': the values must be a TOML array, e.g. [10, 20, 40]");
+  }
+  return SweepFromNode(text.substr(0, eq), *parsed.get("v"), "--sweep");
 }
 
 std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {

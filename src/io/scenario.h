@@ -23,6 +23,13 @@
 
 namespace basereact {
 
+// One axis of a sweep: a dotted scenario key and the values it takes, each as TOML text (what
+// `--set KEY=VALUE` accepts).
+struct SweepAxis {
+  std::string key;                  // e.g. "plan.steps", "initial.q_deg"
+  std::vector<std::string> values;  // e.g. {"10", "20", "40"}
+};
+
 struct Scenario {
   std::string name;             // file stem, e.g. "example1"
   std::filesystem::path file;   // the TOML it came from
@@ -64,7 +71,16 @@ struct Scenario {
   TrackingGains tracking;
   std::optional<double> base_mass;
   std::optional<Eigen::Vector3d> base_inertia;
+
+  // [sweep]: `basereact bench` runs every point of the cartesian product of these axes (in
+  // file order, the last axis varying fastest); `basereact run` ignores it
+  std::vector<SweepAxis> sweep;
 };
+
+// Parses "KEY=[v1, v2, ...]" (a --sweep option; the array is TOML) into an axis. Throws
+// InputError for a missing '=', a value that is not a non-empty TOML array, or a key that is
+// itself "sweep".
+SweepAxis ParseSweepAxis(const std::string& text);
 
 // Built-in scenario names (scenarios/*.toml), sorted.
 std::vector<std::string> BuiltinScenarios();

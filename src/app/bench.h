@@ -1,0 +1,40 @@
+// `basereact bench`: the head-to-head benchmark, the main job. Every scenario x sweep point x
+// base x planner is one run, executed as a `basereact run` child process (so a crash or a hang
+// of one run cannot take the bench down), N at a time, into OUT/runs/<name>/. Then:
+//   OUT/results.csv   a row per run (ResultColumns; timings last), in run-list order
+//   OUT/results.md    per scenario, sweep point and base: planners ranked by the cost integral
+//   OUT/results.json  the rows, for --merge
+//   OUT/bench.json    the run list and its hash, the shard
+//   OUT/figures/      per scenario/point/base the overlaid plots; per scenario/point a
+//                     time-lapse of the best arm planner
+// The run list is a pure function of the arguments, so `--shard I/N` (runs i with i mod N ==
+// I - 1) splits it deterministically across machines and `--merge DIR...` rebuilds the table of
+// an unsharded bench from the shards.
+#ifndef BASEREACT_APP_BENCH_H_
+#define BASEREACT_APP_BENCH_H_
+
+#include <string>
+#include <vector>
+
+namespace basereact {
+
+struct BenchArgs {
+  std::vector<std::string> scenarios;  // names or files; empty: every built-in scenario
+  std::string planners;                // comma-separated; empty: every planner
+  std::string bases = "mounted,floating";
+  std::string out = "runs/bench";
+  int jobs = 0;                        // concurrent runs; 0: the number of cores
+  std::string shard;                   // "I/N", 1 <= I <= N; empty: the whole list
+  std::vector<std::string> sweeps;     // "KEY=[v1, v2]": added to (or replacing) scenario sweeps
+  std::vector<std::string> sets;       // overrides of every run
+  bool figures = true;                 // plots and time-lapses (not for a shard)
+  std::vector<std::string> merge;      // shard directories to merge into `out`
+};
+
+// Returns the exit status: 0 all runs ok, 1 some run failed (it is in the table), 2 bad input
+// (nothing run).
+int Bench(const BenchArgs& args);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_APP_BENCH_H_

@@ -1,0 +1,188 @@
+#include "io/results.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace basereact {
+
+Effort DeviceEffort(const nlohmann::json& j) {
+  Effort e;
+  if (!j.contains("added_mass")) return e;
+  e.added_mass = j["added_mass"];
+  for (const auto& [name, v] : j["compensator_diagnostics"].items()) {
+    if (name.rfind("h_rw_", 0) == 0) e.wheel_momentum = std::max(e.wheel_momentum, v["peak_abs"].get<double>());
+  }
+  for (const auto& [name, v] : j["device_joints"].items()) {
+    if (name.rfind("pm_", 0) == 0) e.stroke = std::max(e.stroke, v["peak_abs_q"].get<double>());
+    if (name.rfind("arm2_", 0) == 0) e.arm2_speed = std::max(e.arm2_speed, v["peak_abs_qd"].get<double>());
+  }
+  if (j.contains("thruster_impulse")) e.impulse = j["thruster_impulse"];
+  e.saturated_ticks = j["saturation"]["ticks"];
+  if (j.contains("thruster_impulse")) {
+    e.text = fmt::format("{:.3g} kg; impulse {:.3g} N s", e.added_mass, e.impulse);
+  } else if (e.arm2_speed > 0) {
+    e.text = fmt::format("{:.3g} kg; arm 2 up to {:.3g} rad/s", e.added_mass, e.arm2_speed);
+  } else {
+    e.text = fmt::format("{:.3g} kg; wheel {:.3g} N m s, stroke {:.3g} m", e.added_mass,
+                         e.wheel_momentum, e.stroke);
+  }
+  if (e.saturated_ticks > 0) e.text += fmt::format("; saturated {} ticks", e.saturated_ticks);
+  return e;
+}
+
+const std::vector<std::string>& ResultColumns() {
+  static const std::vector<std::string> kColumns = {
+      "peak_force", "peak_moment", "rms_force", "rms_moment", "peak_cost", "t_peak_cost",
+      "cost_integral", "cost_step_sum", "max_path_err", "max_ori_err", "final_path_err",
+      "final_joint_speed", "maneuver_time", "base_max_displacement", "base_max_rotation",
+      "added_mass", "wheel_momentum", "stroke", "thruster_impulse", "arm2_peak_speed",
+      "saturated_ticks", "plan_calls", "sim_steps",
+      // timings (kTimingColumns)
+      "wall_s", "plan_reset_ms", "plan_time_per_step_us", "sim_steps_per_s"};
+  return kColumns;
+}
+
+void FillFromSummary(const nlohmann::json& j, ResultRow* row) {
+  row->values.assign(ResultColumns().size(), std::nullopt);
+  const bool effort = j.contains("added_mass");
+  Effort e = DeviceEffort(j);
+  for (size_t i = 0; i < ResultColumns().size(); ++i) {
+    const std::string& c = ResultColumns()[i];
+    if (c == "added_mass" || c == "wheel_momentum" || c == "stroke" || c == "thruster_impulse" ||
+        c == "arm2_peak_speed" || c == "saturated_ticks") {
+      if (!effort) continue;
+      row->values[i] = c == "added_mass" ? e.added_mass : c == "wheel_momentum" ? e.wheel_momentum
+                       : c == "stroke" ? e.stroke : c == "thruster_impulse" ? e.impulse
+                       : c == "arm2_peak_speed" ? e.arm2_speed : static_cast<double>(e.saturated_ticks);
+    } else if (j.contains(c) && j[c].is_number()) {
+      row->values[i] = j[c].get<double>();
+    }
+  }
+}
+
+nlohmann::json ResultRow::ToJson() const {
+  nlohmann::json j = {{"id", id},         {"name", name},     {"scenario", scenario},
+                      {"sweep", sweep},   {"point", point},   {"planner", planner},
+                      {"base", base},     {"status", status}, {"reason", reason}};
+  nlohmann::json v = nlohmann::json::object();
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (values[i]) v[ResultColumns()[i]] = *values[i];
+  }
+  j["values"] = v;
+  return j;
+}
+
+ResultRow ResultRow::FromJson(const nlohmann::json& j) {
+  ResultRow r;
+  r.id = j.at("id");
+  r.name = j.at("name");
+  r.scenario = j.at("scenario");
+  r.sweep = j.at("sweep");
+  r.point = j.at("point");
+  r.planner = j.at("planner");
+  r.base = j.at("base");
+  r.status = j.at("status");
+  r.reason = j.at("reason");
+  r.values.assign(ResultColumns().size(), std::nullopt);
+  const nlohmann::json& v = j.at("values");
+  for (size_t i = 0; i < ResultColumns().size(); ++i) {
+    if (v.contains(ResultColumns()[i])) r.values[i] = v[ResultColumns()[i]].get<double>();
+  }
+  return r;
+}
+
+namespace {
+
+std::string CsvText(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+std::optional<double> Value(const ResultRow& r, const std::string& column) {
+  const auto& c = ResultColumns();
+  const size_t i = std::find(c.begin(), c.end(), column) - c.begin();
+  return i < r.values.size() ? r.values[i] : std::nullopt;
+}
+
+std::string Number(std::optional<double> v, const char* format = "{:.4g}") {
+  return v ? fmt::format(fmt::runtime(format), *v) : "-";
+}
+
+}  // namespace
+
+std::string ResultsCsv(const std::vector<ResultRow>& rows) {
+  std::string out = "id,name,scenario,point,sweep,planner,base,status,reason";
+  for (const std::string& c : ResultColumns()) out += "," + c;
+  out += "\n";
+  for (const ResultRow& r : rows) {
+    out += fmt::format("{},{},{},{},{},{},{},{},{}", r.id, CsvText(r.name), CsvText(r.scenario),
+                       r.point, CsvText(r.sweep), r.planner, r.base, r.status, CsvText(r.reason));
+    for (const std::optional<double>& v : r.values) out += v ? fmt::format(",{}", *v) : ",";
+    out += "\n";
+  }
+  return out;
+}
+
+std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
+  // groups in the order of their first run: (scenario, point) then base
+  std::vector<std::pair<std::string, std::vector<const ResultRow*>>> groups;
+  std::map<std::string, size_t> index;
+  for (const ResultRow& r : rows) {
+    std::string key = fmt::format("{}|{}|{}", r.scenario, r.point, r.base);
+    if (!index.count(key)) {
+      index[key] = groups.size();
+      std::string title = r.scenario + (r.sweep.empty() ? "" : " (" + r.sweep + ")") + ", " + r.base;
+      groups.push_back({title, {}});
+    }
+    groups[index[key]].second.push_back(&r);
+  }
+  std::string md;
+  for (auto& [title, runs] : groups) {
+    // ok runs by cost integral (ties by planner name), then the others
+    std::stable_sort(runs.begin(), runs.end(), [](const ResultRow* a, const ResultRow* b) {
+      const bool oa = a->status == "ok", ob = b->status == "ok";
+      if (oa != ob) return oa;
+      if (!oa) return a->id < b->id;
+      double ga = Value(*a, "cost_integral").value_or(INFINITY), gb = Value(*b, "cost_integral").value_or(INFINITY);
+      return ga != gb ? ga < gb : a->planner < b->planner;
+    });
+    std::optional<double> reference;
+    for (const ResultRow* r : runs) {
+      if (r->planner == "unoptimized" && r->status == "ok") reference = Value(*r, "cost_integral");
+    }
+    md += "### " + title + "\n\n"
+          "| rank | planner | status | ∫G dt | unoptimized / this | peak F (N) | peak M (N m) | "
+          "max path err (m) | device effort |\n|---|---|---|---|---|---|---|---|---|\n";
+    int rank = 0;
+    for (const ResultRow* r : runs) {
+      const bool ok = r->status == "ok";
+      std::optional<double> g = Value(*r, "cost_integral");
+      std::string ratio = "-";
+      if (ok && reference && g && *g > 0) ratio = fmt::format("{:.3g}", *reference / *g);
+      if (ok && reference && g && *g == 0) ratio = "inf";
+      std::string effort = "-";
+      if (Value(*r, "added_mass")) {
+        effort = fmt::format("{:.3g} kg", *Value(*r, "added_mass"));
+        if (Value(*r, "saturated_ticks").value_or(0) > 0) {
+          effort += fmt::format(", saturated {:.0f} ticks", *Value(*r, "saturated_ticks"));
+        }
+      }
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ok ? std::to_string(++rank) : "-",
+                        r->planner, ok ? "ok" : r->status + (r->reason.empty() ? "" : ": " + r->reason),
+                        Number(g), ratio, Number(Value(*r, "peak_force")), Number(Value(*r, "peak_moment")),
+                        Number(Value(*r, "max_path_err"), "{:.2g}"), effort);
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+}  // namespace basereact

@@ -1,0 +1,56 @@
+// Results of runs as table rows, shared by `compare` and `bench`: the headline numbers of a
+// run's summary.json, device effort of compensated strategies, CSV and Markdown formatting.
+#ifndef BASEREACT_IO_RESULTS_H_
+#define BASEREACT_IO_RESULTS_H_
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace basereact {
+
+// Device effort of a compensated run, from its summary: added mass, wheel momentum, proof-mass
+// stroke, thruster impulse, counter-arm motion, saturation. Zeros for arm planners.
+struct Effort {
+  double added_mass = 0, wheel_momentum = 0, stroke = 0, impulse = 0, arm2_speed = 0;
+  long saturated_ticks = 0;
+  std::string text = "-";
+};
+Effort DeviceEffort(const nlohmann::json& summary);
+
+// One run of a bench, as a row of results.csv.
+struct ResultRow {
+  int id = 0;                 // position in the bench's full run list
+  std::string name;           // run directory name under runs/
+  std::string scenario, sweep, planner, base;  // sweep: "key=value; ..." of the point, or ""
+  int point = 0;              // sweep point (0 without a sweep)
+  std::string status;         // ok | failed | error (bad input) | crashed (no summary)
+  std::string reason;
+  // ResultColumns() order; nullopt when the summary lacks the field (failed early, crashed)
+  std::vector<std::optional<double>> values;
+
+  nlohmann::json ToJson() const;
+  static ResultRow FromJson(const nlohmann::json& j);
+};
+
+// The numeric columns of results.csv, in order; the last kTimingColumns are wall-clock timings
+// (not deterministic: compare results without them).
+const std::vector<std::string>& ResultColumns();
+constexpr int kTimingColumns = 4;
+
+// Fills row->values from a run's summary.json.
+void FillFromSummary(const nlohmann::json& summary, ResultRow* row);
+
+// results.csv: a header, then one line per row (numbers in shortest round-trip form, empty when
+// absent; text fields quoted when they hold a comma or a quote).
+std::string ResultsCsv(const std::vector<ResultRow>& rows);
+
+// results.md: for each scenario and sweep point, and each base, the planners ranked by the cost
+// integral, with the ratio of unoptimized's integral to theirs; failed runs last, with why.
+std::string ResultsMarkdown(const std::vector<ResultRow>& rows);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_IO_RESULTS_H_

@@ -1,0 +1,40 @@
+// Running the basereact command line from tests, as a user would.
+#ifndef BASEREACT_TESTS_CLI_UTIL_H_
+#define BASEREACT_TESTS_CLI_UTIL_H_
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace basereact {
+
+struct CliResult {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+// Runs `basereact ARGS` through the shell (ARGS may quote) and collects its output.
+inline CliResult RunCli(const std::string& args) {
+  std::string command = std::string(BASEREACT_CLI) + " " + args + " 2>&1";
+  std::FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+
+// An empty directory TMP/<prefix><name>, recreated.
+inline std::filesystem::path FreshDir(const std::string& prefix, const std::string& name) {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / (prefix + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace basereact
+
+#endif  // BASEREACT_TESTS_CLI_UTIL_H_
