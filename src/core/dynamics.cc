@@ -54,9 +54,21 @@ Eigen::VectorXd FullAcceleration(const mjModel* m, const ArmIndex& arm,
 
 Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmIndex& arm,
                                    const Eigen::VectorXd& qdd_a) {
-  // base acceleration from momentum balance, then tau = M qdd + c on the arm rows
-  BaseCoupling coupling = ComputeBaseCoupling(m, d, arm);
-  Eigen::VectorXd qdd = FullAcceleration(m, arm, coupling, qdd_a);
+  // base acceleration from momentum balance, q''_b = -M_bb^-1 (M_ba q''_a + c_b) (one 6 x 6
+  // solve of a vector: the coupling matrix G itself is not needed here), then tau = M q'' + c on
+  // the arm rows
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(m->nv);
+  for (int i = 0; i < arm.n(); ++i) qdd(arm.dofs[i]) = qdd_a(i);
+  if (arm.floating) {
+    RowMatrix M = DenseInertia(m, d);
+    Eigen::Matrix<double, 6, 6> Mbb = M.block<6, 6>(arm.free_dof, arm.free_dof);
+    Eigen::Matrix<double, 6, 1> rhs;
+    for (int k = 0; k < 6; ++k) {
+      rhs(k) = d->qfrc_bias[arm.free_dof + k] - d->qfrc_passive[arm.free_dof + k];
+      for (int i = 0; i < arm.n(); ++i) rhs(k) += M(arm.free_dof + k, arm.dofs[i]) * qdd_a(i);
+    }
+    qdd.segment<6>(arm.free_dof) = -Mbb.llt().solve(rhs);
+  }
   Eigen::VectorXd Mqdd(m->nv);
   mj_mulM(m, d, Mqdd.data(), qdd.data());
   Eigen::VectorXd tau(arm.n());

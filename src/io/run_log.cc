@@ -1,6 +1,7 @@
 #include "io/run_log.h"
 
 #include <cmath>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -68,7 +69,9 @@ void CsvLog::WriteRow(const Sample& s) {
   auto add = [this, &first](double v) {
     if (!first) line_ += ',';
     first = false;
-    fmt::format_to(std::back_inserter(line_), "{}", v);
+    char buffer[32];  // the longest shortest-round-trip double is 24 characters
+    char* end = fmt::format_to(buffer, FMT_COMPILE("{}"), v);  // compiled: no run-time parsing
+    line_.append(buffer, end);
   };
   auto add_vec = [&](const auto& v) {
     for (int i = 0; i < static_cast<int>(v.size()); ++i) add(v[i]);
