@@ -51,6 +51,7 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
 CsvLog::CsvLog(std::filesystem::path path, int every) : path_(std::move(path)), every_(every) {}
 
 CsvLog::~CsvLog() {
+  Stop();
   if (file_) std::fclose(file_);
 }
 
@@ -61,18 +62,15 @@ void CsvLog::OnStart(const RunInfo& info) {
                                                 info.compensator_diagnostic_names);
   std::fputs(fmt::format("{}\n", fmt::join(columns, ",")).c_str(), file_);
   std::fflush(file_);
+  done_ = false;
+  writer_ = std::thread(&CsvLog::Writer, this);
 }
 
 void CsvLog::WriteRow(const Sample& s) {
-  // shortest round-trip representation of every number, appended to the pending rows
-  bool first = true;
-  auto add = [this, &first](double v) {
-    if (!first) line_ += ',';
-    first = false;
-    char buffer[32];  // the longest shortest-round-trip double is 24 characters
-    char* end = fmt::format_to(buffer, FMT_COMPILE("{}"), v);  // compiled: no run-time parsing
-    line_.append(buffer, end);
-  };
+  // the row's numbers, in LogColumns order
+  std::vector<double> row;
+  row.reserve(128);
+  auto add = [&row](double v) { row.push_back(v); };
   auto add_vec = [&](const auto& v) {
     for (int i = 0; i < static_cast<int>(v.size()); ++i) add(v[i]);
   };
@@ -111,17 +109,56 @@ void CsvLog::WriteRow(const Sample& s) {
   }
   add_vec(s.diagnostics);
   add_vec(s.compensator_diagnostics);
-  line_ += '\n';
-  if (++pending_rows_ >= kFlushRows) Flush();
+
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.size() < kMaxQueued; });
+  queue_.push_back(std::move(row));
+  // wake the writer once per batch, not per row (each wake is a system call)
+  if (queue_.size() >= static_cast<size_t>(kFlushRows)) changed_.notify_all();
 }
 
-void CsvLog::Flush() {
-  // whole rows in one write, so the file always ends with a complete row
-  if (!file_ || line_.empty()) return;
-  std::fwrite(line_.data(), 1, line_.size(), file_);
-  std::fflush(file_);
-  line_.clear();
-  pending_rows_ = 0;
+void CsvLog::Writer() {
+  std::string text;  // formatted rows not yet written
+  int rows = 0;
+  char buffer[32];   // the longest shortest-round-trip double is 24 characters
+  auto write = [&] {
+    // whole rows in one write, so the file always ends with a complete row
+    if (text.empty()) return;
+    std::fwrite(text.data(), 1, text.size(), file_);
+    std::fflush(file_);
+    text.clear();
+    rows = 0;
+  };
+  for (;;) {
+    std::deque<std::vector<double>> batch;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return queue_.size() >= static_cast<size_t>(kFlushRows) || done_; });
+      if (queue_.empty()) break;  // done, and everything taken
+      batch.swap(queue_);
+      changed_.notify_all();
+    }
+    for (const std::vector<double>& row : batch) {
+      for (size_t i = 0; i < row.size(); ++i) {
+        if (i) text += ',';
+        char* end = fmt::format_to(buffer, FMT_COMPILE("{}"), row[i]);  // compiled format
+        text.append(buffer, end);
+      }
+      text += '\n';
+      if (++rows >= kFlushRows) write();
+    }
+  }
+  write();
+}
+
+void CsvLog::Stop() {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ = true;
+    changed_.notify_all();
+  }
+  writer_.join();
 }
 
 void CsvLog::OnSample(const Sample& sample) {
@@ -136,7 +173,7 @@ void CsvLog::OnSample(const Sample& sample) {
 
 void CsvLog::OnFinish(const RunResult& /*result*/) {
   if (count_ > 0 && !last_written_) WriteRow(last_);
-  Flush();
+  Stop();  // every row is on disk
   if (file_) std::fclose(file_);
   file_ = nullptr;
 }

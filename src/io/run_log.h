@@ -3,7 +3,11 @@
 #ifndef BASEREACT_IO_RUN_LOG_H_
 #define BASEREACT_IO_RUN_LOG_H_
 
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -20,9 +24,11 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
                                     const mjModel* m = nullptr,
                                     const std::vector<std::string>& compensator_diagnostics = {});
 
-// Writes log.csv: every `every`-th sample, and always the last. Rows are written whole, in
-// batches of kFlushRows (and at the end), so the file always ends with a complete row and a
-// crash or a kill loses at most the last batch.
+// Writes log.csv: every `every`-th sample, and always the last. The run loop only gathers each
+// row's numbers; a writer thread formats them (shortest round-trip form) and writes whole rows in
+// batches of kFlushRows (and at the end), so the file always ends with a complete row and a crash
+// or a kill loses only the rows not yet written (normally under kFlushRows; at most kMaxQueued
+// when the writer falls behind). OnFinish returns when every row is on disk.
 class CsvLog : public RunObserver {
  public:
   CsvLog(std::filesystem::path path, int every);
@@ -33,16 +39,22 @@ class CsvLog : public RunObserver {
 
  private:
   static constexpr int kFlushRows = 50;
+  static constexpr size_t kMaxQueued = 4096;  // rows; the run loop waits beyond this
   void WriteRow(const Sample& sample);
-  void Flush();
+  void Writer();
+  void Stop();
   std::filesystem::path path_;
   int every_;
   std::FILE* file_ = nullptr;
   long count_ = 0;
   bool last_written_ = false;
   Sample last_;
-  std::string line_;  // rows not yet written
-  int pending_rows_ = 0;
+  // rows gathered by the run loop, formatted and written by the writer thread
+  std::thread writer_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::vector<double>> queue_;
+  bool done_ = false;
 };
 
 // Accumulates the run's statistics of the measured base reaction and tracking.
