@@ -112,6 +112,19 @@ std::optional<double> Value(const ResultRow& r, const std::string& column) {
   return i < r.values.size() ? r.values[i] : std::nullopt;
 }
 
+// Text safe in a Markdown table cell: no '|', no line breaks.
+std::string MarkdownCell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') {
+      out += "\\|";
+    } else {
+      out += c == '\n' ? ' ' : c;
+    }
+  }
+  return out;
+}
+
 std::string Number(std::optional<double> v, const char* format = "{:.4g}") {
   return v ? fmt::format(fmt::runtime(format), *v) : "-";
 }
@@ -176,7 +189,7 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
         }
       }
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ok ? std::to_string(++rank) : "-",
-                        r->planner, ok ? "ok" : r->status + (r->reason.empty() ? "" : ": " + r->reason),
+                        r->planner, ok ? "ok" : r->status + (r->reason.empty() ? "" : ": " + MarkdownCell(r->reason)),
                         Number(g), ratio, Number(Value(*r, "peak_force")), Number(Value(*r, "peak_moment")),
                         Number(Value(*r, "max_path_err"), "{:.2g}"), effort);
     }
