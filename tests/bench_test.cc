@@ -139,6 +139,17 @@ TEST(BenchTest, ScenarioSweepGridAndFigures) {
   EXPECT_EQ(lapses, 4);
 }
 
+// Options before the scenario: each --sweep / --set takes one value, the scenario stays one.
+TEST(BenchTest, OptionsBeforeTheScenario) {
+  fs::path dir = TempDir("order");
+  CliResult r = RunCli("bench --sweep 'plan.steps=[10, 20]' --set control.kd=80 example1 --planners unoptimized "
+                       "--bases mounted --no-figures --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  nlohmann::json rows = nlohmann::json::parse(ReadFile(dir / "results.json"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1]["sweep"], "plan.steps=20");
+}
+
 TEST(BenchTest, BadInputRunsNothing) {
   fs::path dir = TempDir("bad");
   struct Case {

@@ -91,14 +91,12 @@ std::vector<RunSpec> ExpandRuns(const BenchArgs& args) {
     for (const SweepAxis& a : axes) points *= a.values.size();
     if (points > 10000) throw InputError(fmt::format("{}: the sweep has {} points (> 10000)", name, points));
     for (size_t k = 0; k < points; ++k) {
-      std::vector<std::string> assignments, labels;
+      std::vector<std::string> assignments;  // "key=value" per axis, in axis order
       size_t rest = k;
       for (size_t i = axes.size(); i-- > 0;) {
         const SweepAxis& a = axes[i];
-        const std::string& v = a.values[rest % a.values.size()];
+        assignments.insert(assignments.begin(), a.key + "=" + a.values[rest % a.values.size()]);
         rest /= a.values.size();
-        assignments.insert(assignments.begin(), a.key + "=" + v);
-        labels.insert(labels.begin(), a.key + "=" + v);
       }
       for (const std::string& base : bases) {
         for (const std::string& planner : planners) {
@@ -107,7 +105,7 @@ std::vector<RunSpec> ExpandRuns(const BenchArgs& args) {
           r.scenario = s.name;
           r.file = fs::absolute(s.file).lexically_normal().string();
           r.point = points > 1 ? static_cast<int>(k) + 1 : 0;
-          r.sweep = fmt::format("{}", fmt::join(labels, "; "));
+          r.sweep = fmt::format("{}", fmt::join(assignments, "; "));
           r.planner = planner;
           r.base = base;
           r.overrides = args.sets;

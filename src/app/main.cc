@@ -1,4 +1,5 @@
-// basereact command line: run scenarios, list what exists.
+// basereact command line: run scenarios, bench them head to head, draw and plot runs, list what
+// exists.
 //
 // Exit status: 0 success; 2 bad input (unknown scenario/planner/key, malformed MJCF or scenario);
 // 1 a run that started and failed (its partial log and a summary with the reason are kept).
@@ -169,7 +170,8 @@ int main(int argc, char** argv) {
   run->add_option("--planner", args.planner, "planner name (see `basereact list`)");
   run->add_option("--base", args.base, "mounted | floating");
   run->add_option("--out", args.out, "output directory (default runs/<scenario>-<planner>-<base>)");
-  run->add_option("--set", args.sets, "override a scenario key, e.g. --set plan.steps=40 (repeatable)");
+  run->add_option("--set", args.sets, "override a scenario key, e.g. --set plan.steps=40 (repeatable)")
+      ->allow_extra_args(false);
   run->add_flag("--quiet", args.quiet, "print nothing on success");
   AddVisualOptions(run, &args.visuals);
 
@@ -198,7 +200,8 @@ int main(int argc, char** argv) {
   compare->add_option("--planners", cmp.planners, "comma-separated planners")->capture_default_str();
   compare->add_option("--bases", cmp.bases, "comma-separated bases")->capture_default_str();
   compare->add_option("--out", cmp.out, "output directory")->capture_default_str();
-  compare->add_option("--set", cmp.sets, "override a key in every scenario (repeatable)");
+  compare->add_option("--set", cmp.sets, "override a key in every scenario (repeatable)")
+      ->allow_extra_args(false);
 
   BenchArgs bench_args;
   CLI::App* bench = app.add_subcommand(
@@ -210,8 +213,10 @@ int main(int argc, char** argv) {
   bench->add_option("--out", bench_args.out, "output directory")->capture_default_str();
   bench->add_option("--jobs,-j", bench_args.jobs, "runs at a time (default: the number of cores)");
   bench->add_option("--shard", bench_args.shard, "run only part I of N of the list (1 <= I <= N)");
-  bench->add_option("--sweep", bench_args.sweeps, "sweep a key: KEY=[v1, v2, ...] (TOML array; repeatable: a grid)");
-  bench->add_option("--set", bench_args.sets, "override a key in every run (repeatable)");
+  bench->add_option("--sweep", bench_args.sweeps, "sweep a key: KEY=[v1, v2, ...] (TOML array; repeatable: a grid)")
+      ->allow_extra_args(false);
+  bench->add_option("--set", bench_args.sets, "override a key in every run (repeatable)")
+      ->allow_extra_args(false);
   bench->add_flag("!--no-figures", bench_args.figures, "skip the plots and time-lapses");
   bench->add_option("--merge", bench_args.merge, "merge these shard directories into --out")->expected(1, -1);
 
@@ -219,7 +224,8 @@ int main(int argc, char** argv) {
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "the paper's Section V: every example, base and strategy, claims (a)-(f); writes OUT/report.md");
   reproduce->add_option("--out", rep.out, "output directory")->capture_default_str();
-  reproduce->add_option("--set", rep.sets, "override a key in every run (repeatable)");
+  reproduce->add_option("--set", rep.sets, "override a key in every run (repeatable)")
+      ->allow_extra_args(false);
 
   try {
     app.parse(argc, argv);
