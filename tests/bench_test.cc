@@ -150,6 +150,18 @@ TEST(BenchTest, OptionsBeforeTheScenario) {
   EXPECT_EQ(rows[1]["sweep"], "plan.steps=20");
 }
 
+// A run past --timeout is killed and reported; the others run.
+TEST(BenchTest, TimeoutKillsTheRunNotTheBench) {
+  fs::path dir = TempDir("timeout");
+  CliResult r = RunCli("bench example6 --planners horizon,unoptimized --bases mounted --no-figures "
+                       "--set sim.hold=30 --timeout 1 --out " + dir.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  nlohmann::json rows = nlohmann::json::parse(ReadFile(dir / "results.json"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["status"], "timeout") << rows[0].dump();
+  EXPECT_NE(ReadFile(dir / "results.md").find("timeout: killed after 1 s"), std::string::npos);
+}
+
 TEST(BenchTest, BadInputRunsNothing) {
   fs::path dir = TempDir("bad");
   struct Case {
@@ -164,6 +176,8 @@ TEST(BenchTest, BadInputRunsNothing) {
            {"example1 --sweep 'plan.stepz=[1, 2]'", "stepz"},
            {"example1 --sweep 'plan.steps=[0, 20]'", "steps"},
            {"nosuchscenario", "nosuchscenario"},
+           {"example1 example1", "share the directory"},
+           {"example1 --timeout -1", "--timeout"},
        }) {
     CliResult r = RunCli("bench " + c.args + " --no-figures --out " + (dir / "out").string());
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;

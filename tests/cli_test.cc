@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/arm.h"
+#include "core/errors.h"
 #include "core/reaction.h"
 #include "io/log_reader.h"
 #include "render/image.h"
@@ -283,6 +284,38 @@ TEST(CliVisualsTest, BadVisualOptionsExitWithTwo) {
   }
   // a run rejected before it starts leaves no run directory behind
   EXPECT_FALSE(fs::exists(dir / "out" / "log.csv"));
+}
+
+}  // namespace
+}  // namespace basereact
+
+namespace basereact {
+namespace {
+
+// log.csv read back: a last line without its newline is dropped even when it parses; subnormal
+// numbers are numbers; a malformed row elsewhere names the line.
+TEST(LogReaderTest, CutLastLineSubnormalsAndBadRows) {
+  fs::path dir = TempDir("log_reader");
+  {
+    std::ofstream out(dir / "cut.csv");
+    out << "t,x\n0,1e-310\n0.001,2\n0.002,3.1";
+  }
+  RunLog log = ReadRunLog(dir / "cut.csv");
+  ASSERT_EQ(log.rows.size(), 2u);
+  EXPECT_EQ(log.rows[0][1], 1e-310);
+  EXPECT_EQ(log.Column("x")[1], 2);
+  EXPECT_THROW(log.Require("y"), InputError);
+  {
+    std::ofstream out(dir / "bad.csv");
+    out << "t,x\n0,1\n0.001,oops\n0.002,3\n";
+  }
+  try {
+    ReadRunLog(dir / "bad.csv");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3, column x: not a number 'oops'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ReadRunLog(dir / "missing.csv"), InputError);
 }
 
 }  // namespace

@@ -115,6 +115,7 @@ TEST_P(ModelRenderTest, ArmAppearsWhereProjected) {
     EXPECT_EQ(GeomAt(r, ids, mid, g), g) << name << " is not where its projection says";
     // the colour render shows something there too
     PixelPoint px = r.Project(mid);
+    if (!px.visible) continue;  // reported by the check above
     const std::uint8_t* c = image.at(static_cast<int>(px.x), static_cast<int>(px.y));
     EXPECT_FALSE(c[0] < 70 && c[1] < 80 && c[2] < 90 && std::abs(c[0] - c[2]) < 40)
         << name << ": the colour image shows the floor at the link's pixel";
@@ -289,6 +290,21 @@ INSTANTIATE_TEST_SUITE_P(
       std::replace(name.begin(), name.end(), '-', '_');
       return name;
     });
+
+// Above the tick rate (2000 frames/s at 1 ms) frame k still shows t = k / fps: samples repeat.
+TEST_F(RenderTest, FramesAboveTheTickRate) {
+  fs::path dir = TempDir("fast_frames");
+  FrameOptions o;
+  o.fps = 2000;
+  o.width = 32;
+  o.height = 24;
+  o.show_path = false;
+  FrameRecorder recorder(dir / "frames", o);
+  RunOutcome outcome = RunScenario(LoadScenario("example1", {"planner=unoptimized"}), dir / "run", {&recorder});
+  ASSERT_TRUE(outcome.ok) << outcome.reason;
+  const double last_t = RunReplay::Load(dir / "run").log().rows.back()[0];
+  EXPECT_EQ(recorder.frames(), static_cast<int>(std::floor(last_t * o.fps + 0.5 + 1e-9)) + 1);
+}
 
 TEST_F(RenderTest, VideoSkippedWithoutFfmpeg) {
   fs::path dir = TempDir("video_skip");

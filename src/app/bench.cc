@@ -117,6 +117,15 @@ std::vector<RunSpec> ExpandRuns(const BenchArgs& args) {
       }
     }
   }
+  // unique run directories (the same scenario twice, or two files of one name, would share one)
+  std::map<std::string, int> names;
+  for (const RunSpec& r : runs) {
+    if (names.count(r.name)) {
+      throw InputError("two runs would share the directory runs/" + r.name +
+                       " (the same scenario twice, or two scenario files with one name)");
+    }
+    names[r.name] = r.id;
+  }
   // every run's scenario must load before anything runs (bad input stops the bench)
   for (const RunSpec& r : runs) {
     std::vector<std::string> o = r.overrides;
@@ -173,7 +182,7 @@ void ParallelFor(int n, int jobs, const std::function<void(int)>& work) {
 }
 
 // Executes one run as a child process and reads its summary into a row.
-ResultRow Execute(const RunSpec& r, const fs::path& out) {
+ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
   ResultRow row;
   row.id = r.id;
   row.name = r.name;
@@ -190,8 +199,12 @@ ResultRow Execute(const RunSpec& r, const fs::path& out) {
     argv.push_back("--set");
     argv.push_back(o);
   }
-  ProgramResult child = RunProgram(argv);
-  if (fs::exists(dir / "summary.json") && (child.exit_code == 0 || child.exit_code == 1)) {
+  ProgramResult child = RunProgram(argv, timeout);
+  if (child.timed_out) {
+    FillFromSummary(nlohmann::json::object(), &row);
+    row.status = "timeout";
+    row.reason = fmt::format("killed after {} s", timeout);
+  } else if (fs::exists(dir / "summary.json") && (child.exit_code == 0 || child.exit_code == 1)) {
     nlohmann::json summary = ReadJsonFile(dir / "summary.json");
     FillFromSummary(summary, &row);
     row.status = summary.value("status", "failed");
@@ -258,7 +271,7 @@ void WriteFigures(const std::vector<ResultRow>& rows, const std::map<int, fs::pa
   fs::create_directories(out / "figures");
   std::mutex mutex;
   ParallelFor(static_cast<int>(commands.size()), jobs, [&](int i) {
-    ProgramResult p = RunProgram(commands[i]);
+    ProgramResult p = RunProgram(commands[i], 600);
     if (!p.ok()) {
       std::lock_guard<std::mutex> lock(mutex);
       std::cerr << "bench: figure failed: " << LastLine(p.output) << "\n";
@@ -338,6 +351,7 @@ int Bench(const BenchArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const int jobs = args.jobs > 0 ? args.jobs : std::max(1u, std::thread::hardware_concurrency());
   if (args.jobs < 0) throw InputError("--jobs must be >= 1");
+  if (!(args.timeout >= 0)) throw InputError("--timeout must be >= 0 (0: no limit)");
 
   // 1. the run list, this shard's part of it
   std::vector<RunSpec> all = ExpandRuns(args);
@@ -363,7 +377,22 @@ int Bench(const BenchArgs& args) {
   int done = 0;
   ParallelFor(static_cast<int>(mine.size()), jobs, [&](int i) {
     const auto t0 = std::chrono::steady_clock::now();
-    rows[i] = Execute(*mine[i], out);
+    try {
+      rows[i] = Execute(*mine[i], out, args.timeout);
+    } catch (const std::exception& e) {  // e.g. an unreadable summary: this run's problem only
+      ResultRow& row = rows[i];
+      row = ResultRow{};
+      row.id = mine[i]->id;
+      row.name = mine[i]->name;
+      row.scenario = mine[i]->scenario;
+      row.point = mine[i]->point;
+      row.sweep = mine[i]->sweep;
+      row.planner = mine[i]->planner;
+      row.base = mine[i]->base;
+      FillFromSummary(nlohmann::json::object(), &row);
+      row.status = "crashed";
+      row.reason = e.what();
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::lock_guard<std::mutex> lock(mutex);
     const size_t c = std::find(ResultColumns().begin(), ResultColumns().end(), "cost_integral") - ResultColumns().begin();

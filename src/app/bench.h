@@ -1,6 +1,7 @@
 // `basereact bench`: the head-to-head benchmark, the main job. Every scenario x sweep point x
-// base x planner is one run, executed as a `basereact run` child process (so a crash or a hang
-// of one run cannot take the bench down), N at a time, into OUT/runs/<name>/. Then:
+// base x planner is one run, executed as a `basereact run` child process (so a crash of one run
+// cannot take the bench down, and a run past --timeout is killed), N at a time, into
+// OUT/runs/<name>/. Then:
 //   OUT/results.csv   a row per run (ResultColumns; timings last), in run-list order
 //   OUT/results.md    per scenario, sweep point and base: planners ranked by the cost integral
 //   OUT/results.json  the rows, for --merge
@@ -28,6 +29,7 @@ struct BenchArgs {
   std::vector<std::string> sweeps;     // "KEY=[v1, v2]": added to (or replacing) scenario sweeps
   std::vector<std::string> sets;       // overrides of every run
   bool figures = true;                 // plots and time-lapses (not for a shard)
+  double timeout = 600;                // wall seconds per run before it is killed; 0: none
   std::vector<std::string> merge;      // shard directories to merge into `out`
 };
 

@@ -119,6 +119,8 @@ int RunCommand(const RunArgs& args) {
   if (!args.base.empty()) overrides.push_back("base=" + args.base);
   overrides.insert(overrides.end(), args.sets.begin(), args.sets.end());
   ValidateVisualArgs(args.visuals);
+  VisualArgs visuals = args.visuals;
+  visuals.quiet = args.quiet;
   Scenario scenario = LoadScenario(args.scenario, overrides);
   fs::path out = args.out.empty()
                      ? fs::path("runs") / fmt::format("{}-{}-{}", scenario.name, scenario.planner,
@@ -138,7 +140,7 @@ int RunCommand(const RunArgs& args) {
     std::cerr << "basereact: writing frames failed: " << frames->error() << "\n";
     return 1;
   }
-  WriteVisuals(args.visuals, out, /*frames_rendered=*/true);
+  WriteVisuals(visuals, out, /*frames_rendered=*/true);
   return 0;
 }
 
@@ -218,6 +220,8 @@ int main(int argc, char** argv) {
   bench->add_option("--set", bench_args.sets, "override a key in every run (repeatable)")
       ->allow_extra_args(false);
   bench->add_flag("!--no-figures", bench_args.figures, "skip the plots and time-lapses");
+  bench->add_option("--timeout", bench_args.timeout, "wall seconds a run may take before it is killed (0: no limit)")
+      ->capture_default_str();
   bench->add_option("--merge", bench_args.merge, "merge these shard directories into --out")->expected(1, -1);
 
   ReproduceOptions rep;

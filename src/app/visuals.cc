@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "core/errors.h"
 #include "io/params.h"
@@ -70,16 +71,18 @@ std::unique_ptr<FrameRecorder> MakeFrameObserver(const VisualArgs& args, const f
 }
 
 void WriteVisuals(const VisualArgs& args, const fs::path& dir, bool frames_rendered) {
+  std::ostringstream silent;
+  std::ostream& out = args.quiet ? silent : std::cout;
   if (args.frames) {
     if (!frames_rendered) {
       int n = RenderFramesFromLog(RunReplay::Load(dir), ToFrameOptions(args), dir / "frames");
-      std::cout << fmt::format("frames: {} ({} images)\n", (dir / "frames").string(), n);
+      out << fmt::format("frames: {} ({} images)\n", (dir / "frames").string(), n);
     } else {
-      std::cout << "frames: " << (dir / "frames").string() << "\n";
+      out << "frames: " << (dir / "frames").string() << "\n";
     }
     if (args.video != "none") {
       VideoResult video = MakeVideo(dir / "frames", args.fps, dir / ("video." + args.video));
-      std::cout << video.message << "\n";
+      out << video.message << "\n";
     }
   }
   if (args.timelapse) {
@@ -88,13 +91,13 @@ void WriteVisuals(const VisualArgs& args, const fs::path& dir, bool frames_rende
     ParseImageSize(args.timelapse_size, &o.width, &o.height);
     o.camera.name = args.camera;
     WritePng(dir / "timelapse.png", RenderTimelapse(RunReplay::Load(dir), o), PngCompression::kSmall);
-    std::cout << "time-lapse: " << (dir / "timelapse.png").string() << "\n";
+    out << "time-lapse: " << (dir / "timelapse.png").string() << "\n";
   }
   if (args.plots) {
     PlotOptions o;
     o.out = dir / "plots";
     std::vector<fs::path> files = WritePlots({PlotRun{dir, ""}}, o);
-    std::cout << "plots: " << o.out.string() << " (" << files.size() << " files)\n";
+    out << "plots: " << o.out.string() << " (" << files.size() << " files)\n";
   }
 }
 

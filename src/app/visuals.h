@@ -26,6 +26,7 @@ struct VisualArgs {
   int poses = 8;
   std::string timelapse_size = "1200x900";
   bool plots = false;         // DIR/plots/{cost,reaction,ee_accel}.{png,svg}
+  bool quiet = false;         // print nothing but errors (run --quiet)
 };
 
 // Adds the VisualArgs options to a subcommand.

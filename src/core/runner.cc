@@ -163,8 +163,17 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
 
   const std::vector<int> rows = TaskRows(ps.task);
   const bool has_orientation = HasOrientation(ps.task);
+  // sensors whose evaluation runs mj_rnePostConstraint (MuJoCo 2.2.2's mj_sensorAcc), so that
+  // body accelerations (cacc) are current after mj_forward
   bool has_acc_sensor = false;
-  for (int i = 0; i < m->nsensor; ++i) has_acc_sensor |= m->sensor_needstage[i] == mjSTAGE_ACC;
+  if (!(m->opt.disableflags & mjDSBL_SENSOR)) {
+    for (int i = 0; i < m->nsensor; ++i) {
+      const int type = m->sensor_type[i];
+      has_acc_sensor |= type == mjSENS_ACCELEROMETER || type == mjSENS_FORCE || type == mjSENS_TORQUE ||
+                        type == mjSENS_FRAMELINACC || type == mjSENS_FRAMEANGACC ||
+                        (type == mjSENS_USER && m->sensor_needstage[i] == mjSTAGE_ACC);
+    }
+  }
   const long ticks = std::lround(setup.duration / dt);
   Sample sample;
   sample.floating = arm.floating;

@@ -1,6 +1,7 @@
 #include "io/log_reader.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 
@@ -59,6 +60,7 @@ RunLog ReadRunLog(const std::filesystem::path& path) {
     ++number;
     complete = !in.eof();
     if (line.empty()) continue;
+    if (!complete) break;  // a last line without its newline was cut short: dropped
     std::vector<std::string> fields = Split(line);
     std::vector<double> row;
     row.reserve(fields.size());
@@ -71,16 +73,14 @@ RunLog ReadRunLog(const std::filesystem::path& path) {
       char* end = nullptr;
       errno = 0;
       double v = std::strtod(fields[i].c_str(), &end);
-      if (fields[i].empty() || !end || *end != '\0' || errno == ERANGE) {
+      // ERANGE: overflow is an error; underflow (a subnormal) is a number
+      if (fields[i].empty() || !end || *end != '\0' || (errno == ERANGE && std::isinf(v))) {
         error = fmt::format("{}: line {}, column {}: not a number '{}'", path.string(), number,
                             log.columns[i], fields[i]);
       }
       row.push_back(v);
     }
-    if (!error.empty()) {
-      if (!complete) break;  // the last line, cut short
-      throw InputError(error);
-    }
+    if (!error.empty()) throw InputError(error);
     log.rows.push_back(std::move(row));
   }
   return log;

@@ -25,7 +25,7 @@ struct RunLog {
 // Reads `path`. Throws InputError naming the file for a missing or unreadable file, an empty
 // header, a row with the wrong number of cells or a cell that is not a number (with the line
 // number and the column).
-// A last line cut short (a run killed while writing it) is dropped, not an error.
+// A last line without its newline (a run killed while writing it) is dropped, not an error.
 RunLog ReadRunLog(const std::filesystem::path& path);
 
 }  // namespace basereact

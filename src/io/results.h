@@ -26,7 +26,7 @@ struct ResultRow {
   std::string name;           // run directory name under runs/
   std::string scenario, sweep, planner, base;  // sweep: "key=value; ..." of the point, or ""
   int point = 0;              // sweep point (0 without a sweep)
-  std::string status;         // ok | failed | error (bad input) | crashed (no summary)
+  std::string status;         // ok | failed | error (bad input) | crashed (no summary) | timeout
   std::string reason;
   // ResultColumns() order; nullopt when the summary lacks the field (failed early, crashed)
   std::vector<std::optional<double>> values;

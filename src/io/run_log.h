@@ -27,8 +27,9 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
 // Writes log.csv: every `every`-th sample, and always the last. The run loop only gathers each
 // row's numbers; a writer thread formats them (shortest round-trip form) and writes whole rows in
 // batches of kFlushRows (and at the end), so the file always ends with a complete row and a crash
-// or a kill loses only the rows not yet written (normally under kFlushRows; at most kMaxQueued
-// when the writer falls behind). OnFinish returns when every row is on disk.
+// or a kill loses only the rows not yet written (normally under kFlushRows; up to about
+// 2 kMaxQueued when the writer falls behind). Write errors (a full disk) are not reported.
+// OnFinish returns when every row is on disk.
 class CsvLog : public RunObserver {
  public:
   CsvLog(std::filesystem::path path, int every);

@@ -38,8 +38,11 @@ fs::path FramePath(const fs::path& dir, int k) { return dir / fmt::format("{:06d
 void ParseImageSize(const std::string& text, int* width, int* height) {
   std::smatch m;
   static const std::regex kSize("([0-9]{1,5})x([0-9]{1,5})");
-  if (!std::regex_match(text, m, kSize) || std::stoi(m[1]) <= 0 || std::stoi(m[2]) <= 0) {
-    throw InputError("image size '" + text + "': expected WIDTHxHEIGHT in pixels, e.g. 640x480");
+  constexpr int kMaxSide = 8192;  // within llvmpipe's renderbuffer limit
+  if (!std::regex_match(text, m, kSize) || std::stoi(m[1]) <= 0 || std::stoi(m[2]) <= 0 ||
+      std::stoi(m[1]) > kMaxSide || std::stoi(m[2]) > kMaxSide) {
+    throw InputError("image size '" + text + "': expected WIDTHxHEIGHT in pixels, each 1.." +
+                     std::to_string(kMaxSide) + ", e.g. 640x480");
   }
   *width = std::stoi(m[1]);
   *height = std::stoi(m[2]);
@@ -78,7 +81,10 @@ void FrameRecorder::OnStart(const RunInfo& info) {
 
 void FrameRecorder::OnSample(const Sample& sample) {
   if (sample.t < frames_ / options_.fps - 0.5 * dt_) return;
-  Enqueue(renderer_->Render(sample.data, path_));
+  Image image = renderer_->Render(sample.data, path_);
+  // every frame time up to this sample shows it (several when fps > 1 / dt)
+  while (sample.t + 0.5 * dt_ > (frames_ + 1) / options_.fps) Enqueue(image);
+  Enqueue(std::move(image));
 }
 
 void FrameRecorder::Enqueue(Image image) {

@@ -57,10 +57,13 @@ void WritePng(const std::filesystem::path& path, const Image& image, PngCompress
   std::vector<std::uint8_t> png = EncodePng(image, compression);
   std::filesystem::path tmp = path;
   tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  std::ofstream out(tmp, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  out.close();  // errors of the final flush count too
+  if (!out) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error(path.string() + ": cannot write");
   }
   std::filesystem::rename(tmp, path);
 }

@@ -75,7 +75,13 @@ SceneRenderer::SceneRenderer(const mjModel* m, int width, int height, const Came
   scene_.flags[mjRND_REFLECTION] = 0;
   scene_.flags[mjRND_SKYBOX] = 0;
   mjr_defaultContext(&context_);
-  mjr_makeContext(model_.get(), &context_, mjFONTSCALE_100);
+  try {
+    mjr_makeContext(model_.get(), &context_, mjFONTSCALE_100);  // MuJoCo errors throw (model.h)
+  } catch (...) {
+    mjr_freeContext(&context_);
+    mjv_freeScene(&scene_);
+    throw;
+  }
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN) {
     mjr_freeContext(&context_);
@@ -86,7 +92,10 @@ SceneRenderer::SceneRenderer(const mjModel* m, int width, int height, const Came
 }
 
 SceneRenderer::~SceneRenderer() {
-  MakeCurrent();
+  // the context current for freeing its GL objects; a failure here cannot be reported
+  if (OSMesaGetCurrentContext() != gl_->context) {
+    OSMesaMakeCurrent(gl_->context, gl_->window.data(), GL_UNSIGNED_BYTE, 64, 64);
+  }
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
 }

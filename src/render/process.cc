@@ -1,12 +1,16 @@
 #include "render/process.h"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <sstream>
 
@@ -30,14 +34,16 @@ bool ProgramAvailable(const std::string& program) {
   return false;
 }
 
-ProgramResult RunProgram(const std::vector<std::string>& argv) {
+ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s) {
   ProgramResult result;
   if (argv.empty() || !ProgramAvailable(argv[0])) return result;
   result.found = true;
 
   // 1. a pipe for the child's stdout + stderr, /dev/null for its stdin
+  // close-on-exec: a child spawned meanwhile by another thread must not inherit this pipe
+  // (it would hold its write end open); the dup2 actions below clear the flag on 1 and 2
   int pipe_fd[2];
-  if (pipe(pipe_fd) != 0) return result;
+  if (pipe2(pipe_fd, O_CLOEXEC) != 0) return result;
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
@@ -60,14 +66,27 @@ ProgramResult RunProgram(const std::vector<std::string>& argv) {
     return result;
   }
 
-  // 3. collect its output, then its status
+  // 3. collect its output until it closes the pipe or the time limit passes, then its status
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   char buffer[4096];
-  ssize_t n;
-  while ((n = read(pipe_fd[0], buffer, sizeof buffer)) != 0) {
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      break;
+  for (;;) {
+    int wait_ms = -1;
+    if (timeout_s > 0) {
+      auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) {
+        kill(pid, SIGKILL);
+        result.timed_out = true;
+        break;
+      }
+      wait_ms = static_cast<int>(std::min<long long>(left.count(), 1000));
     }
+    pollfd p{pipe_fd[0], POLLIN, 0};
+    int ready = poll(&p, 1, wait_ms);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0) continue;  // the deadline is checked above
+    ssize_t n = read(pipe_fd[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
     if (result.output.size() < 65536) result.output.append(buffer, static_cast<size_t>(n));
   }
   close(pipe_fd[0]);

@@ -10,6 +10,7 @@ namespace basereact {
 struct ProgramResult {
   bool found = false;   // the executable exists (PATH lookup for a bare name)
   int exit_code = -1;   // its exit status; -1 when it did not run or died of a signal
+  bool timed_out = false;  // killed (SIGKILL) after the time limit
   std::string output;   // its stdout and stderr, interleaved (truncated to 64 KiB)
   bool ok() const { return found && exit_code == 0; }
 };
@@ -18,8 +19,9 @@ struct ProgramResult {
 bool ProgramAvailable(const std::string& program);
 
 // Runs argv[0] with arguments argv[1..] (posix_spawnp; no shell, so paths need no quoting),
-// stdin from /dev/null, and waits for it.
-ProgramResult RunProgram(const std::vector<std::string>& argv);
+// stdin from /dev/null, and waits for it, at most `timeout_s` seconds of wall time (0: no limit;
+// then it is killed). Safe to call from several threads at once.
+ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s = 0);
 
 }  // namespace basereact
 
