@@ -127,8 +127,8 @@ TEST(BenchTest, ScenarioSweepGridAndFigures) {
   EXPECT_EQ(rows[7]["name"], "swept-p4-pseudoinverse-mounted");
   // a slower path takes longer
   ResultRow slow = ResultRow::FromJson(rows[0]), fast = ResultRow::FromJson(rows[2]);
-  const size_t t = std::find(ResultColumns().begin(), ResultColumns().end(), "maneuver_time") - ResultColumns().begin();
-  EXPECT_GT(*slow.values[t], *fast.values[t]);
+  ASSERT_TRUE(slow.Value("maneuver_time") && fast.Value("maneuver_time"));
+  EXPECT_GT(*slow.Value("maneuver_time"), *fast.Value("maneuver_time"));
   // figures: one plot set per point and base, a time-lapse per point
   EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "swept-p1-mounted" / "cost.png")) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "swept-p4-mounted" / "reaction.svg")) << r.output;

@@ -181,8 +181,8 @@ void ParallelFor(int n, int jobs, const std::function<void(int)>& work) {
   for (std::thread& t : threads) t.join();
 }
 
-// Executes one run as a child process and reads its summary into a row.
-ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
+// A row naming run `r`, with no values yet.
+ResultRow RowFor(const RunSpec& r) {
   ResultRow row;
   row.id = r.id;
   row.name = r.name;
@@ -191,6 +191,13 @@ ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
   row.sweep = r.sweep;
   row.planner = r.planner;
   row.base = r.base;
+  FillFromSummary(nlohmann::json::object(), &row);
+  return row;
+}
+
+// Executes one run as a child process and reads its summary into a row.
+ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
+  ResultRow row = RowFor(r);
   const fs::path dir = out / "runs" / r.name;
   fs::remove(dir / "summary.json");
   std::vector<std::string> argv = {fs::read_symlink("/proc/self/exe").string(), "run", r.file,
@@ -201,7 +208,6 @@ ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
   }
   ProgramResult child = RunProgram(argv, timeout);
   if (child.timed_out) {
-    FillFromSummary(nlohmann::json::object(), &row);
     row.status = "timeout";
     row.reason = fmt::format("killed after {} s", timeout);
   } else if (fs::exists(dir / "summary.json") && (child.exit_code == 0 || child.exit_code == 1)) {
@@ -210,7 +216,6 @@ ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
     row.status = summary.value("status", "failed");
     row.reason = summary.value("reason", "");
   } else {
-    FillFromSummary(nlohmann::json::object(), &row);
     row.status = child.exit_code == 2 ? "error" : "crashed";
     row.reason = child.exit_code >= 0 ? fmt::format("exit {}: {}", child.exit_code, LastLine(child.output))
                                       : "killed by a signal: " + LastLine(child.output);
@@ -258,10 +263,9 @@ void WriteFigures(const std::vector<ResultRow>& rows, const std::map<int, fs::pa
     // the arm planner with the lowest cost integral, on the first base of the bench
     const std::string first_base = lapse_groups[g].front()->base;
     const ResultRow* best = nullptr;
-    const size_t c = std::find(ResultColumns().begin(), ResultColumns().end(), "cost_integral") - ResultColumns().begin();
     for (const ResultRow* r : lapse_groups[g]) {
-      if (r->base != first_base || !r->values[c]) continue;
-      if (!best || *r->values[c] < *best->values[c]) best = r;
+      if (r->base != first_base || !r->Value("cost_integral")) continue;
+      if (!best || *r->Value("cost_integral") < *best->Value("cost_integral")) best = r;
     }
     if (!best) continue;
     fs::path dir = dirs.at(best->id);
@@ -380,25 +384,16 @@ int Bench(const BenchArgs& args) {
     try {
       rows[i] = Execute(*mine[i], out, args.timeout);
     } catch (const std::exception& e) {  // e.g. an unreadable summary: this run's problem only
-      ResultRow& row = rows[i];
-      row = ResultRow{};
-      row.id = mine[i]->id;
-      row.name = mine[i]->name;
-      row.scenario = mine[i]->scenario;
-      row.point = mine[i]->point;
-      row.sweep = mine[i]->sweep;
-      row.planner = mine[i]->planner;
-      row.base = mine[i]->base;
-      FillFromSummary(nlohmann::json::object(), &row);
-      row.status = "crashed";
-      row.reason = e.what();
+      rows[i] = RowFor(*mine[i]);
+      rows[i].status = "crashed";
+      rows[i].reason = e.what();
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::lock_guard<std::mutex> lock(mutex);
-    const size_t c = std::find(ResultColumns().begin(), ResultColumns().end(), "cost_integral") - ResultColumns().begin();
+    const std::optional<double> g = rows[i].Value("cost_integral");
     std::cout << fmt::format("[{:>{}}/{}] {:<40} {:<8} {} ({:.2f} s)\n", ++done, std::to_string(mine.size()).size(),
                              mine.size(), rows[i].name, rows[i].status,
-                             rows[i].values[c] ? fmt::format("int G {:.4g}", *rows[i].values[c]) : rows[i].reason,
+                             g ? fmt::format("int G {:.4g}", *g) : rows[i].reason,
                              wall)
               << std::flush;
   });

@@ -63,6 +63,12 @@ void FillFromSummary(const nlohmann::json& j, ResultRow* row) {
   }
 }
 
+std::optional<double> ResultRow::Value(const std::string& column) const {
+  const auto& c = ResultColumns();
+  const size_t i = std::find(c.begin(), c.end(), column) - c.begin();
+  return i < values.size() ? values[i] : std::nullopt;
+}
+
 nlohmann::json ResultRow::ToJson() const {
   nlohmann::json j = {{"id", id},         {"name", name},     {"scenario", scenario},
                       {"sweep", sweep},   {"point", point},   {"planner", planner},
@@ -104,12 +110,6 @@ std::string CsvText(const std::string& text) {
     out += c == '\n' ? ' ' : c;
   }
   return out + "\"";
-}
-
-std::optional<double> Value(const ResultRow& r, const std::string& column) {
-  const auto& c = ResultColumns();
-  const size_t i = std::find(c.begin(), c.end(), column) - c.begin();
-  return i < r.values.size() ? r.values[i] : std::nullopt;
 }
 
 // Text safe in a Markdown table cell: no '|', no line breaks.
@@ -164,12 +164,12 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
       const bool oa = a->status == "ok", ob = b->status == "ok";
       if (oa != ob) return oa;
       if (!oa) return a->id < b->id;
-      double ga = Value(*a, "cost_integral").value_or(INFINITY), gb = Value(*b, "cost_integral").value_or(INFINITY);
+      double ga = a->Value("cost_integral").value_or(INFINITY), gb = b->Value("cost_integral").value_or(INFINITY);
       return ga != gb ? ga < gb : a->planner < b->planner;
     });
     std::optional<double> reference;
     for (const ResultRow* r : runs) {
-      if (r->planner == "unoptimized" && r->status == "ok") reference = Value(*r, "cost_integral");
+      if (r->planner == "unoptimized" && r->status == "ok") reference = r->Value("cost_integral");
     }
     md += "### " + title + "\n\n"
           "| rank | planner | status | ∫G dt | unoptimized / this | peak F (N) | peak M (N m) | "
@@ -177,21 +177,21 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
     int rank = 0;
     for (const ResultRow* r : runs) {
       const bool ok = r->status == "ok";
-      std::optional<double> g = Value(*r, "cost_integral");
+      std::optional<double> g = r->Value("cost_integral");
       std::string ratio = "-";
       if (ok && reference && g && *g > 0) ratio = fmt::format("{:.3g}", *reference / *g);
       if (ok && reference && g && *g == 0) ratio = "inf";
       std::string effort = "-";
-      if (Value(*r, "added_mass")) {
-        effort = fmt::format("{:.3g} kg", *Value(*r, "added_mass"));
-        if (Value(*r, "saturated_ticks").value_or(0) > 0) {
-          effort += fmt::format(", saturated {:.0f} ticks", *Value(*r, "saturated_ticks"));
+      if (r->Value("added_mass")) {
+        effort = fmt::format("{:.3g} kg", *r->Value("added_mass"));
+        if (r->Value("saturated_ticks").value_or(0) > 0) {
+          effort += fmt::format(", saturated {:.0f} ticks", *r->Value("saturated_ticks"));
         }
       }
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ok ? std::to_string(++rank) : "-",
                         r->planner, ok ? "ok" : r->status + (r->reason.empty() ? "" : ": " + MarkdownCell(r->reason)),
-                        Number(g), ratio, Number(Value(*r, "peak_force")), Number(Value(*r, "peak_moment")),
-                        Number(Value(*r, "max_path_err"), "{:.2g}"), effort);
+                        Number(g), ratio, Number(r->Value("peak_force")), Number(r->Value("peak_moment")),
+                        Number(r->Value("max_path_err"), "{:.2g}"), effort);
     }
     md += "\n";
   }

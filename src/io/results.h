@@ -31,6 +31,9 @@ struct ResultRow {
   // ResultColumns() order; nullopt when the summary lacks the field (failed early, crashed)
   std::vector<std::optional<double>> values;
 
+  // The value of numeric column `column` (ResultColumns), nullopt when absent or unknown.
+  std::optional<double> Value(const std::string& column) const;
+
   nlohmann::json ToJson() const;
   static ResultRow FromJson(const nlohmann::json& j);
 };
