@@ -3,6 +3,7 @@
 #include "core/errors.h"
 #include "planners/balancing_arm/balancing_arm.h"
 #include "planners/base_actuators/base_actuators.h"
+#include "planners/global/global.h"
 #include "planners/horizon/horizon.h"
 #include "planners/local/local.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
@@ -31,6 +32,9 @@ const std::vector<PlannerEntry>& PlannerList() {
        nullptr},
       {"horizon", "receding horizon: redundant motion minimizing the predicted integral of G to the end",
        [](Params& p) { return std::make_unique<HorizonPlanner>(HorizonSettings::Parse(p)); },
+       nullptr},
+      {"global", "paper Sec. IV.A: the whole maneuver's redundant motion (B-splines) minimizing the integral of G, once",
+       [](Params& p) { return MakeGlobalPlanner(p); },
        nullptr},
       {"base-actuators", "paper Sec. III: reaction wheels + proof masses (or thrusters) cancel the arm's reaction",
        nullptr,

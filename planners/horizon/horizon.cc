@@ -53,12 +53,6 @@ constexpr double kStartDamping = 20;
 // Path error beyond which a candidate rollout counts as failed (m or rad).
 constexpr double kLostPath = 0.01;
 
-std::vector<int> OneBased(const std::vector<int>& joints) {
-  std::vector<int> out;
-  for (int j : joints) out.push_back(j + 1);
-  return out;
-}
-
 struct OptDeleter {
   void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
 };
@@ -139,42 +133,12 @@ Eigen::VectorXd HorizonPlanner::Profile::At(double t) const {
 void HorizonPlanner::Reset(const PlannerSetup& setup) {
   setup_ = setup;
   rollout_ = std::make_unique<KinematicRollout>(setup_);
-  std::vector<int> free = FreeJoints(setup_);
   task_rows_ = TaskRows(setup_.task);
   rows_ = static_cast<int>(task_rows_.size());
-  if (static_cast<int>(free.size()) <= rows_) {
-    throw InputError(fmt::format("horizon: {} free joint(s) for {} task coordinates: no redundancy",
-                                 free.size(), rows_));
-  }
-  const int redundancy = static_cast<int>(free.size()) - rows_;
 
-  // the task matrix at the initial state
+  // the partition at the initial state
   const RolloutPoint& p0 = rollout_->Evaluate(0, setup_.qpos0, setup_.qvel0);
-  if (settings_.redundant.empty()) {
-    partition_ = BestPartition(p0.task.A, free);
-    partition_choice_ = "automatic (best-conditioned A_n at the start)";
-  } else {
-    std::vector<int> redundant;
-    for (int j : settings_.redundant) {
-      if (j < 1 || j > setup_.arm->n() || setup_.locked[j - 1]) {
-        throw InputError(fmt::format("horizon: redundant joint {} is not a free joint", j));
-      }
-      if (std::find(redundant.begin(), redundant.end(), j - 1) != redundant.end()) {
-        throw InputError(fmt::format("horizon: redundant joint {} given twice", j));
-      }
-      redundant.push_back(j - 1);
-    }
-    if (static_cast<int>(redundant.size()) != redundancy) {
-      throw InputError(fmt::format("horizon: give {} redundant joint(s) (the redundancy), not {}",
-                                   redundancy, redundant.size()));
-    }
-    partition_ = PartitionWithRedundant(p0.task.A, free, redundant);
-    partition_choice_ = "set";
-  }
-  if (!(partition_.sigma_min > 1e-6)) {
-    throw InputError(fmt::format("horizon: A_n is singular at the start with redundant joints {}",
-                                 OneBased(partition_.redundant)));
-  }
+  partition_ = StartPartition(setup_, p0.task.A, settings_.redundant, "horizon", &partition_choice_);
 
   have_previous_ = false;
   status_ = evals_ = 0;
@@ -187,19 +151,7 @@ void HorizonPlanner::Reset(const PlannerSetup& setup) {
 
 Eigen::VectorXd HorizonPlanner::Accelerations(const RolloutPoint& point,
                                               const Eigen::VectorXd& qdd_r) const {
-  // qdd_n = A_n^-1 (xdd_cmd - h - A_r qdd_r)
-  const int nn = static_cast<int>(partition_.nonredundant.size());
-  const int nr = static_cast<int>(partition_.redundant.size());
-  Eigen::MatrixXd An(rows_, nn);
-  for (int c = 0; c < nn; ++c) An.col(c) = point.task.A.col(partition_.nonredundant[c]);
-  Eigen::VectorXd rhs = point.xdd_cmd - point.task.h;
-  for (int c = 0; c < nr; ++c) rhs -= point.task.A.col(partition_.redundant[c]) * qdd_r(c);
-  Eigen::VectorXd qdd_n = An.partialPivLu().solve(rhs);
-
-  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
-  for (int c = 0; c < nn; ++c) qdd(partition_.nonredundant[c]) = qdd_n(c);
-  for (int c = 0; c < nr; ++c) qdd(partition_.redundant[c]) = qdd_r(c);
-  return qdd;
+  return PartitionedAccelerations(partition_, point.task.A, point.task.h, point.xdd_cmd, qdd_r);
 }
 
 HorizonPlanner::Profile HorizonPlanner::MakeProfile(const Problem& problem, const double* z) const {

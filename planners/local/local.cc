@@ -69,12 +69,6 @@ Eigen::VectorXd MeanShapeDerivative(int m, double tau, double d) {
   return (Shape(m, tau + d) - Shape(m, tau)) / d;
 }
 
-std::vector<int> OneBased(const std::vector<int>& joints) {
-  std::vector<int> out;
-  for (int j : joints) out.push_back(j + 1);
-  return out;
-}
-
 double NloptObjective(unsigned /*n*/, const double* x, double* grad, void* data) {
   return static_cast<LocalPlanner*>(data)->Objective(x, grad);
 }
@@ -233,19 +227,7 @@ Eigen::VectorXd LocalPlanner::Accelerations(const RolloutPoint& point, const Eig
                                             const Eigen::VectorXd& g,
                                             const Eigen::VectorXd& xdd) const {
   // redundant joints from the shape functions, the others solve the path
-  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
-  Eigen::VectorXd qdd_r = R * g;
-  Eigen::VectorXd rhs = xdd - point.task.h;
-  for (size_t j = 0; j < partition_.redundant.size(); ++j) {
-    qdd(partition_.redundant[j]) = qdd_r(j);
-    rhs -= point.task.A.col(partition_.redundant[j]) * qdd_r(j);
-  }
-  Eigen::MatrixXd An = Columns(point.task.A, partition_.nonredundant);
-  Eigen::VectorXd qdd_n = An.partialPivLu().solve(rhs);
-  for (size_t j = 0; j < partition_.nonredundant.size(); ++j) {
-    qdd(partition_.nonredundant[j]) = qdd_n(j);
-  }
-  return qdd;
+  return PartitionedAccelerations(partition_, point.task.A, point.task.h, xdd, R * g);
 }
 
 Eigen::VectorXd LocalPlanner::InstantCommand(const RolloutPoint& point, double d) const {

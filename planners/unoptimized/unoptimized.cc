@@ -11,15 +11,6 @@
 #include "core/redundancy.h"
 
 namespace basereact {
-namespace {
-
-std::vector<int> OneBased(const std::vector<int>& joints) {
-  std::vector<int> out;
-  for (int j : joints) out.push_back(j + 1);
-  return out;
-}
-
-}  // namespace
 
 UnoptimizedSettings UnoptimizedSettings::Parse(Params& params) {
   UnoptimizedSettings s;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -35,6 +36,8 @@ const std::vector<Strategy>& Strategies() {
       {"rns(λ=0)", "rns", {"planners.rns.damping=0"}},
       {"rns", "rns", {}},
       {"horizon", "horizon", {}},
+      {"global", "global", {}},
+      {"global(free path)", "global", {"planners.global.mode=\"free_path\""}},
   };
   return list;
 }
@@ -57,7 +60,8 @@ struct Result {
   double peak_force = 0, peak_moment = 0, cost_integral = 0, cost_step_sum = 0;
   double peak_cost = 0, peak_step_cost = 0;  // continuous and at step ends
   double t_peak_first = 0, t_peak_second = 0;  // argmax G in each half of the maneuver
-  double maneuver = 0, c = 0, final_joint_speed = 0, max_path_err = 0;
+  double maneuver = 0, c = 0, final_joint_speed = 0, max_path_err = 0, final_path_err = 0;
+  nlohmann::json planner_info;
 };
 
 Result RunOne(const std::string& example, const Strategy& strategy, const std::string& base,
@@ -80,6 +84,8 @@ Result RunOne(const std::string& example, const Strategy& strategy, const std::s
   r.c = j["path_c"];
   r.final_joint_speed = j["final_joint_speed"];
   r.max_path_err = j["max_path_err"];
+  r.final_path_err = j["final_path_err"];
+  r.planner_info = j["planner_info"];
   double best1 = -1, best2 = -1;
   for (size_t i = 0; i < trace.t.size(); ++i) {
     r.peak_cost = std::max(r.peak_cost, trace.cost[i]);
@@ -168,6 +174,42 @@ int Reproduce(const ReproduceOptions& options) {
     }
     md += "\n";
   }
+
+  // global against the local planners
+  md += "## Global optimization against the local planners\n\n∫G dt per example and base; "
+        "*best local* is the lowest of `local`, `local+rest`, `rns` and `horizon`; the last columns "
+        "are `global`'s search (rollouts, gradient evaluations, wall time of the one planning "
+        "call, warm start included) and the final end-effector error of the free-path mode.\n\n"
+        "| example | base | local | local+rest | rns | horizon | global | best local/global | "
+        "global(free path) | best local/free path | evals | iterations | search (s) | free path: "
+        "final pose err (m) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (int k = 1; k <= 6; ++k) {
+    std::string e = "example" + std::to_string(k);
+    for (const std::string& b : bases) {
+      auto r = [&](const char* label) -> const Result& { return results[key(e, b, label)]; };
+      double best = std::numeric_limits<double>::infinity();
+      for (const char* label : {"local", "local+rest", "rns", "horizon"}) {
+        if (r(label).ok) best = std::min(best, r(label).cost_integral);
+      }
+      const Result& g = r("global");
+      const Result& f = r("global(free path)");
+      auto info = [&](const Result& x, const char* field) {
+        return x.ok && x.planner_info.contains(field) ? x.planner_info[field].get<std::string>()
+                                                      : std::string("-");
+      };
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                        k, b, Cell(r("local"), r("local").cost_integral),
+                        Cell(r("local+rest"), r("local+rest").cost_integral),
+                        Cell(r("rns"), r("rns").cost_integral),
+                        Cell(r("horizon"), r("horizon").cost_integral),
+                        Cell(g, g.cost_integral), Cell(g, best / g.cost_integral),
+                        Cell(f, f.cost_integral), Cell(f, best / f.cost_integral),
+                        info(g, "evals"), info(g, "iterations"),
+                        g.ok ? Num(std::stod(info(g, "search_s"))) : "-",
+                        Cell(f, f.final_path_err));
+    }
+  }
+  md += "\n";
 
   // (a) non-optimal vs optimized
   md += "## Claims\n\n(a) *non-optimal cost at least ~10x example 2's and ~100x example 3's* "
@@ -273,7 +315,7 @@ int Reproduce(const ReproduceOptions& options) {
         "the step ends (mounted):\n\n| example | strategy | peak G (continuous) | peak G (step ends) "
         "| ratio |\n|---|---|---|---|---|\n";
   for (int k = 1; k <= 6; ++k) {
-    for (const char* label : {"unoptimized", "local", "local+rest", "horizon"}) {
+    for (const char* label : {"unoptimized", "local", "local+rest", "horizon", "global"}) {
       const Result& r = results[key("example" + std::to_string(k), "mounted", label)];
       md += fmt::format("| {} | {} | {} | {} | {} |\n", k, label, Cell(r, r.peak_cost),
                         Cell(r, r.peak_step_cost), Cell(r, r.peak_cost / r.peak_step_cost));

@@ -11,6 +11,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,17 @@ struct PathGains {
   double kd = 60;   // 1/s
 };
 
+// One iteration of an optimizing planner's search, reported through PlannerSetup::on_iteration
+// (the convergence log: cost against iterations and evaluations).
+struct PlannerIteration {
+  double plan_time = 0;    // the planning instant whose search this is (s)
+  int iteration = 0;       // 0 = the starting point
+  long evals = 0;          // cost evaluations so far in this search (gradient ones included)
+  double cost = 0;         // objective at the iterate (the planner's units, e.g. N^2 s)
+  double gradient_norm = 0;  // |dcost/dx| at the iterate (NaN when not computed)
+  double wall_s = 0;       // since the search began
+};
+
 // Everything fixed for a run, handed to Planner::Reset.
 struct PlannerSetup {
   const mjModel* model = nullptr;  // read-only; planners make their own scratch mjData
@@ -41,6 +53,8 @@ struct PlannerSetup {
   double w_force = 1, w_moment = 1;  // W_F, W_M of eq. 4 (scalar weights)
   PathGains gains;
   Eigen::VectorXd qpos0, qvel0;  // initial state (nq, nv)
+  // Observer of optimizing planners' iterations (may be empty); planners call it, never write.
+  std::function<void(const PlannerIteration&)> on_iteration;
 
   // Length of one paper planner step: path duration / plan_steps.
   double StepLength() const { return path->duration() / plan_steps; }

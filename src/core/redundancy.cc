@@ -1,5 +1,7 @@
 #include "core/redundancy.h"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 
 #include "core/rollout.h"
@@ -49,6 +51,28 @@ Partition BestPartition(const Eigen::MatrixXd& A, const std::vector<int>& free) 
     if (p.sigma_min > best.sigma_min) best = p;
   }
   return best;
+}
+
+Eigen::VectorXd PartitionedAccelerations(const Partition& partition, const Eigen::MatrixXd& A,
+                                         const Eigen::VectorXd& h, const Eigen::VectorXd& xdd,
+                                         const Eigen::VectorXd& qdd_r) {
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(A.cols());
+  Eigen::VectorXd rhs = xdd - h;
+  for (size_t j = 0; j < partition.redundant.size(); ++j) {
+    qdd(partition.redundant[j]) = qdd_r(j);
+    rhs -= A.col(partition.redundant[j]) * qdd_r(j);
+  }
+  Eigen::VectorXd qdd_n = Columns(A, partition.nonredundant).partialPivLu().solve(rhs);
+  for (size_t j = 0; j < partition.nonredundant.size(); ++j) {
+    qdd(partition.nonredundant[j]) = qdd_n(j);
+  }
+  return qdd;
+}
+
+std::vector<int> OneBased(const std::vector<int>& joints) {
+  std::vector<int> out;
+  for (int j : joints) out.push_back(j + 1);
+  return out;
 }
 
 }  // namespace basereact

@@ -29,6 +29,16 @@ Partition PartitionWithRedundant(const Eigen::MatrixXd& A, const std::vector<int
 // Columns `cols` of A.
 Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& cols);
 
+// Arm accelerations (n) with the redundant joints' set to qdd_r (|redundant|) and the
+// non-redundant ones solving the task, qdd_n = A_n^-1 (xdd - h - A_r qdd_r) (A: rows x n, h and
+// xdd: rows; rad/s^2, task units /s^2); joints in neither set (locked) get zero.
+Eigen::VectorXd PartitionedAccelerations(const Partition& partition, const Eigen::MatrixXd& A,
+                                         const Eigen::VectorXd& h, const Eigen::VectorXd& xdd,
+                                         const Eigen::VectorXd& qdd_r);
+
+// 1-based joint numbers of 0-based indices (for messages and summaries).
+std::vector<int> OneBased(const std::vector<int>& joints);
+
 }  // namespace basereact
 
 #endif  // BASEREACT_CORE_REDUNDANCY_H_

@@ -1,10 +1,15 @@
 #include "core/rollout.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "core/errors.h"
 
 namespace basereact {
 
@@ -82,6 +87,36 @@ void PlanToNextStep(const PlannerSetup& setup, KinematicRollout* rollout, const 
   rollout->Run(state.time, ticks, law, &qpos, &qvel, plan);
 }
 
+Eigen::MatrixXd PredictArmVelocities(Planner& planner, const PlannerSetup& setup,
+                                     KinematicRollout* rollout, double t_end) {
+  const int ticks = TicksUntil(0, t_end, setup.sim_dt);
+  const ArmIndex& arm = *setup.arm;
+  Eigen::MatrixXd qd(arm.n(), ticks + 1);
+  PlannerState state;
+  state.qpos = setup.qpos0;
+  state.qvel = setup.qvel0;
+  JointPlan plan;
+  Eigen::VectorXd q, qd_ref, qdd;
+  int k = 0;
+  // plan, follow the plan's accelerations exactly, re-plan where it ends
+  while (k < ticks) {
+    state.time = k * setup.sim_dt;
+    planner.Plan(state, &plan);
+    const int n = std::min(ticks - k, std::max(1, TicksUntil(state.time, plan.end_time(),
+                                                             setup.sim_dt)));
+    rollout->Run(
+        state.time, n,
+        [&](const RolloutPoint& p) {
+          qd.col(k++) = p.qd_a;
+          plan.Evaluate(p.t, &q, &qd_ref, &qdd);
+          return qdd;
+        },
+        &state.qpos, &state.qvel, nullptr);
+  }
+  for (int i = 0; i < arm.n(); ++i) qd(i, ticks) = state.qvel(arm.dofs[i]);
+  return qd;
+}
+
 void KnotSeries::Reset(double t0, double dt) {
   t0_ = t0;
   dt_ = dt;
@@ -92,6 +127,45 @@ double KnotSeries::At(double t) const {
   if (values_.empty()) return 0;
   int k = static_cast<int>(std::floor((t - t0_) / dt_ + 1e-9));
   return values_[std::clamp<int>(k, 0, static_cast<int>(values_.size()) - 1)];
+}
+
+Partition StartPartition(const PlannerSetup& setup, const Eigen::MatrixXd& A,
+                         const std::vector<int>& pinned, const std::string& planner,
+                         std::string* choice) {
+  std::vector<int> free = FreeJoints(setup);
+  const int rows = static_cast<int>(A.rows());
+  if (static_cast<int>(free.size()) <= rows) {
+    throw InputError(fmt::format("{}: {} free joint(s) for {} task coordinates: no redundancy",
+                                 planner, free.size(), rows));
+  }
+  const int redundancy = static_cast<int>(free.size()) - rows;
+  Partition partition;
+  if (pinned.empty()) {
+    partition = BestPartition(A, free);
+    *choice = "automatic (best-conditioned A_n at the start)";
+  } else {
+    std::vector<int> redundant;
+    for (int j : pinned) {
+      if (j < 1 || j > setup.arm->n() || setup.locked[j - 1]) {
+        throw InputError(fmt::format("{}: redundant joint {} is not a free joint", planner, j));
+      }
+      if (std::find(redundant.begin(), redundant.end(), j - 1) != redundant.end()) {
+        throw InputError(fmt::format("{}: redundant joint {} given twice", planner, j));
+      }
+      redundant.push_back(j - 1);
+    }
+    if (static_cast<int>(redundant.size()) != redundancy) {
+      throw InputError(fmt::format("{}: give {} redundant joint(s) (the redundancy), not {}",
+                                   planner, redundancy, redundant.size()));
+    }
+    partition = PartitionWithRedundant(A, free, redundant);
+    *choice = "set";
+  }
+  if (!(partition.sigma_min > 1e-6)) {
+    throw InputError(fmt::format("{}: A_n is singular at the start with redundant joints {}",
+                                 planner, OneBased(partition.redundant)));
+  }
+  return partition;
 }
 
 std::vector<int> FreeJoints(const PlannerSetup& setup) {

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/dynamics.h"
@@ -18,6 +19,7 @@
 #include "core/kinematics.h"
 #include "core/model.h"
 #include "core/planner.h"
+#include "core/redundancy.h"
 
 namespace basereact {
 
@@ -70,6 +72,14 @@ class KinematicRollout {
 void PlanToNextStep(const PlannerSetup& setup, KinematicRollout* rollout, const PlannerState& state,
                     const AccelerationLaw& law, JointPlan* plan);
 
+// The motion `planner` would make if its plans were followed exactly (no tracking error): from
+// the setup's initial state it plans, the plan's accelerations are integrated at the simulation
+// tick (Run above), and it plans again from the state reached, until t_end. Returns the arm
+// joint velocities at the ticks k sim_dt, k = 0..TicksUntil(0, t_end, sim_dt) (n x (ticks + 1),
+// rad/s). `planner` must have been Reset with `setup`; its RunErrors propagate.
+Eigen::MatrixXd PredictArmVelocities(Planner& planner, const PlannerSetup& setup,
+                                     KinematicRollout* rollout, double t_end);
+
 // One value per knot of the current plan (a planner diagnostic), looked up by time.
 class KnotSeries {
  public:
@@ -82,6 +92,15 @@ class KnotSeries {
   double t0_ = 0, dt_ = 1;
   std::vector<double> values_;
 };
+
+// The partition a whole-maneuver planner keeps (redundancy.h) at the task matrix A of the
+// initial state: BestPartition over the free joints, or the one with the 1-based redundant
+// joints `pinned`. `choice` receives how it was chosen. InputErrors prefixed "<planner>: " when
+// the task leaves no redundancy, a pinned joint is not free, given twice or of the wrong count,
+// or A_n is singular.
+Partition StartPartition(const PlannerSetup& setup, const Eigen::MatrixXd& A,
+                         const std::vector<int>& pinned, const std::string& planner,
+                         std::string* choice);
 
 // Indices of the arm joints that are not locked.
 std::vector<int> FreeJoints(const PlannerSetup& setup);

@@ -10,6 +10,16 @@
 
 namespace basereact {
 
+void WriteConvergence(const std::filesystem::path& file,
+                      const std::vector<PlannerIteration>& iterations) {
+  std::string text = "plan_time,iteration,evals,cost,gradient_norm,wall_s\n";
+  for (const PlannerIteration& it : iterations) {
+    text += fmt::format("{},{},{},{},{},{}\n", it.plan_time, it.iteration, it.evals, it.cost,
+                        it.gradient_norm, it.wall_s);
+  }
+  WriteFileAtomically(file, text);
+}
+
 RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& out,
                        const std::vector<RunObserver*>& extra_observers) {
   std::unique_ptr<PreparedRun> run = PrepareRun(scenario);
@@ -31,7 +41,13 @@ RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& ou
   SummaryStats stats;
   std::vector<RunObserver*> observers = {&log, &stats};
   observers.insert(observers.end(), extra_observers.begin(), extra_observers.end());
+  // optimizing planners' iterations, kept for convergence.csv
+  std::vector<PlannerIteration> iterations;
+  run->setup.planner.on_iteration = [&](const PlannerIteration& it) { iterations.push_back(it); };
   RunResult result = Run(run->setup, *run->planner, observers);
+  run->setup.planner.on_iteration = nullptr;
+  std::filesystem::remove(out / "convergence.csv", ec);
+  if (!iterations.empty()) WriteConvergence(out / "convergence.csv", iterations);
 
   // summary.json
   nlohmann::json j;

@@ -1,4 +1,5 @@
-// One scenario run with its run directory: DIR/log.csv, DIR/summary.json, DIR/model.xml (the
+// One scenario run with its run directory: DIR/log.csv, DIR/summary.json, DIR/convergence.csv
+// (optimizing planners' iterations, when they report any), DIR/model.xml (the
 // model exactly as run, saved by MuJoCo) and DIR/scenario.toml (the effective scenario), so a
 // run directory is self-contained and can be replayed with `basereact run DIR/scenario.toml`.
 #ifndef BASEREACT_IO_RUN_OUTPUT_H_
@@ -21,6 +22,11 @@ struct RunOutcome {
   nlohmann::json summary;  // as written to summary.json
   std::string line;        // one-line human summary
 };
+
+// Writes an optimizing planner's iterations (PlannerIteration) as CSV: plan_time, iteration,
+// evals, cost, gradient_norm, wall_s (s, -, -, the planner's cost units, per variable unit, s).
+void WriteConvergence(const std::filesystem::path& file,
+                      const std::vector<PlannerIteration>& iterations);
 
 // Prepares, runs and records `scenario` into `out` (created). Extra observers (renderers,
 // tests) see the same samples. Throws InputError on bad input; a failed run returns ok = false.

@@ -1,0 +1,573 @@
+#include "planners/global/global.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlopt.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "core/errors.h"
+#include "core/reaction.h"
+#include "core/reaction_model.h"
+#include "planners/planners.h"
+
+namespace basereact {
+namespace {
+
+const std::map<std::string, nlopt_algorithm>& Algorithms() {
+  static const std::map<std::string, nlopt_algorithm> list = {
+      {"LD_LBFGS", NLOPT_LD_LBFGS},
+      {"LD_SLSQP", NLOPT_LD_SLSQP},
+      {"LD_MMA", NLOPT_LD_MMA},
+      {"LD_TNEWTON_PRECOND_RESTART", NLOPT_LD_TNEWTON_PRECOND_RESTART},
+      {"LN_BOBYQA", NLOPT_LN_BOBYQA},
+      {"LN_NEWUOA_BOUND", NLOPT_LN_NEWUOA_BOUND},
+      {"LN_SBPLX", NLOPT_LN_SBPLX},
+  };
+  return list;
+}
+
+// Cost of a rollout that left the path or went non-finite: large, finite.
+constexpr double kPenalty = 1e12;
+
+// Distance from the (shifted) reference beyond which a candidate rollout counts as failed (m or
+// rad).
+constexpr double kLostPath = 0.01;
+
+// |coefficient| bound (rad/s, m or rad): far outside any useful motion.
+constexpr double kCoefficientBound = 1e3;
+
+// Cubic splines: continuous accelerations of the redundant joints and of the path offsets.
+constexpr int kDegree = 3;
+
+struct RolloutFailed {};
+
+double Seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+struct OptDeleter {
+  void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
+};
+
+double NloptObjective(unsigned /*n*/, const double* y, double* grad, void* data) {
+  return static_cast<GlobalPlanner*>(data)->Objective(y, grad);
+}
+
+}  // namespace
+
+// ---- settings -------------------------------------------------------------------------------
+
+GlobalSettings GlobalSettings::Parse(Params& params, const toml::table** warm_settings) {
+  GlobalSettings s;
+  auto integer = [&](const char* key, int fallback, int min, int max) {
+    long v = params.Integer(key, fallback);
+    if (v < min || v > max)
+      params.Fail(key, fmt::format("must be an integer in [{}, {}]", min, max));
+    return static_cast<int>(v);
+  };
+  auto nonnegative = [&](const char* key, double fallback, bool positive) {
+    double v = params.Number(key, fallback);
+    if (!std::isfinite(v) || v < 0 || (positive && v == 0))
+      params.Fail(key, positive ? "must be a positive number" : "must be >= 0");
+    return v;
+  };
+  s.mode = params.String("mode", s.mode);
+  if (s.mode != "path" && s.mode != "free_path")
+    params.Fail("mode", "must be \"path\" (path specified) or \"free_path\" (end points only)");
+  s.intervals = integer("intervals", s.intervals, s.mode == "free_path" ? 4 : 2, 64);
+  s.continuity = params.String("continuity", s.continuity);
+  if (s.continuity != "velocity" && s.continuity != "acceleration")
+    params.Fail("continuity", "must be \"velocity\" or \"acceleration\"");
+  s.eval_ticks = integer("eval_ticks", s.eval_ticks, 2 * s.intervals, 100000);
+  s.warm_start = params.String("warm_start", s.warm_start);
+  *warm_settings = params.Table("warm_settings");
+  s.algorithm = params.String("algorithm", s.algorithm);
+  if (!Algorithms().count(s.algorithm)) {
+    std::string known;
+    for (const auto& [name, alg] : Algorithms()) known += (known.empty() ? "" : ", ") + name;
+    params.Fail("algorithm", "unknown algorithm '" + s.algorithm + "' (known: " + known + ")");
+  }
+  s.initial_step = nonnegative("initial_step", s.initial_step, true);
+  s.scaling = params.Bool("scaling", s.scaling);
+  s.max_evals = integer("max_evals", s.max_evals, 1, 100000000);
+  s.ftol_rel = nonnegative("ftol_rel", s.ftol_rel, false);
+  s.xtol_rel = nonnegative("xtol_rel", s.xtol_rel, false);
+  s.fd_step = nonnegative("fd_step", s.fd_step, true);
+  s.accel_weight = nonnegative("accel_weight", s.accel_weight, false);
+  for (long j : params.Integers("redundant", {})) s.redundant.push_back(static_cast<int>(j));
+  params.Finish();
+  return s;
+}
+
+std::unique_ptr<Planner> MakeGlobalPlanner(Params& params) {
+  const toml::table* warm_table = nullptr;
+  GlobalSettings settings = GlobalSettings::Parse(params, &warm_table);
+  std::unique_ptr<Planner> warm;
+  if (settings.warm_start != "none") {
+    if (settings.warm_start == "global")
+      params.Fail("warm_start", "cannot be \"global\" itself");
+    const PlannerEntry& entry = FindPlanner(settings.warm_start);
+    if (entry.compensated()) {
+      params.Fail("warm_start", "'" + settings.warm_start +
+                                    "' is a compensated strategy; give an arm planner or \"none\"");
+    }
+    Params warm_params(warm_table, params.context() + " warm_settings");
+    warm = entry.make(warm_params);
+  } else if (warm_table) {
+    params.Fail("warm_settings", "given with warm_start = \"none\"");
+  }
+  return std::make_unique<GlobalPlanner>(std::move(settings), std::move(warm));
+}
+
+// ---- the discretized problem ----------------------------------------------------------------
+
+struct GlobalPlanner::Problem {
+  Problem(double duration, int intervals) : spline(duration, intervals, kDegree) {}
+  UniformBSpline spline;
+  double T = 0, d = 0;  // maneuver, coarse tick
+  int ticks = 0;        // coarse ticks over [0, T]
+  int nb = 0;           // basis functions
+  int nr = 0, rows = 0;
+  int first = 2;  // fixed coefficients at each end of the velocity splines
+  int per_joint = 0, per_row = 0, n = 0;  // variables: per redundant joint, per task row, all
+  // basis values (velocity splines) and values / first derivatives (offset splines) at the
+  // knots t_k = k d, k = 0..ticks + 1 (the last one past T)
+  Eigen::MatrixXd V, D0, D1;
+  Eigen::VectorXd qd_r0;  // measured initial redundant velocities
+  Eigen::VectorXd qpos0, qvel0;
+};
+
+GlobalPlanner::GlobalPlanner(GlobalSettings settings, std::unique_ptr<Planner> warm)
+    : settings_(std::move(settings)), warm_(std::move(warm)) {}
+
+GlobalPlanner::~GlobalPlanner() = default;
+
+void GlobalPlanner::Reset(const PlannerSetup& setup) {
+  setup_ = setup;
+  rollout_ = std::make_unique<KinematicRollout>(setup_);
+  task_rows_ = TaskRows(setup_.task);
+  const RolloutPoint& p0 = rollout_->Evaluate(0, setup_.qpos0, setup_.qvel0);
+  partition_ = StartPartition(setup_, p0.task.A, settings_.redundant, "global", &partition_choice_);
+  problem_.reset();
+  solved_ = false;
+  result_ = Result();
+  Cr_.resize(0, 0);
+  Cd_.resize(0, 0);
+}
+
+// ---- rollout pieces -------------------------------------------------------------------------
+
+void GlobalPlanner::Unpack(const Eigen::VectorXd& x, Eigen::MatrixXd* Cr,
+                           Eigen::MatrixXd* Cd) const {
+  // velocity splines: [qd_r(0), qd_r(0), x..., 0, 0] (continuity "acceleration") or
+  // [qd_r(0), x..., 0] ("velocity"); offsets: [0, 0, 0, x..., 0, 0, 0]
+  const Problem& p = *problem_;
+  *Cr = Eigen::MatrixXd::Zero(p.nr, p.nb);
+  for (int j = 0; j < p.nr; ++j) {
+    for (int c = 0; c < p.first; ++c) (*Cr)(j, c) = p.qd_r0(j);
+    Cr->row(j).segment(p.first, p.per_joint) = x.segment(j * p.per_joint, p.per_joint).transpose();
+  }
+  *Cd = Eigen::MatrixXd::Zero(p.rows, p.nb);
+  for (int r = 0; r < p.rows && p.per_row > 0; ++r) {
+    Cd->row(r).segment(3, p.per_row) =
+        x.segment(p.nr * p.per_joint + r * p.per_row, p.per_row).transpose();
+  }
+}
+
+Eigen::VectorXd GlobalPlanner::Accelerations(const RolloutPoint& point,
+                                             const Eigen::VectorXd& qdd_r,
+                                             const Eigen::VectorXd& xdd) const {
+  return PartitionedAccelerations(partition_, point.task.A, point.task.h, xdd, qdd_r);
+}
+
+double GlobalPlanner::Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals) {
+  ++evals_;
+  const Problem& pb = *problem_;
+  const mjModel* m = setup_.model;
+  const ArmIndex& arm = *setup_.arm;
+  const double d = pb.d;
+  const double sf = std::sqrt(setup_.w_force), sm = std::sqrt(setup_.w_moment);
+  const double sa = std::sqrt(settings_.accel_weight);
+  const int per_tick = 6 + pb.nr;
+  Eigen::MatrixXd Cr, Cd;
+  Unpack(x, &Cr, &Cd);
+  if (residuals) residuals->setZero(per_tick * (pb.ticks + 1));
+
+  // G at knot k with the tick's acceleration (the splines' velocity at the next knot reached
+  // from the current velocity), trapezoid weight `weight`
+  int k = 0;
+  Eigen::VectorXd qd_r(pb.nr);
+  auto point_cost = [&](const RolloutPoint& p, double weight, Eigen::VectorXd* qdd_a) {
+    Eigen::VectorXd xdd = p.xdd_cmd;
+    if (pb.per_row > 0) {
+      Eigen::VectorXd delta = Cd * pb.D0.row(k).transpose();
+      Eigen::VectorXd rate = Cd * pb.D1.row(k).transpose();
+      Eigen::VectorXd next = Cd * pb.D1.row(k + 1).transpose();
+      xdd += (next - rate) / d + setup_.gains.kd * rate + setup_.gains.kp * delta;
+      for (int r = 0; r < pb.rows; ++r) {
+        if (!(std::abs(p.error(task_rows_[r]) + delta(r)) < kLostPath)) throw RolloutFailed{};
+      }
+    } else {
+      for (int r : task_rows_) {
+        if (!(std::abs(p.error(r)) < kLostPath)) throw RolloutFailed{};
+      }
+    }
+    if (!p.qd_a.allFinite()) throw RolloutFailed{};
+    for (int c = 0; c < pb.nr; ++c) qd_r(c) = p.qd_a(partition_.redundant[c]);
+    Eigen::VectorXd qdd_r = (Cr * pb.V.row(k + 1).transpose() - qd_r) / d;
+    *qdd_a = Accelerations(p, qdd_r, xdd);
+    if (!qdd_a->allFinite()) throw RolloutFailed{};
+    Wrench w =
+        ReactionAt(m, rollout_->scratch(), arm, FullAcceleration(m, arm, p.coupling, *qdd_a));
+    if (residuals) {
+      double s = std::sqrt(weight * d);
+      residuals->segment<3>(per_tick * k) = (s * sf) * w.force;
+      residuals->segment<3>(per_tick * k + 3) = (s * sm) * w.moment;
+      residuals->segment(per_tick * k + 6, pb.nr) = (s * sa) * qdd_r;
+    }
+    ++k;
+    return weight * (ReactionCost(w, setup_.w_force, setup_.w_moment) +
+                     settings_.accel_weight * qdd_r.squaredNorm());
+  };
+
+  double cost = 0;
+  try {
+    Eigen::VectorXd qpos = pb.qpos0, qvel = pb.qvel0;
+    auto law = [&](const RolloutPoint& p) {
+      Eigen::VectorXd qdd_a;
+      cost += point_cost(p, k == 0 ? 0.5 : 1.0, &qdd_a);
+      return qdd_a;
+    };
+    rollout_->Run(0, pb.ticks, law, &qpos, &qvel, nullptr, d);
+    Eigen::VectorXd qdd_a;
+    cost += point_cost(rollout_->Evaluate(pb.T, qpos, qvel, d), 0.5, &qdd_a);
+    cost *= d;
+    if (!std::isfinite(cost)) cost = kPenalty;
+  } catch (...) {  // RolloutFailed, or anything else: never unwind through NLopt
+    cost = kPenalty;
+  }
+  cost = std::min(cost, kPenalty);
+  if (cost >= kPenalty && residuals)
+    residuals->setConstant(std::sqrt(kPenalty / residuals->size()));
+  return cost;
+}
+
+Eigen::MatrixXd GlobalPlanner::Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r,
+                                        int active) {
+  // forward differences along the first `active` variables, step relative to max(1, |x_i|)
+  Eigen::MatrixXd J(r.size(), active);
+  Eigen::VectorXd r_step, xs = x;
+  for (int i = 0; i < active; ++i) {
+    double h = settings_.fd_step * std::max(1.0, std::abs(x(i)));
+    xs(i) = x(i) + h;
+    double f = Cost(xs, &r_step);
+    xs(i) = x(i);
+    // a failed neighbour: no information along i
+    J.col(i) = f >= kPenalty ? Eigen::VectorXd::Zero(r.size()) : Eigen::VectorXd((r_step - r) / h);
+  }
+  return J;
+}
+
+// ---- search ---------------------------------------------------------------------------------
+
+void GlobalPlanner::Report(int iteration, double cost, double gradient_norm) {
+  if (!setup_.on_iteration) return;
+  PlannerIteration it;
+  it.plan_time = 0;
+  it.iteration = iteration;
+  it.evals = evals_;
+  it.cost = cost;
+  it.gradient_norm = gradient_norm;
+  it.wall_s = Seconds() - search_start_;
+  setup_.on_iteration(it);
+}
+
+double GlobalPlanner::Objective(const double* y_data, double* grad) {
+  const int n = active_;
+  try {
+    Eigen::VectorXd x = x0_;
+    x.head(n) += Eigen::Map<const Eigen::VectorXd>(y_data, n).cwiseQuotient(scale_);
+    Eigen::VectorXd r;
+    double f = Cost(x, grad ? &r : nullptr);
+    if (f < best_cost_) {
+      best_cost_ = f;
+      best_y_ = x.head(n) - x0_.head(n);
+    }
+    if (grad) {
+      Eigen::Map<Eigen::VectorXd> g(grad, n);
+      if (f >= kPenalty) {
+        g.setZero();
+      } else {
+        Eigen::VectorXd gx = 2 * Jacobian(x, r, n).transpose() * r;
+        g = gx.cwiseQuotient(scale_);
+        ++iterations_;
+        Report(iterations_, f, gx.norm());
+      }
+    }
+    return f;
+  } catch (...) {  // NLopt swallows exceptions: nothing may escape
+    if (grad) std::fill(grad, grad + n, 0.0);
+    if (opt_) nlopt_force_stop(static_cast<nlopt_opt>(opt_));
+    return kPenalty;
+  }
+}
+
+Eigen::VectorXd GlobalPlanner::WarmStart() {
+  // the warm-start planner open loop on the rollout (it never reports iterations here)
+  const Problem& pb = *problem_;
+  PlannerSetup setup = setup_;
+  setup.on_iteration = nullptr;
+  warm_->Reset(setup);
+  Eigen::MatrixXd qd = PredictArmVelocities(*warm_, setup, rollout_.get(), pb.T);
+  if (!qd.allFinite()) throw RunError("non-finite predicted velocities");
+
+  // least squares of the free velocity coefficients on the coarse knots
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(pb.n);
+  if (pb.per_joint == 0) return x;
+  Eigen::MatrixXd A = pb.V.block(0, pb.first, pb.ticks + 1, pb.per_joint);
+  auto qr = A.colPivHouseholderQr();
+  const int last = static_cast<int>(qd.cols()) - 1;
+  for (int j = 0; j < pb.nr; ++j) {
+    Eigen::VectorXd target(pb.ticks + 1);
+    for (int k = 0; k <= pb.ticks; ++k) {
+      int tick = std::clamp(static_cast<int>(std::lround(k * pb.d / setup_.sim_dt)), 0, last);
+      target(k) = qd(partition_.redundant[j], tick) -
+                  pb.qd_r0(j) * pb.V.row(k).head(pb.first).sum();
+    }
+    x.segment(j * pb.per_joint, pb.per_joint) = qr.solve(target);
+  }
+  return x;
+}
+
+int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::MatrixXd& J,
+                          long budget) {
+  // NLopt on the first `active` variables, scaled: y = s (x - x0) with s_i = sqrt(H_ii),
+  // H = J^T J the Gauss-Newton Hessian at x (so J changes by about y_i^2 along each y_i);
+  // the best point evaluated is kept in best_y_
+  const int active = static_cast<int>(J.cols());
+  x0_ = x;
+  active_ = active;
+  scale_ = Eigen::VectorXd::Ones(active);
+  if (settings_.scaling) {
+    Eigen::VectorXd h = J.colwise().norm().transpose();
+    const double floor = 1e-6 * std::max(h.maxCoeff(), 1e-300);
+    scale_ = h.cwiseMax(floor);
+  }
+  best_cost_ = f;
+  best_y_ = Eigen::VectorXd::Zero(active);
+  const bool gradient = settings_.algorithm.rfind("LD_", 0) == 0;
+  std::unique_ptr<nlopt_opt_s, OptDeleter> opt{
+      nlopt_create(Algorithms().at(settings_.algorithm), static_cast<unsigned>(active))};
+  if (!opt) throw RunError("global: NLopt could not create " + settings_.algorithm);
+  opt_ = opt.get();
+  std::vector<double> lower(active), upper(active);
+  for (int i = 0; i < active; ++i) {
+    lower[i] = (-kCoefficientBound - x(i)) * scale_(i);
+    upper[i] = (kCoefficientBound - x(i)) * scale_(i);
+  }
+  nlopt_set_lower_bounds(opt.get(), lower.data());
+  nlopt_set_upper_bounds(opt.get(), upper.data());
+  nlopt_set_min_objective(opt.get(), NloptObjective, this);
+  nlopt_set_maxeval(opt.get(),
+                    static_cast<int>(gradient ? std::max<long>(1, budget / (active + 1)) : budget));
+  nlopt_set_ftol_rel(opt.get(), settings_.ftol_rel);
+  nlopt_set_xtol_rel(opt.get(), settings_.xtol_rel);
+  Eigen::VectorXd step = settings_.initial_step * scale_;
+  nlopt_set_initial_step(opt.get(), step.data());
+  std::vector<double> y(active, 0.0);
+  double fmin = 0;
+  int status = nlopt_optimize(opt.get(), y.data(), &fmin);
+  opt_ = nullptr;
+  return status;
+}
+
+void GlobalPlanner::Solve(const PlannerState& state) {
+  search_start_ = Seconds();
+  evals_ = 0;
+  iterations_ = 0;
+  if (state.time > 1e-9) {
+    throw RunError(fmt::format("global: the first plan must start the maneuver (t = 0), not {}",
+                               state.time));
+  }
+
+  // the problem: coarse knots and the basis there
+  problem_ = std::make_unique<Problem>(setup_.path->duration(), settings_.intervals);
+  Problem& pb = *problem_;
+  pb.T = setup_.path->duration();
+  pb.ticks = settings_.eval_ticks;
+  pb.d = pb.T / pb.ticks;
+  pb.nb = pb.spline.size();
+  pb.nr = static_cast<int>(partition_.redundant.size());
+  pb.rows = static_cast<int>(task_rows_.size());
+  pb.first = settings_.continuity == "acceleration" ? 2 : 1;
+  pb.per_joint = pb.nb - 2 * pb.first;
+  pb.per_row = settings_.mode == "free_path" ? pb.nb - 6 : 0;
+  pb.n = pb.nr * pb.per_joint + pb.rows * pb.per_row;
+  pb.V.resize(pb.ticks + 2, pb.nb);
+  pb.D0.resize(pb.ticks + 2, pb.nb);
+  pb.D1.resize(pb.ticks + 2, pb.nb);
+  for (int k = 0; k <= pb.ticks + 1; ++k) {
+    Eigen::VectorXd b = pb.spline.Basis(k * pb.d);
+    pb.V.row(k) = b.transpose();
+    pb.D0.row(k) = b.transpose();
+    pb.D1.row(k) = pb.spline.Basis(k * pb.d, 1).transpose();
+  }
+  pb.qpos0 = state.qpos;
+  pb.qvel0 = state.qvel;
+  pb.qd_r0.resize(pb.nr);
+  for (int j = 0; j < pb.nr; ++j) pb.qd_r0(j) = state.qvel(setup_.arm->dofs[partition_.redundant[j]]);
+  result_.variables = pb.n;
+
+  // start: the better of the warm-start fit and rest
+  Eigen::VectorXd rest = Eigen::VectorXd::Zero(pb.n);
+  x0_ = rest;
+  result_.start = "rest";
+  result_.start_cost = Cost(rest, nullptr);
+  result_.warm_cost = std::numeric_limits<double>::quiet_NaN();
+  if (warm_) {
+    double t = Seconds();
+    try {
+      Eigen::VectorXd fit = WarmStart();
+      result_.warm_cost = Cost(fit, nullptr);
+      if (result_.warm_cost < result_.start_cost) {
+        x0_ = fit;
+        result_.start = "warm";
+        result_.start_cost = result_.warm_cost;
+      }
+    } catch (const std::exception& e) {
+      result_.warm_failure = e.what();
+    }
+    result_.warm_s = Seconds() - t;
+  }
+
+  // the gradient at the start
+  const int n = pb.n;
+  Eigen::VectorXd r;
+  double f = Cost(x0_, &r);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(r.size(), n);
+  if (n > 0 && f < kPenalty) J = Jacobian(x0_, r, n);
+  result_.start_gradient_norm = (2 * J.transpose() * r).norm();
+  Report(0, f, result_.start_gradient_norm);
+
+  // free path: the redundant motion alone first, then everything from there (the path-specified
+  // optimum is a point of the free-path problem, so the second stage can only improve on it)
+  Eigen::VectorXd x = x0_;
+  int status = 0;
+  const int redundant_vars = pb.nr * pb.per_joint;
+  std::vector<int> stages = {n};
+  if (pb.per_row > 0 && redundant_vars > 0) stages = {redundant_vars, n};
+  for (size_t s = 0; s < stages.size() && n > 0 && f < kPenalty; ++s) {
+    if (s > 0) J = Jacobian(x, r, n);
+    const long budget = settings_.max_evals - evals_;
+    if (budget <= 0) break;
+    status = Search(x, f, J.leftCols(stages[s]), budget);
+    x = x0_;
+    x.head(stages[s]) += best_y_;  // best_y_ holds x - x0 (unscaled)
+    f = Cost(x, &r);
+  }
+
+  // the gradient at the solution
+  result_.cost = f;
+  if (n > 0 && f < kPenalty) {
+    result_.gradient_norm = (2 * Jacobian(x, r, n).transpose() * r).norm();
+  } else {
+    result_.gradient_norm = 0;
+  }
+  result_.status = status;
+  result_.evals = evals_;
+  result_.iterations = iterations_;
+  Report(iterations_ + 1, result_.cost, result_.gradient_norm);
+  if (result_.cost >= kPenalty) {
+    throw RunError(fmt::format(
+        "global: no motion along the path could be evaluated (redundant joints {}; A_n singular "
+        "or the path lost by {} m)",
+        OneBased(partition_.redundant), kLostPath));
+  }
+  Unpack(x, &Cr_, &Cd_);
+  result_.search_s = Seconds() - search_start_;
+}
+
+// ---- planning -------------------------------------------------------------------------------
+
+void GlobalPlanner::Plan(const PlannerState& state, JointPlan* plan) {
+  if (!solved_) {
+    Solve(state);
+    solved_ = true;
+  }
+
+  // the optimal splines at the simulation tick, from the measured state to the next step
+  const Problem& pb = *problem_;
+  const double dt = setup_.sim_dt;
+  const int ticks = TicksUntil(state.time, setup_.NextStepBoundary(state.time), dt);
+  plan->Reset(state.time, dt, setup_.arm->n());
+  Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
+  Eigen::VectorXd qd_r(pb.nr);
+  rollout_->Run(
+      state.time, ticks,
+      [&](const RolloutPoint& p) {
+        Eigen::VectorXd xdd = p.xdd_cmd;
+        if (pb.per_row > 0) {
+          Eigen::VectorXd delta = Cd_ * pb.spline.Basis(p.t);
+          Eigen::VectorXd rate = Cd_ * pb.spline.Basis(p.t, 1);
+          Eigen::VectorXd next = Cd_ * pb.spline.Basis(p.t + dt, 1);
+          xdd += (next - rate) / dt + setup_.gains.kd * rate + setup_.gains.kp * delta;
+        }
+        for (int c = 0; c < pb.nr; ++c) qd_r(c) = p.qd_a(partition_.redundant[c]);
+        Eigen::VectorXd qdd_r = (Cr_ * pb.spline.Basis(p.t + dt) - qd_r) / dt;
+        Eigen::VectorXd qdd = Accelerations(p, qdd_r, xdd);
+        if (!qdd.allFinite()) {
+          throw RunError(fmt::format(
+              "global: non-finite accelerations at t = {} (A_n singular? redundant joints {})",
+              p.t, OneBased(partition_.redundant)));
+        }
+        return qdd;
+      },
+      &qpos, &qvel, plan);
+}
+
+// ---- reporting ------------------------------------------------------------------------------
+
+std::vector<std::pair<std::string, std::string>> GlobalPlanner::Info() const {
+  auto number = [](double v) { return fmt::format("{:.6g}", v); };
+  std::vector<std::pair<std::string, std::string>> info = {
+      {"mode", settings_.mode},
+      {"intervals", std::to_string(settings_.intervals)},
+      {"continuity", settings_.continuity},
+      {"eval_ticks", std::to_string(settings_.eval_ticks)},
+      {"algorithm", settings_.algorithm},
+      {"scaling", settings_.scaling ? "true" : "false"},
+      {"accel_weight", number(settings_.accel_weight)},
+      {"redundant", fmt::format("{}", OneBased(partition_.redundant))},
+      {"redundant_choice", partition_choice_},
+      {"warm_start", settings_.warm_start},
+  };
+  if (solved_) {
+    info.insert(info.end(), {
+        {"variables", std::to_string(result_.variables)},
+        {"start", result_.start},
+        {"warm_start_cost", number(result_.warm_cost)},
+        {"start_cost", number(result_.start_cost)},
+        {"predicted_cost", number(result_.cost)},
+        {"nlopt_status", std::to_string(result_.status)},
+        {"iterations", std::to_string(result_.iterations)},
+        {"evals", std::to_string(result_.evals)},
+        {"search_s", number(result_.search_s)},
+        {"warm_start_s", number(result_.warm_s)},
+        {"start_gradient_norm", number(result_.start_gradient_norm)},
+        {"gradient_norm", number(result_.gradient_norm)},
+    });
+    if (!result_.warm_failure.empty()) info.push_back({"warm_start_failure", result_.warm_failure});
+  }
+  return info;
+}
+
+}  // namespace basereact

@@ -1,0 +1,189 @@
+// Planner `global`: whole-trajectory optimization of the base reaction (paper Sec. IV.A, eq. 6),
+// solved by Rayleigh-Ritz on B-spline admissible functions and NLopt, once, at the start.
+//
+// Cost (eq. 6) over the maneuver [0, T]:
+//   J = integral_0^T (G + accel_weight |qdd_r|^2) dt,   G = W_F |F|^2 + W_M |M|^2   (N^2 s)
+// with (F, M) the wrench the sensors would measure, predicted by a kinematic rollout (rollout.h)
+// from the initial state at the coarse tick d = T / eval_ticks, ReactionAt at every tick (the
+// simulation's own force pipeline), trapezoid rule. As for `horizon`, J is the squared norm of
+// the residuals r_k = sqrt(w_k d) [sqrt(W_F) F_k; sqrt(W_M) M_k; sqrt(accel_weight) qdd_r,k].
+//
+// Partition (eq. 11). The free joints split into non-redundant ones n (as many as task rows) and
+// redundant ones r: BestPartition at the initial state, or the setting `redundant`. At every
+// tick the non-redundant joints solve the path for what the redundant ones do,
+//   qdd_n = A_n^-1 (xdd_cmd - h - A_r qdd_r)                       (task model, rollout.h),
+// so the path constraint holds by construction and only the redundant motion is searched.
+//
+// Admissible functions (eq. 9, q = C phi(t)). Mode "path" (the paper's (a), path specified): the
+// redundant joints' velocities are cubic B-splines over S = `intervals` equal intervals,
+//   qd_r(t) = C_r phi(t),   phi: the S + 3 basis functions of bspline.h,   C_r: n_r x (S + 3),
+// with the first two columns at the measured initial velocity (qd_r(0) given, qdd_r(0) = 0) and
+// the last two zero (rest at T: qd_r(T) = 0, qdd_r(T) = 0); the S - 1 middle columns are the
+// variables. The redundant accelerations are piecewise quadratic and continuous; the positions,
+// q_r(t) = q_r(0) + integral qd_r, end wherever the optimum puts them. Every basis function
+// spans at most four intervals: the local support that Chung & Desa obtained by partitioning
+// the shape functions into beginning, middle and end sets comes with B-splines for free.
+// Mode "free_path" (the paper's (b), only the end points given): in addition the end-effector
+// path is free. The reference becomes x_d(t) + delta(t), delta a cubic B-spline per task row
+// (m or rad) whose first and last three coefficients are zero, so delta, its velocity and its
+// acceleration vanish at 0 and T (rest to rest, the end poses exact); its S - 3 middle
+// coefficients per row are variables too. The rollout follows the shifted reference with the same
+// task feedback, xdd_cmd += delta'' + kd delta' + kp delta. In this mode the logged path error
+// (against the straight line) is the chosen deviation; the end pose is what must be reached.
+//
+// The rollout realizes the splines exactly at its knots: the redundant acceleration over a tick
+// [t, t + d] is (qd_r(t + d) - qd_r,now) / d, so the integrated velocity is C_r phi at every
+// knot (and a measured deviation is removed within one tick when the plan is executed).
+//
+// Search. Warm start: the planner `warm_start` (default `rns`; any arm planner, with its
+// settings from the table `warm_settings`) run open loop on the rollout (PredictArmVelocities),
+// its redundant velocities fitted by least squares on the coarse knots; the better of that fit
+// and rest (all variables zero, which is `unoptimized` in mode "path") starts. NLopt then
+// minimizes J over the coefficients (default LD_LBFGS; LD_SLSQP, LD_MMA,
+// LD_TNEWTON_PRECOND_RESTART, LN_BOBYQA, LN_NEWUOA_BOUND, LN_SBPLX by name) with the gradient
+// dJ/dx = 2 J_r^T r from a forward-difference residual Jacobian J_r (n + 1 rollouts; the step
+// fd_step max(1, |x_i|)), which has no O(h) curvature error that differencing J itself would
+// carry. The coefficients share units (rad/s; m or rad for the path offsets) and scales, so no
+// rescaling is needed: whitening them by the Gauss-Newton Hessian at the start was measured to
+// save nothing (0.6-1.4x the rollouts on examples 1-6). In mode "free_path" the search runs
+// twice: over the redundant coefficients alone (mode "path"), then over all from there, so the
+// free-path result is never worse than the path-specified one. Stops at max_evals rollouts or at
+// NLopt's ftol_rel / xtol_rel; every outcome is a diagnostic, and the best point evaluated is
+// used. The gradient there is computed once more and reported (gradient_norm, |dJ/dx|).
+//
+// Convergence: one PlannerIteration per gradient evaluation (the start is iteration 0, the final
+// gradient the last row) through PlannerSetup::on_iteration; `run` writes them to
+// convergence.csv. Planning happens in the first Plan call; later calls roll the optimal splines
+// out at the simulation tick from the measured state to the next planner step (closed loop on
+// the path through the non-redundant joints and the task feedback). After T the splines are at
+// rest: the arm holds.
+//
+// Floating base: the rollout's task model eliminates the base through momentum (path in the
+// inertial frame), ReactionAt with the coupled base acceleration is the arm-on-base wrench: the
+// same cost and constraints apply unchanged.
+#ifndef BASEREACT_PLANNERS_GLOBAL_GLOBAL_H_
+#define BASEREACT_PLANNERS_GLOBAL_GLOBAL_H_
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/bspline.h"
+#include "core/planner.h"
+#include "core/redundancy.h"
+#include "core/rollout.h"
+#include "io/params.h"
+
+namespace basereact {
+
+struct GlobalSettings {
+  std::string mode = "path";         // "path" (a) | "free_path" (b)
+  int intervals = 8;                 // S: B-spline intervals over the maneuver
+  std::string continuity = "velocity";  // "velocity" | "acceleration" (also qdd_r = 0 at 0, T)
+  int eval_ticks = 120;              // coarse rollout ticks over the maneuver for the cost
+  std::string warm_start = "rns";    // an arm planner's name, or "none" (rest)
+  std::string algorithm = "LD_LBFGS";
+  double initial_step = 0.1;         // derivative-free algorithms' first step, scaled units
+  bool scaling = true;               // scale the variables by the Gauss-Newton Hessian diagonal
+  int max_evals = 4000;              // cost rollouts for the whole search
+  double ftol_rel = 1e-9, xtol_rel = 1e-8;
+  double fd_step = 1e-6;             // forward-difference step, relative to max(1, |y_i|)
+  double accel_weight = 0;           // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
+  std::vector<int> redundant;        // 1-based joints; empty = BestPartition at the start
+
+  // Reads the settings (unknown keys and bad values are InputErrors); `warm_settings` receives
+  // the sub-table of the same name (null when absent) for the warm-start planner's settings.
+  static GlobalSettings Parse(Params& params, const toml::table** warm_settings);
+};
+
+class GlobalPlanner : public Planner {
+ public:
+  GlobalPlanner(GlobalSettings settings, std::unique_ptr<Planner> warm);
+  ~GlobalPlanner() override;
+
+  void Reset(const PlannerSetup& setup) override;
+  void Plan(const PlannerState& state, JointPlan* plan) override;
+  std::vector<std::pair<std::string, std::string>> Info() const override;
+
+  // After the first Plan: the search's outcome.
+  struct Result {
+    int status = 0;              // NLopt result code (0: nothing to search)
+    int variables = 0;
+    long evals = 0;              // cost rollouts, the warm start's fit excluded
+    int iterations = 0;          // gradient evaluations
+    double search_s = 0;         // wall time of the whole first Plan (warm start included)
+    double warm_s = 0;           // ... of which predicting the warm-start planner
+    double start_cost = 0;       // J at the start point
+    double warm_cost = 0;        // J of the warm-start fit (NaN when not used or failed)
+    double cost = 0;             // J at the solution (predicted)
+    double start_gradient_norm = 0, gradient_norm = 0;  // |dJ/dx| at start and solution
+    std::string start;           // "warm", "rest"
+    std::string warm_failure;    // why the warm start was not used, when it failed
+  };
+  const Result& result() const { return result_; }
+  const Partition& partition() const { return partition_; }
+
+  // J and its gradient for the change y of the searched variables (NLopt's callback); never
+  // throws.
+  double Objective(const double* y, double* grad);
+
+ private:
+  // The discretized problem: coarse knots, basis values there, the fixed coefficients.
+  struct Problem;
+
+  // Coefficients of the redundant velocity splines (n_r x nb) and of the path offsets
+  // (rows x nb) for the variables x.
+  void Unpack(const Eigen::VectorXd& x, Eigen::MatrixXd* Cr, Eigen::MatrixXd* Cd) const;
+  // Arm accelerations at `point` with the redundant ones set, the rest solving `xdd`.
+  Eigen::VectorXd Accelerations(const RolloutPoint& point, const Eigen::VectorXd& qdd_r,
+                                const Eigen::VectorXd& xdd) const;
+  // J at x (the rollout); fills the residuals when given; a large finite penalty when the
+  // rollout leaves the path or goes non-finite. Never throws.
+  double Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals);
+  // Forward-difference residual Jacobian (r.size() x active) along the first `active` variables
+  // at x (residuals r there).
+  Eigen::MatrixXd Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r, int active);
+  // Variables fitted to the warm-start planner's predicted motion (throws on its failure).
+  Eigen::VectorXd WarmStart();
+  // One NLopt search over the first J.cols() variables from x (cost f, residual Jacobian J
+  // there) within `budget` rollouts. The best point is x0_ with best_y_ added to its first
+  // variables; returns NLopt's result code.
+  int Search(const Eigen::VectorXd& x, double f, const Eigen::MatrixXd& J, long budget);
+  // The whole search from the initial state.
+  void Solve(const PlannerState& state);
+  void Report(int iteration, double cost, double gradient_norm);
+
+  GlobalSettings settings_;
+  std::unique_ptr<Planner> warm_;
+  PlannerSetup setup_;
+  std::unique_ptr<KinematicRollout> rollout_;
+  Partition partition_;
+  std::vector<int> task_rows_;
+  std::string partition_choice_;
+  std::unique_ptr<Problem> problem_;
+  bool solved_ = false;
+  Result result_;
+
+  // the optimal splines
+  Eigen::MatrixXd Cr_, Cd_;
+
+  // search bookkeeping
+  Eigen::VectorXd x0_;
+  int active_ = 0;          // variables searched: x = x0_ + [y / scale_; 0]
+  Eigen::VectorXd scale_;   // their scales
+  Eigen::VectorXd best_y_;
+  double best_cost_ = 0;
+  long evals_ = 0;
+  int iterations_ = 0;
+  double search_start_ = 0;  // steady clock, s
+  void* opt_ = nullptr;      // the nlopt_opt of the search in progress
+};
+
+// Builds `global` from its settings table, with the planner list for its warm start.
+std::unique_ptr<Planner> MakeGlobalPlanner(Params& params);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_PLANNERS_GLOBAL_GLOBAL_H_
