@@ -110,28 +110,30 @@ TEST(CliTest, RunWritesDocumentedFiles) {
   }
 }
 
-// The logged tip acceleration (MuJoCo's, mj_objectAcceleration) is the second time derivative
-// of the logged tip position, and follows the desired one (the path's), on both bases.
 // `global` writes its convergence log next to log.csv (and a planner that does not search leaves
 // none behind in the same directory); summary.json has the search's totals.
 TEST(CliTest, GlobalWritesItsConvergence) {
   fs::path out = TempDir("convergence");
   ASSERT_EQ(RunCli("run example2 --planner global --out " + out.string()).status, 0);
   RunLog log = ReadRunLog(out / "convergence.csv");
-  EXPECT_EQ(log.columns, (std::vector<std::string>{"plan_time", "iteration", "evals", "cost",
-                                                   "gradient_norm", "wall_s"}));
+  EXPECT_EQ(log.columns,
+            (std::vector<std::string>{"plan_time", "stage", "iteration", "evals", "cost",
+                                      "best_cost", "gradient_norm", "wall_s"}));
   ASSERT_GE(log.rows.size(), 3u);
   nlohmann::json summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   const nlohmann::json& info = summary["planner_info"];
+  const int evals = log.Require("evals"), cost = log.Require("cost"), best = log.Require("best_cost");
   EXPECT_EQ(log.rows.size(), std::stoul(info["iterations"].get<std::string>()) + 2);
-  EXPECT_EQ(log.rows.back()[2], std::stod(info["evals"].get<std::string>()));
-  EXPECT_NEAR(log.rows.back()[3], std::stod(info["predicted_cost"].get<std::string>()),
-              1e-5 * log.rows.back()[3]);
-  EXPECT_LT(log.rows.back()[3], log.rows.front()[3]);
+  EXPECT_EQ(log.rows.back()[evals], std::stod(info["evals"].get<std::string>()));
+  EXPECT_NEAR(log.rows.back()[cost], std::stod(info["predicted_cost"].get<std::string>()),
+              1e-5 * log.rows.back()[cost]);
+  EXPECT_LT(log.rows.back()[best], log.rows.front()[cost]);
   ASSERT_EQ(RunCli("run example2 --planner horizon --out " + out.string()).status, 0);
   EXPECT_FALSE(fs::exists(out / "convergence.csv"));
 }
 
+// The logged tip acceleration (MuJoCo's, mj_objectAcceleration) is the second time derivative
+// of the logged tip position, and follows the desired one (the path's), on both bases.
 TEST(CliTest, LoggedTipAccelerationIsTheTipsMotion) {
   for (const char* base : {"mounted", "floating"}) {
     fs::path out = TempDir(std::string("tip_acc_") + base);

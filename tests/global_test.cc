@@ -98,8 +98,39 @@ TEST_F(GlobalTest, SmallCaseBeatsLocalAndConverges) {
   EXPECT_GT(global.search.iterations, 2);
   // the gradient at the solution, in absolute terms (N^2 s per rad/s of a coefficient)
   EXPECT_LT(global.search.gradient_norm, 1e-3) << global.search.gradient_norm;
-  EXPECT_LE(global.search.cost, global.search.start_cost);
+  EXPECT_LT(global.search.cost, 0.9 * global.search.start_cost);  // the search did the work
   EXPECT_LE(global.max_path_err, 1e-3);
+}
+
+// The gradient NLopt is given (residual Jacobian, scaled variables) is the derivative of the
+// objective: against central differences of the objective itself, at the solution's stage.
+TEST_F(GlobalTest, GradientMatchesTheObjective) {
+  auto run = PrepareRun(LoadScenario("example3", {"planner=global"}));
+  auto* global = dynamic_cast<GlobalPlanner*>(run->planner.get());
+  global->Reset(run->setup.planner);
+  PlannerState s;
+  s.qpos = run->setup.planner.qpos0;
+  s.qvel = run->setup.planner.qvel0;
+  JointPlan plan;
+  global->Plan(s, &plan);
+  const int n = global->result().variables;
+  ASSERT_GT(n, 0);
+  // a point near the solution (y = 0 is the stage's start, the warm start)
+  std::vector<double> y(n), grad(n), unused;
+  for (int i = 0; i < n; ++i) y[i] = 0.3 * std::sin(1.0 + i);
+  const double f = global->Objective(y.data(), grad.data());
+  ASSERT_LT(f, 1e6);
+  double worst = 0, scale = 0;
+  for (int i = 0; i < n; ++i) {
+    const double h = 1e-3;
+    std::vector<double> yp = y, ym = y;
+    yp[i] += h;
+    ym[i] -= h;
+    double fd = (global->Objective(yp.data(), nullptr) - global->Objective(ym.data(), nullptr)) / (2 * h);
+    worst = std::max(worst, std::abs(fd - grad[i]));
+    scale = std::max(scale, std::abs(fd));
+  }
+  EXPECT_LT(worst, 1e-3 * scale) << "worst " << worst << " of " << scale;
 }
 
 TEST_F(GlobalTest, ReportsItsIterations) {
@@ -107,17 +138,21 @@ TEST_F(GlobalTest, ReportsItsIterations) {
   ASSERT_TRUE(global.result.ok) << global.result.reason;
   const auto& it = global.iterations;
   ASSERT_GE(it.size(), 3u);
-  // the start first, the solution last (one more gradient), evaluations counted up
+  // the start first, the solution last (one more gradient), evaluations counted up, the best
+  // cost a non-increasing curve that ends at the solution
   EXPECT_EQ(it.front().iteration, 0);
   EXPECT_DOUBLE_EQ(it.front().cost, global.search.start_cost);
   EXPECT_DOUBLE_EQ(it.back().cost, global.search.cost);
+  EXPECT_DOUBLE_EQ(it.back().best_cost, global.search.cost);
   EXPECT_DOUBLE_EQ(it.back().gradient_norm, global.search.gradient_norm);
   EXPECT_EQ(it.back().evals, global.search.evals);
   EXPECT_EQ(it.back().iteration, global.search.iterations + 1);
   for (size_t i = 1; i < it.size(); ++i) {
-    EXPECT_GT(it[i].evals, it[i - 1].evals);
+    EXPECT_GE(it[i].evals, it[i - 1].evals);
+    EXPECT_LE(it[i].best_cost, it[i - 1].best_cost);
     EXPECT_GE(it[i].wall_s, it[i - 1].wall_s);
   }
+  EXPECT_GT(it.back().evals, it.front().evals);
   EXPECT_LT(it.back().cost, it.front().cost);
 }
 
@@ -125,17 +160,22 @@ TEST_F(GlobalTest, ReportsItsIterations) {
 // point of the free-path problem, so its integral is lower still.
 TEST_F(GlobalTest, FreePathReachesTheEndPoseAtRest) {
   for (const std::string base : {"mounted", "floating"}) {
-    Outcome path = RunExample("example1", {"planner=global", "base=" + base, "sim.hold=0.2"});
-    Outcome free = RunExample("example1", {"planner=global", "base=" + base, "sim.hold=0.2",
+    // no hold: the last sample is the last tick of the maneuver, before any settling
+    Outcome path = RunExample("example1", {"planner=global", "base=" + base});
+    Outcome free = RunExample("example1", {"planner=global", "base=" + base,
                                            "planners.global.mode=\"free_path\""});
     ASSERT_TRUE(free.result.ok) << free.result.reason;
     ASSERT_TRUE(path.result.ok) << path.result.reason;
     // the path really left the straight line, and came back to its end
     EXPECT_GT(free.max_path_err, 0.01) << base;
     EXPECT_LE(free.final_path_err, 1e-3) << base;
-    EXPECT_LE(free.final_joint_speed, 1e-3) << base;
-    EXPECT_LE(free.search.cost, path.search.cost) << base;
     EXPECT_LT(free.cost_integral, path.cost_integral) << base;
+    // at rest after it: the joints stopped within a few ticks of T
+    Outcome held = RunExample("example1", {"planner=global", "base=" + base, "sim.hold=0.05",
+                                           "planners.global.mode=\"free_path\""});
+    ASSERT_TRUE(held.result.ok) << held.result.reason;
+    EXPECT_LE(held.final_joint_speed, 1e-3) << base;
+    EXPECT_LE(held.final_path_err, 1e-4) << base;
   }
 }
 
@@ -161,7 +201,8 @@ TEST_F(GlobalTest, WarmStartsFromRnsAndLocal) {
 TEST_F(GlobalTest, AlgorithmsAgree) {
   Outcome lbfgs = RunExample("example1", {"planner=global"});
   ASSERT_TRUE(lbfgs.result.ok) << lbfgs.result.reason;
-  for (const char* algorithm : {"LD_SLSQP", "LD_MMA", "LN_BOBYQA"}) {
+  for (const char* algorithm : {"LD_SLSQP", "LD_MMA", "LD_TNEWTON_PRECOND_RESTART", "LN_BOBYQA",
+                                "LN_NEWUOA_BOUND", "LN_SBPLX"}) {
     Outcome other = RunExample("example1", {"planner=global", "planners.global.max_evals=20000",
                                             std::string("planners.global.algorithm=\"") +
                                                 algorithm + "\""});
@@ -197,13 +238,21 @@ TEST_F(GlobalTest, SettingsAreStrict) {
   expect_input_error({"planners.global.warm_start=\"none\"", "planners.global.warm_settings.x=1"},
                      "warm_settings");
   expect_input_error({"planners.global.warm_settings.damping=-1"}, "damping");
-  // the partition is checked against the model at Reset
-  auto run = PrepareRun(LoadScenario("example1", {"planner=global", "planners.global.redundant=[7]"}));
-  try {
-    basereact::Run(run->setup, *run->planner, {});
-    ADD_FAILURE() << "accepted redundant joint 7 of 3";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("redundant joint 7"), std::string::npos) << e.what();
+  expect_input_error({"planners.global.free_orientation=2"}, "free_orientation");
+  // the partitions are checked against the model at Reset, the warm start's too
+  for (const std::vector<std::string>& o :
+       {std::vector<std::string>{"planners.global.redundant=[7]"},
+        std::vector<std::string>{"planners.global.warm_start=\"horizon\"",
+                                 "planners.global.warm_settings.redundant=[7]"}}) {
+    std::vector<std::string> overrides = {"planner=global"};
+    overrides.insert(overrides.end(), o.begin(), o.end());
+    auto run = PrepareRun(LoadScenario("example1", overrides));
+    try {
+      basereact::Run(run->setup, *run->planner, {});
+      ADD_FAILURE() << "accepted redundant joint 7 of 3: " << o.back();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("redundant joint 7"), std::string::npos) << e.what();
+    }
   }
 }
 
@@ -227,12 +276,19 @@ TEST(UniformBSplineTest, PartitionOfUnityDerivativesAndEnds) {
     // local support: at most degree + 1 functions are non-zero
     EXPECT_LE((s.Basis(t).array().abs() > 0).count(), 4) << t;
   }
-  // clamped: the end coefficients are the end values; the first two fix the start slope
+  // clamped: the end coefficients are the end values; the first two fix the start slope,
+  // -p/h and p/h (h = T / S), and the last two the end slope, one-sided at 0 and T
   EXPECT_DOUBLE_EQ(s.Basis(0)(0), 1.0);
   EXPECT_DOUBLE_EQ(s.Basis(T)(7), 1.0);
-  Eigen::VectorXd slope = s.Basis(1e-9, 1);
-  EXPECT_NEAR(slope(0) + slope(1), 0.0, 1e-6);
-  EXPECT_NEAR(slope.tail(6).norm(), 0.0, 1e-6);
+  const double h = T / 5;
+  Eigen::VectorXd slope = s.Basis(0, 1);
+  EXPECT_NEAR(slope(0), -3 / h, 1e-9);
+  EXPECT_NEAR(slope(1), 3 / h, 1e-9);
+  EXPECT_NEAR(slope.tail(6).norm(), 0.0, 1e-12);
+  Eigen::VectorXd end_slope = s.Basis(T, 1);
+  EXPECT_NEAR(end_slope(6), -3 / h, 1e-9);
+  EXPECT_NEAR(end_slope(7), 3 / h, 1e-9);
+  EXPECT_THROW(s.Basis(0.5, 4), std::invalid_argument);
   // outside [0, T]: the end values, no motion
   EXPECT_DOUBLE_EQ(s.Basis(T + 1)(7), 1.0);
   EXPECT_DOUBLE_EQ(s.Basis(T + 1, 1).norm(), 0.0);

@@ -14,6 +14,7 @@
 #include <map>
 
 #include "core/errors.h"
+#include "core/interrupt.h"
 #include "core/reaction.h"
 #include "core/reaction_model.h"
 #include "planners/planners.h"
@@ -98,6 +99,7 @@ GlobalSettings GlobalSettings::Parse(Params& params, const toml::table** warm_se
   }
   s.initial_step = nonnegative("initial_step", s.initial_step, true);
   s.scaling = params.Bool("scaling", s.scaling);
+  s.free_orientation = params.Bool("free_orientation", s.free_orientation);
   s.max_evals = integer("max_evals", s.max_evals, 1, 100000000);
   s.ftol_rel = nonnegative("ftol_rel", s.ftol_rel, false);
   s.xtol_rel = nonnegative("xtol_rel", s.xtol_rel, false);
@@ -138,7 +140,8 @@ struct GlobalPlanner::Problem {
   int nb = 0;           // basis functions
   int nr = 0, rows = 0;
   int first = 2;  // fixed coefficients at each end of the velocity splines
-  int per_joint = 0, per_row = 0, n = 0;  // variables: per redundant joint, per task row, all
+  int per_joint = 0, per_row = 0, n = 0;  // variables: per redundant joint, per free row, all
+  std::vector<int> free_rows;             // task rows (0..rows-1) whose reference is offset
   // basis values (velocity splines) and values / first derivatives (offset splines) at the
   // knots t_k = k d, k = 0..ticks + 1 (the last one past T)
   Eigen::MatrixXd V, D0, D1;
@@ -177,9 +180,9 @@ void GlobalPlanner::Unpack(const Eigen::VectorXd& x, Eigen::MatrixXd* Cr,
     Cr->row(j).segment(p.first, p.per_joint) = x.segment(j * p.per_joint, p.per_joint).transpose();
   }
   *Cd = Eigen::MatrixXd::Zero(p.rows, p.nb);
-  for (int r = 0; r < p.rows && p.per_row > 0; ++r) {
-    Cd->row(r).segment(3, p.per_row) =
-        x.segment(p.nr * p.per_joint + r * p.per_row, p.per_row).transpose();
+  for (size_t i = 0; i < p.free_rows.size() && p.per_row > 0; ++i) {
+    Cd->row(p.free_rows[i]).segment(3, p.per_row) =
+        x.segment(p.nr * p.per_joint + i * p.per_row, p.per_row).transpose();
   }
 }
 
@@ -283,9 +286,12 @@ void GlobalPlanner::Report(int iteration, double cost, double gradient_norm) {
   if (!setup_.on_iteration) return;
   PlannerIteration it;
   it.plan_time = 0;
+  it.stage = stage_;
   it.iteration = iteration;
   it.evals = evals_;
   it.cost = cost;
+  it.best_cost = std::min(cost, logged_best_);
+  logged_best_ = it.best_cost;
   it.gradient_norm = gradient_norm;
   it.wall_s = Seconds() - search_start_;
   setup_.on_iteration(it);
@@ -294,24 +300,43 @@ void GlobalPlanner::Report(int iteration, double cost, double gradient_norm) {
 double GlobalPlanner::Objective(const double* y_data, double* grad) {
   const int n = active_;
   try {
+    // the rollout budget, and stop requests (SIGINT / SIGTERM), end the search
+    if (evals_ >= settings_.max_evals || StopSignal()) {
+      budget_hit_ = evals_ >= settings_.max_evals;
+      nlopt_force_stop(static_cast<nlopt_opt>(opt_));
+      if (grad) std::fill(grad, grad + n, 0.0);
+      return best_cost_;
+    }
+    Eigen::Map<const Eigen::VectorXd> y(y_data, n);
     Eigen::VectorXd x = x0_;
-    x.head(n) += Eigen::Map<const Eigen::VectorXd>(y_data, n).cwiseQuotient(scale_);
-    Eigen::VectorXd r;
-    double f = Cost(x, grad ? &r : nullptr);
+    x.head(n) += y.cwiseQuotient(scale_);
+    double f = 0;
+    Eigen::VectorXd gx;
+    if (y.isZero(0) && start_gradient_.size() == n) {
+      // the start: its cost and gradient are known (NLopt always begins there)
+      f = start_cost_;
+      gx = start_gradient_;
+    } else {
+      Eigen::VectorXd r;
+      f = Cost(x, grad ? &r : nullptr);
+      if (grad && f < kPenalty) gx = 2 * Jacobian(x, r, n).transpose() * r;
+    }
     if (f < best_cost_) {
       best_cost_ = f;
       best_y_ = x.head(n) - x0_.head(n);
     }
+    ++iterations_;
     if (grad) {
       Eigen::Map<Eigen::VectorXd> g(grad, n);
       if (f >= kPenalty) {
         g.setZero();
+        Report(iterations_, f, std::numeric_limits<double>::quiet_NaN());
       } else {
-        Eigen::VectorXd gx = 2 * Jacobian(x, r, n).transpose() * r;
-        g = gx.cwiseQuotient(scale_);
-        ++iterations_;
+        g = gx.cwiseQuotient(scale_);  // d/dy = (d/dx) / scale
         Report(iterations_, f, gx.norm());
       }
+    } else {
+      Report(iterations_, f, std::numeric_limits<double>::quiet_NaN());
     }
     return f;
   } catch (...) {  // NLopt swallows exceptions: nothing may escape
@@ -349,7 +374,7 @@ Eigen::VectorXd GlobalPlanner::WarmStart() {
 }
 
 int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::MatrixXd& J,
-                          long budget) {
+                          const Eigen::VectorXd& r) {
   // NLopt on the first `active` variables, scaled: y = s (x - x0) with s_i = sqrt(H_ii),
   // H = J^T J the Gauss-Newton Hessian at x (so J changes by about y_i^2 along each y_i);
   // the best point evaluated is kept in best_y_
@@ -364,7 +389,8 @@ int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::Matri
   }
   best_cost_ = f;
   best_y_ = Eigen::VectorXd::Zero(active);
-  const bool gradient = settings_.algorithm.rfind("LD_", 0) == 0;
+  start_cost_ = f;
+  start_gradient_ = 2 * J.transpose() * r;
   std::unique_ptr<nlopt_opt_s, OptDeleter> opt{
       nlopt_create(Algorithms().at(settings_.algorithm), static_cast<unsigned>(active))};
   if (!opt) throw RunError("global: NLopt could not create " + settings_.algorithm);
@@ -377,8 +403,6 @@ int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::Matri
   nlopt_set_lower_bounds(opt.get(), lower.data());
   nlopt_set_upper_bounds(opt.get(), upper.data());
   nlopt_set_min_objective(opt.get(), NloptObjective, this);
-  nlopt_set_maxeval(opt.get(),
-                    static_cast<int>(gradient ? std::max<long>(1, budget / (active + 1)) : budget));
   nlopt_set_ftol_rel(opt.get(), settings_.ftol_rel);
   nlopt_set_xtol_rel(opt.get(), settings_.xtol_rel);
   Eigen::VectorXd step = settings_.initial_step * scale_;
@@ -387,6 +411,9 @@ int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::Matri
   double fmin = 0;
   int status = nlopt_optimize(opt.get(), y.data(), &fmin);
   opt_ = nullptr;
+  start_gradient_.resize(0);
+  // the budget (counted in rollouts, not NLopt calls) reads as NLopt's own limit
+  if (budget_hit_) status = NLOPT_MAXEVAL_REACHED;
   return status;
 }
 
@@ -394,6 +421,9 @@ void GlobalPlanner::Solve(const PlannerState& state) {
   search_start_ = Seconds();
   evals_ = 0;
   iterations_ = 0;
+  stage_ = 1;
+  budget_hit_ = false;
+  logged_best_ = std::numeric_limits<double>::infinity();
   if (state.time > 1e-9) {
     throw RunError(fmt::format("global: the first plan must start the maneuver (t = 0), not {}",
                                state.time));
@@ -411,7 +441,10 @@ void GlobalPlanner::Solve(const PlannerState& state) {
   pb.first = settings_.continuity == "acceleration" ? 2 : 1;
   pb.per_joint = pb.nb - 2 * pb.first;
   pb.per_row = settings_.mode == "free_path" ? pb.nb - 6 : 0;
-  pb.n = pb.nr * pb.per_joint + pb.rows * pb.per_row;
+  for (int r = 0; r < pb.rows && pb.per_row > 0; ++r) {
+    if (task_rows_[r] < 3 || settings_.free_orientation) pb.free_rows.push_back(r);
+  }
+  pb.n = pb.nr * pb.per_joint + static_cast<int>(pb.free_rows.size()) * pb.per_row;
   pb.V.resize(pb.ticks + 2, pb.nb);
   pb.D0.resize(pb.ticks + 2, pb.nb);
   pb.D1.resize(pb.ticks + 2, pb.nb);
@@ -443,7 +476,7 @@ void GlobalPlanner::Solve(const PlannerState& state) {
         result_.start = "warm";
         result_.start_cost = result_.warm_cost;
       }
-    } catch (const std::exception& e) {
+    } catch (const RunError& e) {  // its InputErrors are bad input, as for the planner itself
       result_.warm_failure = e.what();
     }
     result_.warm_s = Seconds() - t;
@@ -467,9 +500,9 @@ void GlobalPlanner::Solve(const PlannerState& state) {
   if (pb.per_row > 0 && redundant_vars > 0) stages = {redundant_vars, n};
   for (size_t s = 0; s < stages.size() && n > 0 && f < kPenalty; ++s) {
     if (s > 0) J = Jacobian(x, r, n);
-    const long budget = settings_.max_evals - evals_;
-    if (budget <= 0) break;
-    status = Search(x, f, J.leftCols(stages[s]), budget);
+    if (evals_ >= settings_.max_evals || StopSignal()) break;
+    stage_ = static_cast<int>(s) + 1;
+    status = Search(x, f, J.leftCols(stages[s]), r);
     x = x0_;
     x.head(stages[s]) += best_y_;  // best_y_ holds x - x0 (unscaled)
     f = Cost(x, &r);
@@ -536,10 +569,31 @@ void GlobalPlanner::Plan(const PlannerState& state, JointPlan* plan) {
 
 // ---- reporting ------------------------------------------------------------------------------
 
+std::vector<std::string> GlobalPlanner::DiagnosticNames() const {
+  // free path: the reference's offset from the straight line per task row (m or rad)
+  static const char* kRow[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  std::vector<std::string> names;
+  if (settings_.mode != "free_path") return names;
+  for (int r : task_rows_) names.push_back(std::string("offset_") + kRow[r]);
+  return names;
+}
+
+void GlobalPlanner::Diagnostics(double t, std::vector<double>* values) const {
+  values->clear();
+  if (settings_.mode != "free_path") return;
+  if (!problem_ || Cd_.rows() == 0) {
+    values->assign(task_rows_.size(), 0.0);
+    return;
+  }
+  Eigen::VectorXd delta = Cd_ * problem_->spline.Basis(t);
+  values->assign(delta.data(), delta.data() + delta.size());
+}
+
 std::vector<std::pair<std::string, std::string>> GlobalPlanner::Info() const {
   auto number = [](double v) { return fmt::format("{:.6g}", v); };
   std::vector<std::pair<std::string, std::string>> info = {
       {"mode", settings_.mode},
+      {"free_orientation", settings_.free_orientation ? "true" : "false"},
       {"intervals", std::to_string(settings_.intervals)},
       {"continuity", settings_.continuity},
       {"eval_ticks", std::to_string(settings_.eval_ticks)},
@@ -554,7 +608,9 @@ std::vector<std::pair<std::string, std::string>> GlobalPlanner::Info() const {
     info.insert(info.end(), {
         {"variables", std::to_string(result_.variables)},
         {"start", result_.start},
-        {"warm_start_cost", number(result_.warm_cost)},
+        {"warm_start_cost", std::isnan(result_.warm_cost) ? "-" : number(result_.warm_cost)},
+        {"converged", result_.status == NLOPT_FTOL_REACHED || result_.status == NLOPT_XTOL_REACHED
+                          ? "true" : "false"},
         {"start_cost", number(result_.start_cost)},
         {"predicted_cost", number(result_.cost)},
         {"nlopt_status", std::to_string(result_.status)},

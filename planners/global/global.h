@@ -16,20 +16,31 @@
 //
 // Admissible functions (eq. 9, q = C phi(t)). Mode "path" (the paper's (a), path specified): the
 // redundant joints' velocities are cubic B-splines over S = `intervals` equal intervals,
-//   qd_r(t) = C_r phi(t),   phi: the S + 3 basis functions of bspline.h,   C_r: n_r x (S + 3),
-// with the first two columns at the measured initial velocity (qd_r(0) given, qdd_r(0) = 0) and
-// the last two zero (rest at T: qd_r(T) = 0, qdd_r(T) = 0); the S - 1 middle columns are the
-// variables. The redundant accelerations are piecewise quadratic and continuous; the positions,
-// q_r(t) = q_r(0) + integral qd_r, end wherever the optimum puts them. Every basis function
+//   qd_r(t) = C_r phi(t),   phi: the S + 3 basis functions of bspline.h,   C_r: n_r x (S + 3).
+// Boundary conditions by `continuity`:
+//   "velocity" (default): the first column is the measured initial velocity qd_r(0) and the last
+//     is zero (at rest at T); the S + 1 others are the variables. The accelerations qdd_r(0) and
+//     qdd_r(T) are free: the reference acceleration may jump at the start and where the arm
+//     stops, as `local` and `horizon` allow (measured on example 1: 24 rad/s^2 at t = 0, -35 at
+//     T, and G at t = 0 is the run's peak).
+//   "acceleration": also qdd_r(0) = 0 and qdd_r(T) = 0 (the first two columns at qd_r(0), the
+//     last two zero; S - 1 variables): a smooth start and stop, at a higher integral (+7% on
+//     example 1).
+// The redundant accelerations are piecewise quadratic and continuous inside (0, T); the
+// positions, q_r(t) = q_r(0) + integral qd_r, end wherever the optimum puts them. Every basis function
 // spans at most four intervals: the local support that Chung & Desa obtained by partitioning
 // the shape functions into beginning, middle and end sets comes with B-splines for free.
 // Mode "free_path" (the paper's (b), only the end points given): in addition the end-effector
 // path is free. The reference becomes x_d(t) + delta(t), delta a cubic B-spline per task row
 // (m or rad) whose first and last three coefficients are zero, so delta, its velocity and its
 // acceleration vanish at 0 and T (rest to rest, the end poses exact); its S - 3 middle
-// coefficients per row are variables too. The rollout follows the shifted reference with the same
-// task feedback, xdd_cmd += delta'' + kd delta' + kp delta. In this mode the logged path error
-// (against the straight line) is the chosen deviation; the end pose is what must be reached.
+// coefficients per row are variables too (the position rows only with free_orientation =
+// false). The rollout follows the shifted reference with the same task feedback,
+// xdd_cmd += delta'' + kd delta' + kp delta (the offset of a rotation row is added to the
+// rotation-vector error: first order in the offset). In this mode the logged path error
+// (against the straight line) is the chosen deviation, logged as the diagnostics offset_<row>;
+// the end pose is what must be reached. Offsets are bounded only by the rollout staying within
+// kLostPath (1 cm) of the shifted reference and A_n staying invertible.
 //
 // The rollout realizes the splines exactly at its knots: the redundant acceleration over a tick
 // [t, t + d] is (qd_r(t + d) - qd_r,now) / d, so the integrated velocity is C_r phi at every
@@ -42,16 +53,24 @@
 // minimizes J over the coefficients (default LD_LBFGS; LD_SLSQP, LD_MMA,
 // LD_TNEWTON_PRECOND_RESTART, LN_BOBYQA, LN_NEWUOA_BOUND, LN_SBPLX by name) with the gradient
 // dJ/dx = 2 J_r^T r from a forward-difference residual Jacobian J_r (n + 1 rollouts; the step
-// fd_step max(1, |x_i|)), which has no O(h) curvature error that differencing J itself would
-// carry. The coefficients share units (rad/s; m or rad for the path offsets) and scales, so no
-// rescaling is needed: whitening them by the Gauss-Newton Hessian at the start was measured to
-// save nothing (0.6-1.4x the rollouts on examples 1-6). In mode "free_path" the search runs
-// twice: over the redundant coefficients alone (mode "path"), then over all from there, so the
-// free-path result is never worse than the path-specified one. Stops at max_evals rollouts or at
-// NLopt's ftol_rel / xtol_rel; every outcome is a diagnostic, and the best point evaluated is
-// used. The gradient there is computed once more and reported (gradient_norm, |dJ/dx|).
+// fd_step max(1, |x_i|)), which drops the O(h) term of the cost's own curvature that
+// differencing J would carry (that of the residuals, O(h) r . r'', remains). With `scaling`
+// (default) NLopt sees y_i = s_i (x_i - x0_i), s_i = |column i of J_r| at the stage's start (the
+// square root of the Gauss-Newton Hessian's diagonal), so that a unit step in any y_i changes J
+// alike. Measured: no effect in mode "path" (0.85-1.2x the rollouts of unscaled, examples 1-6,
+// where all coefficients are rad/s), half the rollouts in "free_path" on example 1 (1602 vs
+// 3356), where metres of offset meet rad/s; full whitening by the Hessian (L^-T) did no better.
+// xtol_rel applies to y, i.e. to the change from the stage's start; initial_step (the
+// derivative-free algorithms' first step) is in the coefficients' own units (rad/s, m, rad). In
+// mode "free_path" the search runs twice: over the redundant coefficients alone (mode "path"),
+// then over all from there, so the free-path result is never worse than the path-specified one.
+// Stops at max_evals rollouts in all (counted here, penalized candidates included), at NLopt's
+// ftol_rel / xtol_rel, or at a stop request (SIGINT / SIGTERM); every outcome is a diagnostic
+// (converged = NLopt's tolerance reached), and the best point evaluated is used. The gradient
+// there is computed once more and reported (gradient_norm, |dJ/dx|).
 //
-// Convergence: one PlannerIteration per gradient evaluation (the start is iteration 0, the final
+// Convergence: one PlannerIteration per NLopt objective call (line-search trial points included;
+// best_cost is the monotone curve; the start is iteration 0, the solution with its final
 // gradient the last row) through PlannerSetup::on_iteration; `run` writes them to
 // convergence.csv. Planning happens in the first Plan call; later calls roll the optimal splines
 // out at the simulation tick from the measured state to the next planner step (closed loop on
@@ -85,11 +104,12 @@ struct GlobalSettings {
   int eval_ticks = 120;              // coarse rollout ticks over the maneuver for the cost
   std::string warm_start = "rns";    // an arm planner's name, or "none" (rest)
   std::string algorithm = "LD_LBFGS";
-  double initial_step = 0.1;         // derivative-free algorithms' first step, scaled units
+  double initial_step = 0.1;         // derivative-free algorithms' first step (rad/s, m, rad)
   bool scaling = true;               // scale the variables by the Gauss-Newton Hessian diagonal
+  bool free_orientation = true;      // free_path: offset the orientation rows too
   int max_evals = 4000;              // cost rollouts for the whole search
   double ftol_rel = 1e-9, xtol_rel = 1e-8;
-  double fd_step = 1e-6;             // forward-difference step, relative to max(1, |y_i|)
+  double fd_step = 1e-6;             // forward-difference step, relative to max(1, |x_i|)
   double accel_weight = 0;           // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
   std::vector<int> redundant;        // 1-based joints; empty = BestPartition at the start
 
@@ -105,14 +125,17 @@ class GlobalPlanner : public Planner {
 
   void Reset(const PlannerSetup& setup) override;
   void Plan(const PlannerState& state, JointPlan* plan) override;
+  std::vector<std::string> DiagnosticNames() const override;
+  void Diagnostics(double t, std::vector<double>* values) const override;
   std::vector<std::pair<std::string, std::string>> Info() const override;
 
-  // After the first Plan: the search's outcome.
+  // After the first Plan: the search's outcome. Costs J in N^2 s (G integrated, plus the
+  // accel_weight term); gradients |dJ/dx| in N^2 s per unit of the coefficients (rad/s, m, rad).
   struct Result {
     int status = 0;              // NLopt result code (0: nothing to search)
     int variables = 0;
-    long evals = 0;              // cost rollouts, the warm start's fit excluded
-    int iterations = 0;          // gradient evaluations
+    long evals = 0;              // cost rollouts of the search (start and warm-start fit included)
+    int iterations = 0;          // NLopt objective calls (line-search points included)
     double search_s = 0;         // wall time of the whole first Plan (warm start included)
     double warm_s = 0;           // ... of which predicting the warm-start planner
     double start_cost = 0;       // J at the start point
@@ -147,10 +170,11 @@ class GlobalPlanner : public Planner {
   Eigen::MatrixXd Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r, int active);
   // Variables fitted to the warm-start planner's predicted motion (throws on its failure).
   Eigen::VectorXd WarmStart();
-  // One NLopt search over the first J.cols() variables from x (cost f, residual Jacobian J
-  // there) within `budget` rollouts. The best point is x0_ with best_y_ added to its first
-  // variables; returns NLopt's result code.
-  int Search(const Eigen::VectorXd& x, double f, const Eigen::MatrixXd& J, long budget);
+  // One NLopt search over the first J.cols() variables from x (cost f, residuals r and their
+  // Jacobian J there), until max_evals rollouts in all. The best point is x0_ with best_y_
+  // added to its first variables; returns NLopt's result code.
+  int Search(const Eigen::VectorXd& x, double f, const Eigen::MatrixXd& J,
+             const Eigen::VectorXd& r);
   // The whole search from the initial state.
   void Solve(const PlannerState& state);
   void Report(int iteration, double cost, double gradient_norm);
@@ -172,6 +196,10 @@ class GlobalPlanner : public Planner {
   // search bookkeeping
   Eigen::VectorXd x0_;
   int active_ = 0;          // variables searched: x = x0_ + [y / scale_; 0]
+  int stage_ = 1;
+  bool budget_hit_ = false;
+  double start_cost_ = 0, logged_best_ = 0;
+  Eigen::VectorXd start_gradient_;  // dJ/dx at x0_ (known when a stage starts)
   Eigen::VectorXd scale_;   // their scales
   Eigen::VectorXd best_y_;
   double best_cost_ = 0;

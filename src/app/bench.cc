@@ -12,11 +12,14 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <csignal>
 #include <regex>
+#include <sstream>
 #include <thread>
 
-#include "io/results.h"
 #include "core/errors.h"
+#include "core/interrupt.h"
+#include "io/results.h"
 #include "io/params.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
@@ -38,23 +41,28 @@ struct RunSpec {
   std::string sweep;          // "key=value; ..." of the point
   std::string planner, base;
   std::vector<std::string> overrides;  // --set of every run, then the point's assignments
+  std::string digest;         // FNV-1a of the run's effective scenario (file contents included)
 
   nlohmann::json ToJson() const {
     return {{"id", id},         {"name", name},   {"scenario", scenario}, {"file", file},
             {"point", point},   {"sweep", sweep}, {"planner", planner},   {"base", base},
-            {"overrides", overrides}};
+            {"overrides", overrides}, {"digest", digest}};
   }
 };
 
-
-// FNV-1a of the run list (identifies a bench across its shards).
-std::string ListHash(const std::vector<RunSpec>& runs) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const RunSpec& r : runs) list.push_back(r.ToJson());
-  const std::string text = list.dump();
+std::string Fnv1a(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
   return fmt::format("{:016x}", h);
+}
+
+
+// FNV-1a of the run list (identifies a bench across its shards and for --resume; the runs'
+// digests make it change when a scenario file does).
+std::string ListHash(const std::vector<RunSpec>& runs) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const RunSpec& r : runs) list.push_back(r.ToJson());
+  return Fnv1a(list.dump());
 }
 
 // The full run list: scenarios x sweep points x bases x planners, in that nesting.
@@ -127,12 +135,14 @@ std::vector<RunSpec> ExpandRuns(const BenchArgs& args) {
     names[r.name] = r.id;
   }
   // every run's scenario must load before anything runs (bad input stops the bench)
-  for (const RunSpec& r : runs) {
+  for (RunSpec& r : runs) {
     std::vector<std::string> o = r.overrides;
     o.push_back("planner=" + r.planner);
     o.push_back("base=" + r.base);
     try {
-      LoadScenario(r.file, o);
+      std::ostringstream text;
+      text << LoadScenario(r.file, o).table;
+      r.digest = Fnv1a(text.str());
     } catch (const InputError& e) {
       throw InputError(r.name + ": " + e.what());
     }
@@ -206,20 +216,44 @@ ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
     argv.push_back("--set");
     argv.push_back(o);
   }
-  ProgramResult child = RunProgram(argv, timeout);
+  ProgramResult child = RunProgram(argv, timeout, [] { return StopSignal() != 0; });
+  const bool finished = child.exit_code == 0 || child.exit_code == 1 ||
+                        child.exit_code == InterruptedExitStatus(SIGINT) ||
+                        child.exit_code == InterruptedExitStatus(SIGTERM);
   if (child.timed_out) {
     row.status = "timeout";
     row.reason = fmt::format("killed after {} s", timeout);
-  } else if (fs::exists(dir / "summary.json") && (child.exit_code == 0 || child.exit_code == 1)) {
+  } else if (fs::exists(dir / "summary.json") && finished) {
     nlohmann::json summary = ReadJsonFile(dir / "summary.json");
     FillFromSummary(summary, &row);
     row.status = summary.value("status", "failed");
     row.reason = summary.value("reason", "");
   } else {
-    row.status = child.exit_code == 2 ? "error" : "crashed";
+    row.status = child.exit_code == 2 ? "error" : child.cancelled ? "interrupted" : "crashed";
     row.reason = child.exit_code >= 0 ? fmt::format("exit {}: {}", child.exit_code, LastLine(child.output))
                                       : "killed by a signal: " + LastLine(child.output);
   }
+  return row;
+}
+
+// The row of a run that an earlier bench into the same directory finished (status ok or failed)
+// with this build (git sha), for --resume; nullopt when it has to run again.
+std::optional<ResultRow> FinishedRow(const RunSpec& r, const fs::path& out) {
+  const fs::path summary_file = out / "runs" / r.name / "summary.json";
+  if (!fs::exists(summary_file)) return std::nullopt;
+  nlohmann::json summary;
+  try {
+    summary = ReadJsonFile(summary_file);
+  } catch (const InputError&) {
+    return std::nullopt;  // unreadable: run it again
+  }
+  const std::string status = summary.value("status", "");
+  if (status != "ok" && status != "failed") return std::nullopt;
+  if (summary.value("git_sha", "") != BASEREACT_GIT_SHA) return std::nullopt;
+  ResultRow row = RowFor(r);
+  FillFromSummary(summary, &row);
+  row.status = status;
+  row.reason = summary.value("reason", "");
   return row;
 }
 
@@ -366,11 +400,21 @@ int Bench(const BenchArgs& args) {
     if (r.id % shards == shard - 1) mine.push_back(&r);
   }
   const fs::path out = args.out;
-  fs::create_directories(out / "runs");
   nlohmann::json list = nlohmann::json::array();
   for (const RunSpec& r : all) list.push_back(r.ToJson());
   nlohmann::json manifest = {{"list_hash", ListHash(all)}, {"total", all.size()},
                              {"shard", fmt::format("{}/{}", shard, shards)}, {"runs", list}};
+  // --resume: the same bench (list hash and shard) into the same directory
+  if (args.resume && fs::exists(out / "bench.json")) {
+    nlohmann::json previous = ReadJsonFile(out / "bench.json");
+    if (previous.value("list_hash", "") != manifest["list_hash"] ||
+        previous.value("shard", "") != manifest["shard"]) {
+      throw InputError(out.string() + " holds a different bench (its run list, shard or scenario "
+                       "files differ): run without --resume, or into another --out");
+    }
+  }
+  fs::create_directories(out / "runs");
+  WriteFileAtomically(out / "bench.json", manifest.dump(1) + "\n");  // before any run: resumable
   std::cout << fmt::format("bench: {} runs{} on {} jobs into {}\n", mine.size(),
                            shards > 1 ? fmt::format(" (shard {}/{} of {})", shard, shards, all.size()) : "",
                            jobs, out.string());
@@ -379,27 +423,49 @@ int Bench(const BenchArgs& args) {
   std::vector<ResultRow> rows(mine.size());
   std::mutex mutex;
   int done = 0;
+  int resumed = 0;
   ParallelFor(static_cast<int>(mine.size()), jobs, [&](int i) {
     const auto t0 = std::chrono::steady_clock::now();
-    try {
-      rows[i] = Execute(*mine[i], out, args.timeout);
-    } catch (const std::exception& e) {  // e.g. an unreadable summary: this run's problem only
+    std::optional<ResultRow> finished = args.resume ? FinishedRow(*mine[i], out) : std::nullopt;
+    if (finished) {
+      rows[i] = *finished;
+    } else if (StopSignal()) {  // interrupted: launch nothing more
       rows[i] = RowFor(*mine[i]);
-      rows[i].status = "crashed";
-      rows[i].reason = e.what();
+      rows[i].status = "interrupted";
+      rows[i].reason = "not started: the bench was interrupted";
+      return;
+    } else {
+      try {
+        rows[i] = Execute(*mine[i], out, args.timeout);
+      } catch (const std::exception& e) {  // e.g. an unreadable summary: this run's problem only
+        rows[i] = RowFor(*mine[i]);
+        rows[i].status = "crashed";
+        rows[i].reason = e.what();
+      }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::lock_guard<std::mutex> lock(mutex);
+    if (finished) ++resumed;
     const std::optional<double> g = rows[i].Value("cost_integral");
-    std::cout << fmt::format("[{:>{}}/{}] {:<40} {:<8} {} ({:.2f} s)\n", ++done, std::to_string(mine.size()).size(),
+    std::cout << fmt::format("[{:>{}}/{}] {:<40} {:<8} {} ({})\n", ++done, std::to_string(mine.size()).size(),
                              mine.size(), rows[i].name, rows[i].status,
                              g ? fmt::format("int G {:.4g}", *g) : rows[i].reason,
-                             wall)
+                             finished ? "resumed" : fmt::format("{:.2f} s", wall))
               << std::flush;
   });
 
-  // 3. tables and figures
+  // 3. tables and figures (none for an interrupted bench: resume it)
   WriteResults(rows, manifest, out);
+  if (int signal = StopSignal()) {
+    const long left = std::count_if(rows.begin(), rows.end(), [](const ResultRow& r) {
+      return r.status == "interrupted";
+    });
+    std::cout << fmt::format("bench: interrupted by {}; {} of {} runs not finished; the tables "
+                             "hold the finished ones. Resume: the same command with --resume\n",
+                             SignalName(signal), left, rows.size());
+    return InterruptedExitStatus(signal);
+  }
+  if (resumed > 0) std::cout << fmt::format("bench: {} runs reused from {}\n", resumed, out.string());
   if (args.figures && shards == 1) {
     std::map<int, fs::path> dirs;
     for (const RunSpec* r : mine) dirs[r->id] = out / "runs" / r->name;

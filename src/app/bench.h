@@ -31,10 +31,17 @@ struct BenchArgs {
   bool figures = true;                 // plots and time-lapses (not for a shard)
   double timeout = 600;                // wall seconds per run before it is killed; 0: none
   std::vector<std::string> merge;      // shard directories to merge into `out`
+  bool resume = false;                 // reuse the runs an earlier bench into `out` finished
 };
 
+// SIGINT / SIGTERM (interrupt.h): no new run starts, the running ones are asked to stop (their
+// summaries say "interrupted"), the tables are written with what finished, and the exit status
+// is 128 + the signal. `--resume` then reuses every run that finished (status ok or failed, the
+// same build) and runs the rest: the same bench (list hash, which covers the scenario files'
+// contents, and shard) is required.
+//
 // Returns the exit status: 0 all runs ok, 1 some run failed (it is in the table), 2 bad input
-// (nothing run).
+// (nothing run), 128 + signal when interrupted.
 int Bench(const BenchArgs& args);
 
 }  // namespace basereact

@@ -17,6 +17,7 @@
 #include "io/results.h"
 #include "app/visuals.h"
 #include "core/errors.h"
+#include "core/interrupt.h"
 #include "io/params.h"
 #include "core/model.h"
 #include "io/run_log.h"
@@ -80,6 +81,7 @@ int Compare(const CompareArgs& args) {
         overrides.insert(overrides.end(), args.sets.begin(), args.sets.end());
         Scenario s = LoadScenario(scenario, overrides);
         RunOutcome o = RunScenario(s, fs::path(args.out) / fmt::format("{}-{}-{}", s.name, planner, base));
+        ThrowIfStopped();
         std::cout << o.line << std::endl;
         const nlohmann::json& j = o.summary;
         all_ok = all_ok && o.ok;
@@ -132,6 +134,11 @@ int RunCommand(const RunArgs& args) {
   if (frames) observers.push_back(frames.get());
   RunOutcome outcome = RunScenario(scenario, out, observers);
   if (!args.quiet) std::cout << outcome.line << "\n";
+  if (outcome.interrupted) {
+    std::cerr << "basereact: " << outcome.reason << "; the outputs in " << out.string()
+              << " are complete up to there\n";
+    return InterruptedExitStatus(outcome.interrupted);
+  }
   if (!outcome.ok) {
     std::cerr << "basereact: run failed: " << outcome.reason << "\n";
     return 1;
@@ -220,6 +227,8 @@ int main(int argc, char** argv) {
   bench->add_option("--set", bench_args.sets, "override a key in every run (repeatable)")
       ->allow_extra_args(false);
   bench->add_flag("!--no-figures", bench_args.figures, "skip the plots and time-lapses");
+  bench->add_flag("--resume", bench_args.resume,
+                  "reuse the runs an earlier, interrupted bench into --out finished");
   bench->add_option("--timeout", bench_args.timeout, "wall seconds a run may take before it is killed (0: no limit)")
       ->capture_default_str();
   bench->add_option("--merge", bench_args.merge, "merge these shard directories into --out")->expected(1, -1);
@@ -238,6 +247,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
+  // SIGINT / SIGTERM end runs cleanly (interrupt.h)
+  InstallStopHandlers();
   try {
     if (list->parsed()) return List();
     if (compare->parsed()) return Compare(cmp);
@@ -246,6 +257,9 @@ int main(int argc, char** argv) {
     if (render->parsed()) return RenderCommand(render_args);
     if (plot->parsed()) return PlotCommand(plot_args);
     return RunCommand(args);
+  } catch (const Interrupted& e) {
+    std::cerr << "basereact: " << e.what() << "\n";
+    return InterruptedExitStatus(e.signal);
   } catch (const InputError& e) {
     std::cerr << "basereact: error: " << e.what() << "\n";
     return 2;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/interrupt.h"
 #include "io/run_log.h"
 #include "io/run_output.h"
 #include "io/scenario.h"
@@ -61,6 +62,7 @@ struct Result {
   double peak_cost = 0, peak_step_cost = 0;  // continuous and at step ends
   double t_peak_first = 0, t_peak_second = 0;  // argmax G in each half of the maneuver
   double maneuver = 0, c = 0, final_joint_speed = 0, max_path_err = 0, final_path_err = 0;
+  double final_ori_err = 0;
   nlohmann::json planner_info;
 };
 
@@ -72,6 +74,7 @@ Result RunOne(const std::string& example, const Strategy& strategy, const std::s
   Scenario s = LoadScenario(example, overrides);
   Trace trace;
   RunOutcome o = RunScenario(s, dir, {&trace});
+  ThrowIfStopped();
   const nlohmann::json& j = o.summary;
   Result r;
   r.ok = o.ok;
@@ -85,6 +88,7 @@ Result RunOne(const std::string& example, const Strategy& strategy, const std::s
   r.final_joint_speed = j["final_joint_speed"];
   r.max_path_err = j["max_path_err"];
   r.final_path_err = j["final_path_err"];
+  r.final_ori_err = j["final_ori_err"];
   r.planner_info = j["planner_info"];
   double best1 = -1, best2 = -1;
   for (size_t i = 0; i < trace.t.size(); ++i) {
@@ -176,13 +180,16 @@ int Reproduce(const ReproduceOptions& options) {
   }
 
   // global against the local planners
-  md += "## Global optimization against the local planners\n\n∫G dt per example and base; "
-        "*best local* is the lowest of `local`, `local+rest`, `rns` and `horizon`; the last columns "
-        "are `global`'s search (rollouts, gradient evaluations, wall time of the one planning "
-        "call, warm start included) and the final end-effector error of the free-path mode.\n\n"
-        "| example | base | local | local+rest | rns | horizon | global | best local/global | "
-        "global(free path) | best local/free path | evals | iterations | search (s) | free path: "
-        "final pose err (m) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md += "## Global optimization against the local planners\n\n∫G dt per example and base "
+        "(measured); *best local* is the lowest of `local`, `local+rest`, `rns` and `horizon`; "
+        "*predicted* is the ∫G `global`'s search minimized (its rollout at T/120); then each "
+        "search's rollouts, NLopt objective calls and wall time (the one planning call, warm "
+        "start included; *budget* when it stopped at max_evals), and the free path's end pose "
+        "error at the last tick (position, orientation).\n\n"
+        "| example | base | local | local+rest | rns | horizon | global | predicted | best "
+        "local/global | global(free path) | best local/free path | global: evals / calls / s | "
+        "free path: evals / calls / s | free path: final err (m, rad) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int k = 1; k <= 6; ++k) {
     std::string e = "example" + std::to_string(k);
     for (const std::string& b : bases) {
@@ -197,16 +204,23 @@ int Reproduce(const ReproduceOptions& options) {
         return x.ok && x.planner_info.contains(field) ? x.planner_info[field].get<std::string>()
                                                       : std::string("-");
       };
+      auto search = [&](const Result& x) {
+        if (!x.ok) return std::string("-");
+        return fmt::format("{} / {} / {:.2f}{}", info(x, "evals"), info(x, "iterations"),
+                           std::stod(info(x, "search_s")),
+                           info(x, "converged") == "true" ? "" : " (budget)");
+      };
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                         k, b, Cell(r("local"), r("local").cost_integral),
                         Cell(r("local+rest"), r("local+rest").cost_integral),
                         Cell(r("rns"), r("rns").cost_integral),
                         Cell(r("horizon"), r("horizon").cost_integral),
-                        Cell(g, g.cost_integral), Cell(g, best / g.cost_integral),
-                        Cell(f, f.cost_integral), Cell(f, best / f.cost_integral),
-                        info(g, "evals"), info(g, "iterations"),
-                        g.ok ? Num(std::stod(info(g, "search_s"))) : "-",
-                        Cell(f, f.final_path_err));
+                        Cell(g, g.cost_integral),
+                        g.ok ? Num(std::stod(info(g, "predicted_cost"))) : "-",
+                        Cell(g, best / g.cost_integral),
+                        Cell(f, f.cost_integral), Cell(f, best / f.cost_integral), search(g),
+                        search(f),
+                        f.ok ? fmt::format("{:.2g}, {:.2g}", f.final_path_err, f.final_ori_err) : "-");
     }
   }
   md += "\n";

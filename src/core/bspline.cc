@@ -23,13 +23,16 @@ UniformBSpline::UniformBSpline(double duration, int intervals, int degree)
 }
 
 Eigen::VectorXd UniformBSpline::Basis(double t, int order) const {
+  if (order < 0 || order > degree_)
+    throw std::invalid_argument("UniformBSpline::Basis: order must be in [0, degree]");
   Eigen::VectorXd out = Eigen::VectorXd::Zero(size());
   // outside [0, T]: the end value, no motion
-  if (t <= 0 || t >= duration_) {
-    if (order == 0) out(t <= 0 ? 0 : size() - 1) = 1;
+  if (t < 0 || t > duration_) {
+    if (order == 0) out(t < 0 ? 0 : size() - 1) = 1;
     return out;
   }
-  const double u = t / duration_;
+  // on [0, T] (the ends included, one-sided there); T itself belongs to the last interval
+  const double u = std::min(t / duration_, 1.0);
   const Eigen::DenseIndex span = Spline1::Span(u, degree_, knots_);
   // derivatives with respect to u: row r holds the r-th derivative of the p + 1 functions
   // non-zero at u, N_{span-p} .. N_span

@@ -26,7 +26,8 @@ class UniformBSpline {
   double duration() const { return duration_; }
 
   // Values of all basis functions (size()) at t, or of their `order`-th derivative
-  // (order <= degree; 1/s^order).
+  // (0 <= order <= degree, else std::invalid_argument; 1/s^order). At 0 and T the one-sided
+  // derivatives from inside; outside [0, T] the end values and zero derivatives.
   Eigen::VectorXd Basis(double t, int order = 0) const;
 
  private:

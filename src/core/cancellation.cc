@@ -27,7 +27,7 @@ void ReactionCanceller::Reset(const CompensatorSetup& setup, const CancellationS
   if (settings_.home.size() != arm.n_aux()) throw InputError("home pose has the wrong size");
 
   // the canceller's model: the simulated one, arm links scaled by (1 + mass_error)
-  model_.reset(mj_copyModel(nullptr, setup.model));
+  model_ = CopyModel(setup.model);
   for (int b = arm.link1_body; b < model_->nbody; ++b) {
     if (!InSubtree(model_.get(), b, arm.link1_body)) continue;
     model_->body_mass[b] *= 1 + settings.mass_error;

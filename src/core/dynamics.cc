@@ -1,3 +1,4 @@
+#include "core/model.h"
 #include "core/dynamics.h"
 
 #include <Eigen/Cholesky>
@@ -7,13 +8,15 @@ namespace basereact {
 void ComputePosVel(const mjModel* m, mjData* d, bool with_inertia) {
   // the stages of mj_fwdPosition / mj_fwdVelocity that rigid-body dynamics needs; no tendons,
   // transmission, collision or constraints (the arms have none)
-  mj_kinematics(m, d);
-  mj_comPos(m, d);
-  mj_comVel(m, d);
-  if (!with_inertia) return;
-  mj_crb(m, d);  // includes armature; only the dense M is used, so no factorization
-  mj_passive(m, d);
-  mj_rne(m, d, 0, d->qfrc_bias);
+  MujocoGuarded("ComputePosVel", [&] {
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_comVel(m, d);
+    if (!with_inertia) return;
+    mj_crb(m, d);  // includes armature; only the dense M is used, so no factorization
+    mj_passive(m, d);
+    mj_rne(m, d, 0, d->qfrc_bias);
+  });
 }
 
 RowMatrix DenseInertia(const mjModel* m, const mjData* d) {

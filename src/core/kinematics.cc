@@ -1,3 +1,4 @@
+#include "core/model.h"
 #include "core/kinematics.h"
 
 #include <Eigen/QR>
@@ -47,9 +48,11 @@ void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEff
 
   // drift: site acceleration with qacc = 0 (MuJoCo returns [rot; lin], classical acceleration)
   mju_zero(d->qacc, m->nv);
-  mj_rnePostConstraint(m, d);
   mjtNum acc[6];
-  mj_objectAcceleration(m, d, mjOBJ_SITE, arm.ee_site, acc, 0);
+  MujocoGuarded("EndEffector drift", [&] {
+    mj_rnePostConstraint(m, d);
+    mj_objectAcceleration(m, d, mjOBJ_SITE, arm.ee_site, acc, 0);
+  });
   ee->drift << acc[3], acc[4], acc[5], acc[0], acc[1], acc[2];
 }
 
@@ -99,8 +102,10 @@ double SolveInverseKinematics(const mjModel* m, mjData* d, const ArmIndex& arm, 
   for (int it = 0; it <= max_iterations; ++it) {
     // task error at the current guess
     mju_copy(d->qpos, qpos->data(), m->nq);
-    mj_kinematics(m, d);
-    mj_comPos(m, d);
+    MujocoGuarded("inverse kinematics", [&] {
+      mj_kinematics(m, d);
+      mj_comPos(m, d);
+    });
     Eigen::Vector3d pe;
     Eigen::Matrix3d Re;
     EndEffectorPose(d, arm, &pe, &Re);

@@ -1,5 +1,7 @@
 #include "core/model.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <string>
@@ -13,7 +15,16 @@ namespace {
 std::mutex g_warning_mutex;
 std::optional<std::string> g_last_warning;
 
-void OnMujocoError(const char* msg) { throw RunError(std::string("MuJoCo error: ") + msg); }
+// Back to the innermost guard of this thread; never returns (MuJoCo would exit after it).
+void OnMujocoError(const char* msg) {
+  internal::MujocoGuard* guard = internal::CurrentMujocoGuard();
+  if (guard) {
+    std::snprintf(guard->message, sizeof(guard->message), "%s", msg);
+    std::longjmp(guard->env, 1);
+  }
+  std::fprintf(stderr, "basereact: MuJoCo error outside a guarded call (a bug): %s\n", msg);
+  std::abort();
+}
 
 void OnMujocoWarning(const char* msg) {
   std::lock_guard<std::mutex> lock(g_warning_mutex);
@@ -28,13 +39,23 @@ constexpr const char* kWarningNames[mjNWARNING] = {
 
 }  // namespace
 
+internal::MujocoGuard*& internal::CurrentMujocoGuard() {
+  thread_local MujocoGuard* current = nullptr;
+  return current;
+}
+
 ModelPtr LoadModel(const std::filesystem::path& path) {
   InstallMujocoHandlers();
   if (!std::filesystem::exists(path)) {
     throw InputError(path.string() + ": model file not found");
   }
   char error[1024] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  mjModel* m = nullptr;
+  try {
+    MujocoGuarded("mj_loadXML", [&] { m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error)); });
+  } catch (const RunError& e) {
+    throw InputError(path.string() + ": " + e.what());
+  }
   if (!m) throw InputError(path.string() + ": " + error);
   return ModelPtr(m);
 }
@@ -50,16 +71,33 @@ ModelPtr LoadModelFromString(const std::string& xml) {
   int index = mj_findFileVFS(&vfs, name);
   std::memcpy(vfs.filedata[index], xml.data(), xml.size());
   char error[1024] = "";
-  mjModel* m = mj_loadXML(name, &vfs, error, sizeof(error));
+  mjModel* m = nullptr;
+  std::string guard_error;
+  try {
+    MujocoGuarded("mj_loadXML", [&] { m = mj_loadXML(name, &vfs, error, sizeof(error)); });
+  } catch (const RunError& e) {
+    guard_error = e.what();
+  }
   mj_deleteVFS(&vfs);
+  if (!guard_error.empty()) throw InputError("inline model: " + guard_error);
   if (!m) throw InputError(std::string("inline model: ") + error);
   return ModelPtr(m);
 }
 
 DataPtr MakeData(const mjModel* m) {
-  mjData* d = mj_makeData(m);
+  InstallMujocoHandlers();
+  mjData* d = nullptr;
+  MujocoGuarded("mj_makeData", [&] { d = mj_makeData(m); });
   if (!d) throw RunError("mj_makeData failed");
   return DataPtr(d);
+}
+
+ModelPtr CopyModel(const mjModel* m) {
+  InstallMujocoHandlers();
+  mjModel* copy = nullptr;
+  MujocoGuarded("mj_copyModel", [&] { copy = mj_copyModel(nullptr, m); });
+  if (!copy) throw RunError("mj_copyModel failed");
+  return ModelPtr(copy);
 }
 
 std::string ObjectName(const mjModel* m, int type, int id) {

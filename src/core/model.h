@@ -4,10 +4,15 @@
 
 #include <mujoco/mujoco.h>
 
+#include <csetjmp>
+#include <cstring>
+
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+
+#include "core/errors.h"
 
 namespace basereact {
 
@@ -27,8 +32,11 @@ ModelPtr LoadModel(const std::filesystem::path& path);
 // Throws InputError with MuJoCo's message on failure.
 ModelPtr LoadModelFromString(const std::string& xml);
 
-// Allocates mjData for `m`; never null.
+// Allocates mjData for `m`; never null (RunError on a MuJoCo error).
 DataPtr MakeData(const mjModel* m);
+
+// A copy of `m`; never null (RunError on a MuJoCo error).
+ModelPtr CopyModel(const mjModel* m);
 
 // The name of object `id` of `type` (mjtObj), or e.g. "actuator3" when it has none.
 std::string ObjectName(const mjModel* m, int type, int id);
@@ -36,9 +44,42 @@ std::string ObjectName(const mjModel* m, int type, int id);
 // "2.2.2": the version of the MuJoCo library linked at run time.
 std::string MujocoVersion();
 
-// Installs handlers so that MuJoCo errors throw RunError (instead of exiting the process) and
-// MuJoCo warnings are recorded (instead of written to MUJOCO_LOG.TXT). Idempotent; process-wide.
+// Installs MuJoCo's error and warning handlers (process-wide, idempotent). A MuJoCo error
+// raised inside MujocoGuarded (below) returns there and becomes a RunError; MuJoCo is C, so no
+// exception ever unwinds through its frames and the library never exits the process. An error
+// outside any guard is a basereact bug: its message goes to stderr and the process aborts.
+// Warnings are recorded (TakeMujocoWarningText) instead of written to MUJOCO_LOG.TXT.
 void InstallMujocoHandlers();
+
+namespace internal {
+// One active guard of this thread (a stack through `previous`).
+struct MujocoGuard {
+  std::jmp_buf env;
+  char message[1024];
+  MujocoGuard* previous;
+};
+MujocoGuard*& CurrentMujocoGuard();
+}  // namespace internal
+
+// Runs `calls`, a sequence of MuJoCo calls, so that a MuJoCo error inside them (mju_error:
+// stack overflow from a small <size nstack>, allocation failure, a bad framebuffer, ...) throws
+// RunError("MuJoCo error in <what>: <message>") here. The handler longjmps back to this frame,
+// skipping the frames in between: `calls` must not own C++ objects with destructors (plain
+// MuJoCo calls on existing buffers, as at every call site).
+template <typename F>
+void MujocoGuarded(const char* what, F&& calls) {
+  internal::MujocoGuard guard;
+  guard.message[0] = '\0';
+  guard.previous = internal::CurrentMujocoGuard();
+  internal::CurrentMujocoGuard() = &guard;
+  if (setjmp(guard.env) == 0) {
+    calls();
+    internal::CurrentMujocoGuard() = guard.previous;
+    return;
+  }
+  internal::CurrentMujocoGuard() = guard.previous;
+  throw RunError(std::string("MuJoCo error in ") + what + ": " + guard.message);
+}
 
 // The last warning text MuJoCo reported through mju_warning since the last call, if any.
 std::optional<std::string> TakeMujocoWarningText();

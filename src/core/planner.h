@@ -34,10 +34,12 @@ struct PathGains {
 // (the convergence log: cost against iterations and evaluations).
 struct PlannerIteration {
   double plan_time = 0;    // the planning instant whose search this is (s)
-  int iteration = 0;       // 0 = the starting point
+  int stage = 1;           // search stage (a planner may search in several, e.g. global free_path)
+  int iteration = 0;       // 0 = the starting point; then the optimizer's objective calls
   long evals = 0;          // cost evaluations so far in this search (gradient ones included)
-  double cost = 0;         // objective at the iterate (the planner's units, e.g. N^2 s)
-  double gradient_norm = 0;  // |dcost/dx| at the iterate (NaN when not computed)
+  double cost = 0;         // objective at this point (the planner's units, e.g. N^2 s)
+  double best_cost = 0;    // lowest objective so far (monotone: the convergence curve)
+  double gradient_norm = 0;  // |dcost/dx| at this point (NaN when not computed)
   double wall_s = 0;       // since the search began
 };
 

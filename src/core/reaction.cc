@@ -1,3 +1,4 @@
+#include "core/model.h"
 #include "core/reaction.h"
 
 #include <vector>
@@ -19,8 +20,10 @@ struct Momentum {
 Momentum ArmMomentum(const mjModel* m, mjData* d, const ArmIndex& arm, const double* qpos,
                      const double* qvel) {
   mju_copy(d->qpos, qpos, m->nq);
-  mj_kinematics(m, d);
-  mj_comPos(m, d);
+  MujocoGuarded("ArmMomentum", [&] {
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+  });
   Eigen::Map<const Eigen::VectorXd> qd(qvel, m->nv);
   Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
 

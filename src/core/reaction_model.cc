@@ -1,3 +1,4 @@
+#include "core/model.h"
 #include "core/reaction_model.h"
 
 #include "core/rotation.h"
@@ -14,7 +15,8 @@ Wrench ReactionModel::Predict(const Eigen::VectorXd& qdd_a) const {
 
 Wrench ReactionAt(const mjModel* m, mjData* d, const ArmIndex& arm, const Eigen::VectorXd& qacc) {
   mju_copy(d->qacc, qacc.data(), m->nv);
-  mj_sensorAcc(m, d);  // runs mj_rnePostConstraint for the force/torque sensors
+  // runs mj_rnePostConstraint for the force/torque sensors
+  MujocoGuarded("mj_sensorAcc", [&] { mj_sensorAcc(m, d); });
   return MeasuredReaction(d, arm);
 }
 
@@ -59,7 +61,7 @@ BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmInd
   // w0: the force recursion at qacc = 0; cfrc_int[c] is [torque; force] that the base exerts on
   // child c's subtree, torque about the subtree COM of the root body
   mju_zero(d->qacc, m->nv);
-  mj_rnePostConstraint(m, d);
+  MujocoGuarded("mj_rnePostConstraint", [&] { mj_rnePostConstraint(m, d); });
   out.w0.setZero();
   for (int c = arm.base_body + 1; c < m->nbody; ++c) {
     if (m->body_parentid[c] != arm.base_body) continue;

@@ -1,5 +1,7 @@
 #include "core/runner.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -8,6 +10,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/interrupt.h"
 #include "core/kinematics.h"
 #include "core/model.h"
 #include "core/rotation.h"
@@ -114,7 +117,7 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
   if (qpos0.size() != m->nq || qvel0.size() != m->nv) throw InputError("initial state has the wrong size");
   mju_copy(d->qpos, qpos0.data(), m->nq);
   mju_copy(d->qvel, qvel0.data(), m->nv);
-  mj_forward(m, d);
+  MujocoGuarded("mj_forward (initial state)", [&] { mj_forward(m, d); });
   Eigen::Vector3d base_p0 = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * arm.base_body);
   Eigen::Matrix3d base_R0 =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * arm.base_body);
@@ -188,6 +191,10 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
   try {
     for (long k = 0; k <= ticks; ++k) {
       d->time = k * dt;  // no drift of the clock over long runs
+      if (int signal = StopSignal()) {
+        result.interrupted = signal;
+        throw RunError(fmt::format("interrupted by {} at t = {:.4f} s", SignalName(signal), d->time));
+      }
 
       // 1. re-plan when the plan runs out
       if (plan.size() == 0 || d->time >= plan.end_time() - 0.5 * dt) {
@@ -212,10 +219,13 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
 
       // 2-3. forward dynamics at t with the controller's torques: the first half of mj_step
       //      (state checks, forward, acceleration check), done once per tick
-      mj_checkPos(m, d);
-      mj_checkVel(m, d);
-      mj_forward(m, d);
-      mj_checkAcc(m, d);
+      //      (a MuJoCo error inside becomes a RunError here; the control callback catches its own)
+      MujocoGuarded("mj_forward", [&] {
+        mj_checkPos(m, d);
+        mj_checkVel(m, d);
+        mj_forward(m, d);
+        mj_checkAcc(m, d);
+      });
       CheckState(m, d, active, "forward");
 
       // 4. measure
@@ -242,9 +252,11 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
       sample.ee_ref_acc = ref.a;
       // the tip's linear acceleration from MuJoCo's body accelerations (cacc, computed by the
       // acceleration-stage sensors' mj_rnePostConstraint, or here for a model without them)
-      if (!has_acc_sensor) mj_rnePostConstraint(m, d);
       mjtNum acc[6];
-      mj_objectAcceleration(m, d, mjOBJ_SITE, arm.ee_site, acc, 0);
+      MujocoGuarded("tip acceleration", [&] {
+        if (!has_acc_sensor) mj_rnePostConstraint(m, d);
+        mj_objectAcceleration(m, d, mjOBJ_SITE, arm.ee_site, acc, 0);
+      });
       sample.ee_acc = Eigen::Vector3d(acc[3], acc[4], acc[5]);
       sample.path_err = e.head<3>().norm();
       sample.ori_err = 0;
@@ -293,13 +305,15 @@ RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObse
 
       // 5. integrate to t + dt from that forward pass: mj_step's second half (the implicit
       //    integrator has no public entry point in MuJoCo 2.2.2: mj_step repeats the pass)
-      if (m->opt.integrator == mjINT_RK4) {
-        mj_RungeKutta(m, d, 4);
-      } else if (m->opt.integrator == mjINT_EULER) {
-        mj_Euler(m, d);
-      } else {
-        mj_step(m, d);
-      }
+      MujocoGuarded("integration", [&] {
+        if (m->opt.integrator == mjINT_RK4) {
+          mj_RungeKutta(m, d, 4);
+        } else if (m->opt.integrator == mjINT_EULER) {
+          mj_Euler(m, d);
+        } else {
+          mj_step(m, d);
+        }
+      });
       ++result.sim_steps;
       CheckState(m, d, active, "step");
     }

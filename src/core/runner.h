@@ -84,7 +84,8 @@ struct RunInfo {
 
 struct RunResult {
   bool ok = true;
-  std::string reason;          // why it failed
+  std::string reason;          // why it failed (or was interrupted)
+  int interrupted = 0;         // the signal that stopped it (interrupt.h), else 0
   double wall_s = 0;           // whole run
   double reset_wall_s = 0;     // inside Planner::Reset
   double plan_wall_s = 0;      // inside Planner::Plan
@@ -112,8 +113,9 @@ void ToPlannerCoordinates(const mjModel* sim, const ArmIndex& sim_arm, const dou
                           const double* qvel, const mjModel* pm, const ArmIndex& plan_arm,
                           Eigen::VectorXd* plan_qpos, Eigen::VectorXd* plan_qvel);
 
-// Runs `planner` on the setup. Failures (MuJoCo warnings, NaN, planner errors) end the run with
-// result.ok = false and a reason; observers still get OnFinish. Throws InputError when the
+// Runs `planner` on the setup. Failures (MuJoCo warnings and errors, NaN, planner errors) end the
+// run with result.ok = false and a reason; so does a stop request (interrupt.h, checked every
+// tick; result.interrupted is the signal). Observers still get OnFinish. Throws InputError when the
 // planner rejects its settings at Reset.
 RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObserver*>& observers);
 

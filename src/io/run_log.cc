@@ -1,5 +1,8 @@
 #include "io/run_log.h"
 
+#include <cerrno>
+#include <cstring>
+
 #include <cmath>
 #include <fmt/compile.h>
 #include <fmt/format.h>
@@ -60,8 +63,8 @@ void CsvLog::OnStart(const RunInfo& info) {
   if (!file_) throw InputError(path_.string() + ": cannot write");
   std::vector<std::string> columns = LogColumns(*info.arm, info.diagnostic_names, info.setup->model,
                                                 info.compensator_diagnostic_names);
-  std::fputs(fmt::format("{}\n", fmt::join(columns, ",")).c_str(), file_);
-  std::fflush(file_);
+  const std::string header = fmt::format("{}\n", fmt::join(columns, ","));
+  if (std::fputs(header.c_str(), file_) < 0 || std::fflush(file_) != 0) Fail(std::strerror(errno));
   done_ = false;
   writer_ = std::thread(&CsvLog::Writer, this);
 }
@@ -121,11 +124,15 @@ void CsvLog::Writer() {
   std::string text;  // formatted rows not yet written
   int rows = 0;
   char buffer[32];   // the longest shortest-round-trip double is 24 characters
+  bool failed = false;
   auto write = [&] {
-    // whole rows in one write, so the file always ends with a complete row
-    if (text.empty()) return;
-    std::fwrite(text.data(), 1, text.size(), file_);
-    std::fflush(file_);
+    // whole rows in one write, so the file always ends with a complete row; after an error,
+    // nothing more (the rows on disk stay whole)
+    if (text.empty() || failed) return;
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0) {
+      failed = true;
+      Fail(std::strerror(errno));
+    }
     text.clear();
     rows = 0;
   };
@@ -174,8 +181,18 @@ void CsvLog::OnSample(const Sample& sample) {
 void CsvLog::OnFinish(const RunResult& /*result*/) {
   if (count_ > 0 && !last_written_) WriteRow(last_);
   Stop();  // every row is on disk
-  if (file_) std::fclose(file_);
+  if (file_ && std::fclose(file_) != 0) Fail(std::strerror(errno));
   file_ = nullptr;
+}
+
+void CsvLog::Fail(const std::string& what) {
+  std::lock_guard<std::mutex> lock(error_mutex_);
+  if (error_.empty()) error_ = path_.filename().string() + ": write failed: " + what;
+}
+
+std::string CsvLog::error() const {
+  std::lock_guard<std::mutex> lock(error_mutex_);
+  return error_;
 }
 
 void SummaryStats::Channel::Add(double v, double dt, bool first) {
@@ -247,6 +264,7 @@ void SummaryStats::OnSample(const Sample& s) {
   max_path_err_ = std::max(max_path_err_, s.path_err);
   max_ori_err_ = std::max(max_ori_err_, s.ori_err);
   final_path_err_ = s.path_err;
+  final_ori_err_ = s.ori_err;
   final_joint_speed_ = s.qd.size() ? s.qd.cwiseAbs().maxCoeff() : 0.0;
   floating_ = s.floating;
   if (s.floating) {
@@ -273,6 +291,7 @@ nlohmann::json SummaryStats::ToJson() const {
   j["max_path_err"] = max_path_err_;
   j["max_ori_err"] = max_ori_err_;
   j["final_path_err"] = final_path_err_;
+  j["final_ori_err"] = final_ori_err_;
   j["final_joint_speed"] = final_joint_speed_;
   if (floating_) {
     j["base_max_displacement"] = max_base_disp_;

@@ -28,8 +28,8 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
 // row's numbers; a writer thread formats them (shortest round-trip form) and writes whole rows in
 // batches of kFlushRows (and at the end), so the file always ends with a complete row and a crash
 // or a kill loses only the rows not yet written (normally under kFlushRows; up to about
-// 2 kMaxQueued when the writer falls behind). Write errors (a full disk) are not reported.
-// OnFinish returns when every row is on disk.
+// 2 kMaxQueued when the writer falls behind). A write error (a full disk) stops the writing and
+// is kept for error(). OnFinish returns when every row is on disk.
 class CsvLog : public RunObserver {
  public:
   CsvLog(std::filesystem::path path, int every);
@@ -37,6 +37,9 @@ class CsvLog : public RunObserver {
   void OnStart(const RunInfo& info) override;
   void OnSample(const Sample& sample) override;
   void OnFinish(const RunResult& result) override;
+
+  // The first write error ("log.csv: write failed: No space left on device"), or empty.
+  std::string error() const;
 
  private:
   static constexpr int kFlushRows = 50;
@@ -56,6 +59,9 @@ class CsvLog : public RunObserver {
   std::condition_variable changed_;
   std::deque<std::vector<double>> queue_;
   bool done_ = false;
+  mutable std::mutex error_mutex_;
+  std::string error_;
+  void Fail(const std::string& what);
 };
 
 // Accumulates the run's statistics of the measured base reaction and tracking.
@@ -85,7 +91,7 @@ class SummaryStats : public RunObserver {
   double t_first_ = 0, t_last_ = 0, cost_last_ = 0;
   double peak_force_ = 0, peak_moment_ = 0, sum_f2_ = 0, sum_m2_ = 0;
   double cost_integral_ = 0, cost_step_sum_ = 0, peak_cost_ = 0, t_peak_cost_ = 0;
-  double max_path_err_ = 0, max_ori_err_ = 0, final_joint_speed_ = 0, final_path_err_ = 0;
+  double max_path_err_ = 0, max_ori_err_ = 0, final_joint_speed_ = 0, final_path_err_ = 0, final_ori_err_ = 0;
   double max_base_disp_ = 0, max_base_rot_ = 0, peak_base_acc_ = 0, peak_base_alpha_ = 0;
   bool floating_ = false;
   RunResult result_;

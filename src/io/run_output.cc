@@ -12,10 +12,10 @@ namespace basereact {
 
 void WriteConvergence(const std::filesystem::path& file,
                       const std::vector<PlannerIteration>& iterations) {
-  std::string text = "plan_time,iteration,evals,cost,gradient_norm,wall_s\n";
+  std::string text = "plan_time,stage,iteration,evals,cost,best_cost,gradient_norm,wall_s\n";
   for (const PlannerIteration& it : iterations) {
-    text += fmt::format("{},{},{},{},{},{}\n", it.plan_time, it.iteration, it.evals, it.cost,
-                        it.gradient_norm, it.wall_s);
+    text += fmt::format("{},{},{},{},{},{},{},{}\n", it.plan_time, it.stage, it.iteration, it.evals,
+                        it.cost, it.best_cost, it.gradient_norm, it.wall_s);
   }
   WriteFileAtomically(file, text);
 }
@@ -26,12 +26,16 @@ RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& ou
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw InputError(out.string() + ": cannot create directory: " + ec.message());
+  // nothing of an earlier run in this directory may pass for this one's
+  for (const char* stale : {"summary.json", "convergence.csv"}) std::filesystem::remove(out / stale, ec);
 
   // the model exactly as run (MuJoCo copies the modified mjModel back) and the scenario
   char error[1024] = "";
-  if (!mj_saveLastXML((out / "model.xml").c_str(), run->model.get(), error, sizeof(error))) {
-    throw RunError(std::string("saving model.xml: ") + error);
-  }
+  int saved = 0;
+  MujocoGuarded("mj_saveLastXML", [&] {
+    saved = mj_saveLastXML((out / "model.xml").c_str(), run->model.get(), error, sizeof(error));
+  });
+  if (!saved) throw RunError(std::string("saving model.xml: ") + error);
   std::ostringstream toml_text;
   toml_text << run->scenario.table << "\n";
   WriteFileAtomically(out / "scenario.toml", toml_text.str());
@@ -44,10 +48,22 @@ RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& ou
   // optimizing planners' iterations, kept for convergence.csv
   std::vector<PlannerIteration> iterations;
   run->setup.planner.on_iteration = [&](const PlannerIteration& it) { iterations.push_back(it); };
-  RunResult result = Run(run->setup, *run->planner, observers);
+  RunResult result;
+  try {
+    result = Run(run->setup, *run->planner, observers);
+  } catch (const InputError&) {
+    throw;  // bad input (exit 2): no summary
+  } catch (const std::exception& e) {
+    // a failure before the tick loop (a MuJoCo error at the initial state, a planner's Reset)
+    result.ok = false;
+    result.reason = e.what();
+  }
   run->setup.planner.on_iteration = nullptr;
-  std::filesystem::remove(out / "convergence.csv", ec);
   if (!iterations.empty()) WriteConvergence(out / "convergence.csv", iterations);
+  if (result.ok && !log.error().empty()) {
+    result.ok = false;
+    result.reason = log.error();
+  }
 
   // summary.json
   nlohmann::json j;
@@ -56,7 +72,7 @@ RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& ou
   j["model"] = scenario.model.string();
   j["planner"] = scenario.planner;
   j["base"] = scenario.base;
-  j["status"] = result.ok ? "ok" : "failed";
+  j["status"] = result.ok ? "ok" : (result.interrupted ? "interrupted" : "failed");
   if (!result.ok) j["reason"] = result.reason;
   j["mujoco_version"] = MujocoVersion();
   j["git_sha"] = BASEREACT_GIT_SHA;
@@ -96,12 +112,13 @@ RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& ou
 
   RunOutcome outcome;
   outcome.ok = result.ok;
+  outcome.interrupted = result.interrupted;
   outcome.reason = result.reason;
   outcome.summary = j;
   outcome.line = fmt::format(
       "{} {} {}: {} | T {:.3f} s | peak |F| {:.4g} N, |M| {:.4g} N m | int G {:.4g} | step-sum G "
       "{:.4g} | max path err {:.3g} m | {}",
-      scenario.name, scenario.planner, scenario.base, result.ok ? "ok" : "FAILED",
+      scenario.name, scenario.planner, scenario.base, result.ok ? "ok" : (result.interrupted ? "INTERRUPTED" : "FAILED"),
       run->path->duration(), stats.peak_force(), stats.peak_moment(), stats.cost_integral(),
       stats.cost_step_sum(), stats.max_path_err(), out.string());
   return outcome;

@@ -18,13 +18,15 @@ namespace basereact {
 
 struct RunOutcome {
   bool ok = false;
+  int interrupted = 0;     // the stop signal that ended the run (interrupt.h), else 0
   std::string reason;
   nlohmann::json summary;  // as written to summary.json
   std::string line;        // one-line human summary
 };
 
-// Writes an optimizing planner's iterations (PlannerIteration) as CSV: plan_time, iteration,
-// evals, cost, gradient_norm, wall_s (s, -, -, the planner's cost units, per variable unit, s).
+// Writes an optimizing planner's iterations (PlannerIteration) as CSV: plan_time, stage,
+// iteration, evals, cost, best_cost, gradient_norm, wall_s (s, -, -, -, the planner's cost
+// units twice, per variable unit, s).
 void WriteConvergence(const std::filesystem::path& file,
                       const std::vector<PlannerIteration>& iterations);
 

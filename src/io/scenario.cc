@@ -382,7 +382,7 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
 
   // path: from the tip at the initial configuration unless a start pose is given
   mju_copy(scratch->qpos, qpos.data(), m->nq);
-  mj_kinematics(m, scratch.get());
+  MujocoGuarded("mj_kinematics", [&] { mj_kinematics(m, scratch.get()); });
   Eigen::Vector3d tip;
   Eigen::Matrix3d tip_R;
   EndEffectorPose(scratch.get(), arm, &tip, &tip_R);

@@ -36,8 +36,7 @@ SceneRenderer::SceneRenderer(const mjModel* m, int width, int height, const Came
   }
   // 1. the model copy, with an offscreen buffer at least as large as the image (a larger
   //    viewport would be cropped silently)
-  model_.reset(mj_copyModel(nullptr, m));
-  if (!model_) throw std::runtime_error("cannot copy the model for rendering");
+  model_ = CopyModel(m);
   model_->vis.global.offwidth = std::max(model_->vis.global.offwidth, width);
   model_->vis.global.offheight = std::max(model_->vis.global.offheight, height);
   data_ = MakeData(model_.get());
@@ -70,13 +69,14 @@ SceneRenderer::SceneRenderer(const mjModel* m, int width, int height, const Came
 
   // 4. MuJoCo's scene and rendering context
   mjv_defaultScene(&scene_);
-  mjv_makeScene(model_.get(), &scene_, 4000);
+  MujocoGuarded("mjv_makeScene", [&] { mjv_makeScene(model_.get(), &scene_, 4000); });
   scene_.flags[mjRND_SHADOW] = 0;
   scene_.flags[mjRND_REFLECTION] = 0;
   scene_.flags[mjRND_SKYBOX] = 0;
   mjr_defaultContext(&context_);
   try {
-    mjr_makeContext(model_.get(), &context_, mjFONTSCALE_100);  // MuJoCo errors throw (model.h)
+    MujocoGuarded("mjr_makeContext",
+                  [&] { mjr_makeContext(model_.get(), &context_, mjFONTSCALE_100); });
   } catch (...) {
     mjr_freeContext(&context_);
     mjv_freeScene(&scene_);
@@ -168,7 +168,7 @@ Image SceneRenderer::Render(const mjData* d, const std::vector<Segment>& overlay
 Image SceneRenderer::RenderScene() {
   MakeCurrent();
   mjrRect viewport = {0, 0, width_, height_};
-  mjr_render(viewport, &scene_, &context_);
+  MujocoGuarded("mjr_render", [&] { mjr_render(viewport, &scene_, &context_); });
   last_camera_ = mjv_averageCamera(scene_.camera, scene_.camera + 1);
   return ReadImage();
 }

@@ -34,7 +34,8 @@ bool ProgramAvailable(const std::string& program) {
   return false;
 }
 
-ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s) {
+ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s,
+                         const std::function<bool()>& cancel) {
   ProgramResult result;
   if (argv.empty() || !ProgramAvailable(argv[0])) return result;
   result.found = true;
@@ -67,18 +68,28 @@ ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s)
   }
 
   // 3. collect its output until it closes the pipe or the time limit passes, then its status
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  //    (a cancelled child: SIGTERM, then SIGKILL when the grace period passes)
+  using Clock = std::chrono::steady_clock;
+  auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  bool limited = timeout_s > 0;
   char buffer[4096];
   for (;;) {
-    int wait_ms = -1;
-    if (timeout_s > 0) {
-      auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (cancel && !result.cancelled && cancel()) {
+      kill(pid, SIGTERM);
+      result.cancelled = true;
+      auto grace = Clock::now() + std::chrono::duration<double>(kGraceSeconds);
+      if (!limited || grace < deadline) deadline = grace;
+      limited = true;
+    }
+    int wait_ms = cancel ? 100 : -1;
+    if (limited) {
+      auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
       if (left.count() <= 0) {
         kill(pid, SIGKILL);
-        result.timed_out = true;
+        result.timed_out = !result.cancelled;
         break;
       }
-      wait_ms = static_cast<int>(std::min<long long>(left.count(), 1000));
+      wait_ms = static_cast<int>(std::min<long long>(left.count(), wait_ms < 0 ? 1000 : wait_ms));
     }
     pollfd p{pipe_fd[0], POLLIN, 0};
     int ready = poll(&p, 1, wait_ms);
