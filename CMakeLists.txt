@@ -32,6 +32,13 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitizers (CI's second build, scripts/sanitize.sh): e.g. -DBASEREACT_SANITIZE=address,undefined.
+set(BASEREACT_SANITIZE "" CACHE STRING "comma-separated -fsanitize= list for every target (empty: none)")
+if(BASEREACT_SANITIZE)
+  add_compile_options(-fsanitize=${BASEREACT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${BASEREACT_SANITIZE})
+endif()
+
 # ---- core library: src/core, src/io, planners --------------------------------
 file(GLOB BASEREACT_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/core/*.cc
@@ -62,6 +69,15 @@ target_link_libraries(basereact_render PUBLIC basereact_lib PkgConfig::OSMESA ${
 add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
   ${CMAKE_SOURCE_DIR}/src/app/visuals.cc ${CMAKE_SOURCE_DIR}/src/app/bench.cc)
 target_link_libraries(basereact PRIVATE basereact_render CLI11::CLI11)
+
+# libFuzzer target (clang only; scripts/fuzz.sh): -DBASEREACT_FUZZ=ON with
+# BASEREACT_SANITIZE=address,undefined,fuzzer-no-link.
+option(BASEREACT_FUZZ "Build the libFuzzer target fuzz/scenario_fuzzer" OFF)
+if(BASEREACT_FUZZ)
+  add_executable(scenario_fuzzer ${CMAKE_SOURCE_DIR}/fuzz/scenario_fuzzer.cc)
+  target_link_libraries(scenario_fuzzer PRIVATE basereact_render)
+  target_link_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer)
+endif()
 
 if(BASEREACT_BUILD_TESTS)
   enable_testing()

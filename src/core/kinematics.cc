@@ -1,6 +1,8 @@
 #include "core/model.h"
 #include "core/kinematics.h"
 
+#include <Eigen/SVD>
+
 #include <Eigen/QR>
 
 #include "core/rotation.h"
@@ -91,41 +93,101 @@ TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const Bas
 
 namespace basereact {
 
+// Task error e = [p_d - p; log(R_d R^T)] on `rows` toward `target`, and the task matrix A
+// (rows x joints.size(), the columns of the arm joints `joints`) at qpos; `d` is scratch.
+static void TaskErrorAt(const mjModel* m, mjData* d, const ArmIndex& arm,
+                        const std::vector<int>& rows, const std::vector<int>& joints,
+                        const PoseSample& target, const Eigen::VectorXd& qpos, Eigen::VectorXd* e,
+                        Eigen::MatrixXd* A) {
+  mju_copy(d->qpos, qpos.data(), m->nq);
+  MujocoGuarded("inverse kinematics", [&] {
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+  });
+  Eigen::Vector3d pe;
+  Eigen::Matrix3d Re;
+  EndEffectorPose(d, arm, &pe, &Re);
+  Vector6d e6 = PoseError(target, pe, Re);
+  RowMatrix jac(6, m->nv);
+  mj_jacSite(m, d, jac.data(), jac.data() + 3 * m->nv, arm.ee_site);
+  e->resize(rows.size());
+  A->resize(rows.size(), joints.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    (*e)(r) = e6(rows[r]);
+    for (size_t c = 0; c < joints.size(); ++c) (*A)(r, c) = jac(rows[r], arm.dofs[joints[c]]);
+  }
+}
+
 double SolveInverseKinematics(const mjModel* m, mjData* d, const ArmIndex& arm, TaskSpace space,
                               const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                               Eigen::VectorXd* qpos, int max_iterations) {
   std::vector<int> rows = TaskRows(space);
+  std::vector<int> joints(arm.n());
+  for (int i = 0; i < arm.n(); ++i) joints[i] = i;
   PoseSample target;
   target.p = p;
   target.R = R;
   double error = 0;
+  Eigen::VectorXd e;
+  Eigen::MatrixXd A;
   for (int it = 0; it <= max_iterations; ++it) {
-    // task error at the current guess
-    mju_copy(d->qpos, qpos->data(), m->nq);
-    MujocoGuarded("inverse kinematics", [&] {
-      mj_kinematics(m, d);
-      mj_comPos(m, d);
-    });
-    Eigen::Vector3d pe;
-    Eigen::Matrix3d Re;
-    EndEffectorPose(d, arm, &pe, &Re);
-    Vector6d e6 = PoseError(target, pe, Re);
-    Eigen::VectorXd e(rows.size());
-    for (size_t r = 0; r < rows.size(); ++r) e(r) = e6(rows[r]);
+    // task error at the current guess; a minimum-norm Newton step on the arm joints
+    TaskErrorAt(m, d, arm, rows, joints, target, *qpos, &e, &A);
     error = e.norm();
     if (error < 1e-13 || it == max_iterations) break;
-
-    // minimum-norm Newton step on the arm joints
-    RowMatrix jac(6, m->nv);
-    mj_jacSite(m, d, jac.data(), jac.data() + 3 * m->nv, arm.ee_site);
-    Eigen::MatrixXd A(rows.size(), arm.n());
-    for (size_t r = 0; r < rows.size(); ++r) {
-      for (int i = 0; i < arm.n(); ++i) A(r, i) = jac(rows[r], arm.dofs[i]);
-    }
     Eigen::VectorXd dq = A.completeOrthogonalDecomposition().solve(e);
     for (int i = 0; i < arm.n(); ++i) (*qpos)(arm.qpos[i]) += dq(i);
   }
   return error;
+}
+
+PathKinematics CheckPathKinematics(const mjModel* m, mjData* d, const ArmIndex& arm,
+                                   TaskSpace space, const CartesianPath& path,
+                                   const std::vector<bool>& locked, const Eigen::VectorXd& qpos0,
+                                   double tolerance, int samples) {
+  const std::vector<int> rows = TaskRows(space);
+  std::vector<int> free;
+  for (int i = 0; i < arm.n(); ++i) {
+    if (!locked[i]) free.push_back(i);
+  }
+  Eigen::VectorXd qpos = qpos0;
+  auto evaluate = [&](const PoseSample& target, Eigen::VectorXd* e, Eigen::MatrixXd* A) {
+    TaskErrorAt(m, d, arm, rows, free, target, qpos, e, A);
+  };
+  auto sigma_min = [](const Eigen::MatrixXd& A) {
+    if (A.cols() < A.rows()) return 0.0;
+    return A.jacobiSvd().singularValues().minCoeff();
+  };
+
+  PathKinematics out;
+  Eigen::VectorXd e;
+  Eigen::MatrixXd A;
+  evaluate(path.Evaluate(0), &e, &A);
+  out.start_sigma = out.min_sigma = sigma_min(A);
+  for (int k = 0; k <= samples; ++k) {
+    const double t = path.duration() * k / samples;
+    const PoseSample target = path.Evaluate(t);
+    // Newton on the free joints from the previous instant's solution
+    for (int it = 0; it < 50; ++it) {
+      evaluate(target, &e, &A);
+      if (e.norm() < 1e-10) break;
+      Eigen::VectorXd dq = A.completeOrthogonalDecomposition().solve(e);
+      if (!dq.allFinite()) break;
+      for (size_t c = 0; c < free.size(); ++c) qpos(arm.qpos[free[c]]) += dq(c);
+    }
+    evaluate(target, &e, &A);
+    const double error = e.norm(), sigma = sigma_min(A);
+    if (!(error <= out.max_error)) out.max_error = error;  // NaN counts as the worst
+    if (!(error <= tolerance) && out.t_first_miss < 0) {
+      out.t_first_miss = t;
+      out.first_miss = error;
+    }
+    if (sigma < out.min_sigma) {
+      out.min_sigma = sigma;
+      out.t_min_sigma = t;
+    }
+  }
+  return out;
 }
 
 }  // namespace basereact

@@ -72,6 +72,24 @@ double SolveInverseKinematics(const mjModel* m, mjData* d, const ArmIndex& arm, 
                               const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                               Eigen::VectorXd* qpos, int max_iterations = 100);
 
+// The path's kinematic feasibility, checked before a run: at `samples` + 1 instants evenly over
+// the maneuver, inverse kinematics on the task rows with the free joints only (`locked` per arm
+// joint; Newton steps q <- q + A_f^+ e, each instant seeded by the previous solution, the first
+// by qpos; a floating base held where qpos puts it) and the smallest singular value of the task
+// matrix A_f (rows x free joints, m/rad or rad/rad) there. `d` is scratch.
+struct PathKinematics {
+  double start_sigma = 0;     // sigma_min of A_f at qpos itself
+  double min_sigma = 0;       // smallest sigma_min along the path (at the IK solutions)
+  double t_min_sigma = 0;     // where (s)
+  double max_error = 0;       // largest IK residual (m or rad, task norm)
+  double t_first_miss = -1;   // first instant whose residual exceeds `tolerance` (s), else -1
+  double first_miss = 0;      // its residual
+};
+PathKinematics CheckPathKinematics(const mjModel* m, mjData* d, const ArmIndex& arm,
+                                   TaskSpace space, const CartesianPath& path,
+                                   const std::vector<bool>& locked, const Eigen::VectorXd& qpos,
+                                   double tolerance, int samples = 100);
+
 }  // namespace basereact
 
 #endif  // BASEREACT_CORE_KINEMATICS_H_

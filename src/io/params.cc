@@ -1,5 +1,9 @@
 #include "io/params.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 #include "core/errors.h"
 
 namespace basereact {
@@ -36,7 +40,10 @@ bool Params::Has(const std::string& key) const { return table_ && table_->contai
 double Params::Number(const std::string& key, double fallback) {
   const toml::node* n = Get(key);
   if (!n) return fallback;
-  if (auto v = n->value<double>()) return *v;  // toml++ converts integers too
+  if (auto v = n->value<double>()) {  // toml++ converts integers too
+    if (!std::isfinite(*v)) Fail(key, fmt::format("must be a finite number, not {}", *v));
+    return *v;
+  }
   Fail(key, "expected a number");
 }
 
@@ -70,6 +77,7 @@ std::vector<double> Params::Numbers(const std::string& key, const std::vector<do
   for (const toml::node& e : *a) {
     auto v = e.value<double>();
     if (!v) Fail(key, "expected an array of numbers");
+    if (!std::isfinite(*v)) Fail(key, fmt::format("must hold finite numbers, not {}", *v));
     out.push_back(*v);
   }
   return out;

@@ -85,6 +85,7 @@ RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& ou
   j["path_distance"] = run->path->distance();
   j["path_angle"] = run->path->angle();
   j["path_c"] = run->path->profile().c();
+  j["path_min_sigma"] = run->path_min_sigma;
   j["peak_linear_accel"] = run->path->PeakLinearAccel();
   j["peak_angular_accel"] = run->path->PeakAngularAccel();
   std::vector<double> q0_deg;

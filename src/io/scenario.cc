@@ -90,8 +90,10 @@ void ParseTask(Params& p, Scenario* s) {
   s->limits.linear_accel = p.Number("linear_accel", 0);
   s->limits.angular_accel = p.Number("angular_accel", 0);
   s->limits.duration = p.Number("duration", 0);
-  if (s->limits.linear_accel < 0 || s->limits.angular_accel < 0 || s->limits.duration < 0) {
-    p.Fail("linear_accel", "limits and duration must be >= 0");
+  for (const auto& [key, value] : {std::pair<const char*, double>{"linear_accel", s->limits.linear_accel},
+                                    {"angular_accel", s->limits.angular_accel},
+                                    {"duration", s->limits.duration}}) {
+    if (value < 0) p.Fail(key, "must be >= 0");
   }
   p.Finish();
 }
@@ -115,7 +117,10 @@ void ParsePlan(Params& p, Scenario* s) {
   s->path_gains.kp = p.Number("path_kp", s->path_gains.kp);
   s->path_gains.kd = p.Number("path_kd", s->path_gains.kd);
   if (s->plan_steps < 1) p.Fail("steps", "must be >= 1");
-  if (s->w_force < 0 || s->w_moment < 0) p.Fail("w_force", "weights must be >= 0");
+  if (s->w_force < 0) p.Fail("w_force", "must be >= 0");
+  if (s->w_moment < 0) p.Fail("w_moment", "must be >= 0");
+  if (s->w_force == 0 && s->w_moment == 0)
+    p.Fail("w_force", "w_force and w_moment are both 0: G would be 0 whatever the arm does");
   p.Finish();
 }
 
@@ -394,6 +399,34 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
     run->path = std::make_unique<CartesianPath>(p0, R0, p1, R1, s.limits);
   } catch (const std::invalid_argument& e) {
     throw InputError(file + ": [task]: " + e.what());
+  }
+
+  // the path must be within reach and away from singularities, from a regular start
+  {
+    std::vector<bool> locked(arm.n(), false);
+    for (int j : s.locked) locked[j - 1] = true;
+    PathKinematics k = CheckPathKinematics(m, scratch.get(), arm, s.space, *run->path, locked, qpos,
+                                           kReachTolerance);
+    run->path_min_sigma = k.min_sigma;
+    if (!(k.start_sigma >= kSingularSigma)) {
+      throw InputError(fmt::format(
+          "{}: the initial configuration is singular for the task (smallest singular value of "
+          "the task Jacobian {:.3g} < {}): choose another initial.q_deg", file, k.start_sigma,
+          kSingularSigma));
+    }
+    if (k.t_first_miss >= 0) {
+      throw InputError(fmt::format(
+          "{}: the path leaves the arm's reach (the target is unreachable): from t = {:.3f} s of "
+          "{:.3f} s the pose is missed by {:.3g} m or rad (inverse kinematics, base held); "
+          "shorten the displacement or move the start",
+          file, k.t_first_miss, run->path->duration(), k.first_miss));
+    }
+    if (!(k.min_sigma >= kSingularSigma)) {
+      throw InputError(fmt::format(
+          "{}: the path passes through a singularity: at t = {:.3f} s the smallest singular "
+          "value of the task Jacobian is {:.3g} (< {})", file, k.t_min_sigma, k.min_sigma,
+          kSingularSigma));
+    }
   }
 
   // the arm planner (the strategy itself, or the one a compensated strategy runs)

@@ -95,6 +95,12 @@ Scenario LoadScenario(const std::string& name_or_path,
 
 // Everything a run needs, built from a scenario: the model as run, the arm index, the path, the
 // planner and the run setup (which points into this object, so it is not copyable).
+// Kinematic checks of PrepareRun (CheckPathKinematics): a start or path with the task
+// Jacobian's smallest singular value below kSingularSigma (m/rad or rad/rad) is singular; a
+// pose missed by more than kReachTolerance (m or rad) is out of reach.
+inline constexpr double kSingularSigma = 1e-2;
+inline constexpr double kReachTolerance = 1e-6;
+
 struct PreparedRun {
   Scenario scenario;
   ModelPtr model;   // the simulated model
@@ -107,6 +113,7 @@ struct PreparedRun {
   RunSetup setup;
   Eigen::VectorXd q0;  // initial arm joint angles (rad)
   double ik_error = 0; // task error of the initial configuration when solved by IK
+  double path_min_sigma = 0;  // smallest singular value of the task Jacobian along the path
 
   PreparedRun() = default;
   PreparedRun(const PreparedRun&) = delete;
