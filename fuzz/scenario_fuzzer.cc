@@ -59,7 +59,7 @@ void Expect(const char* what, F&& f) {
   }
 }
 
-void Scenario(const std::string& text) {
+void ScenarioFile(const std::string& text) {
   const std::filesystem::path file = WorkDir() / "fuzz.toml";
   std::ofstream(file, std::ios::binary) << text;
   Expect("scenario", [&] { PrepareRun(LoadScenario(file.string())); });
@@ -101,7 +101,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1 || size > 64 * 1024) return 0;
   const std::string rest(reinterpret_cast<const char*>(data) + 1, size - 1);
   switch (data[0] % 3) {
-    case 0: Scenario(rest); break;
+    case 0: ScenarioFile(rest); break;
     case 1: Options(rest); break;
     default: Mjcf(rest); break;
   }

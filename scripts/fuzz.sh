@@ -30,5 +30,8 @@ for f in fuzz/seeds/*; do cp "$f" "$corpus/"; done
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 "$build/scenario_fuzzer" "$corpus" -max_total_time="${SECONDS_TOTAL:-120}" -timeout=20 \
-  -rss_limit_mb=4096 -max_len=65536 -artifact_prefix=fuzz/findings/ -print_final_stats=1 2>&1 |
-  tail -n 25
+  -rss_limit_mb=4096 -max_len=65536 -artifact_prefix=fuzz/findings/ -print_final_stats=1 \
+  >"$build/fuzz.log" 2>&1 && status=0 || status=$?
+grep -E "^(basereact|fuzz):|ERROR|SUMMARY|stat::|Test unit written|Done" "$build/fuzz.log" || true
+echo "full log: $build/fuzz.log"
+exit $status

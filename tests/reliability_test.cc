@@ -27,6 +27,7 @@
 #include "io/run_log.h"
 #include "io/run_output.h"
 #include "io/scenario.h"
+#include "planners/pseudoinverse/pseudoinverse.h"
 #include "tests/cli_util.h"
 #include "tests/fixture.h"
 
@@ -178,6 +179,12 @@ TEST_F(FaultTest, MujocoErrorsReturnToTheGuard) {
   EXPECT_GT(d->time, 0);
 }
 
+// Findings of fuzz/scenario_fuzzer.cc, kept as regressions.
+TEST_F(FaultTest, FuzzFindings) {
+  // 1. empty MJCF: MuJoCo's VFS raised an error for a zero-size file, outside any guard
+  EXPECT_THROW(LoadModelFromString(""), InputError);
+}
+
 TEST(FaultDeathTest, AnUnguardedMujocoErrorAborts) {
   InstallMujocoHandlers();
   EXPECT_DEATH(mju_error("unguarded"), "outside a guarded call");
@@ -216,6 +223,32 @@ TEST_F(FaultTest, InstabilityFailsWithAReason) {
   EXPECT_EQ(s["status"], "failed");
   EXPECT_NE(s["reason"].get<std::string>().find("MuJoCo warning"), std::string::npos) << s["reason"];
   ExpectCompleteRows(out / "log.csv");
+}
+
+// An optimizer that fails mid-run (here a planner whose search gives up at t = 0.2 s) fails the
+// run with its message; the log up to there is complete.
+TEST_F(FaultTest, OptimizerFailureFailsWithItsMessage) {
+  class GivingUp : public PseudoinversePlanner {
+   public:
+    GivingUp() : PseudoinversePlanner(PseudoinverseSettings{}) {}
+    void Plan(const PlannerState& state, JointPlan* plan) override {
+      if (state.time >= 0.2) throw RunError("optimizer: NLopt failed (NLOPT_FAILURE) at every start");
+      PseudoinversePlanner::Plan(state, plan);
+    }
+  } planner;
+  const fs::path out = TempDir("optimizer");
+  auto run = PrepareRun(LoadScenario("example1"));
+  CsvLog log(out / "log.csv", 1);
+  SummaryStats stats;
+  RunResult r = basereact::Run(run->setup, planner, {&log, &stats});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("NLopt failed"), std::string::npos) << r.reason;
+  ExpectCompleteRows(out / "log.csv");
+  RunLog rows = ReadRunLog(out / "log.csv");
+  // the last row is the first planning instant at or after 0.2 s (plans are one step long)
+  const double t_last = rows.rows.back()[rows.Require("t")];
+  EXPECT_GE(t_last, 0.2);
+  EXPECT_LT(t_last, 0.2 + run->setup.planner.StepLength() + 1e-9);
 }
 
 // A device that saturates ends the run when asked to (stop_on_saturation), with the reason.

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -62,10 +63,18 @@ ModelPtr LoadModel(const std::filesystem::path& path) {
 
 ModelPtr LoadModelFromString(const std::string& xml) {
   InstallMujocoHandlers();
+  // MuJoCo's VFS raises an error for an empty file (found by fuzz/scenario_fuzzer.cc)
+  if (xml.empty()) throw InputError("inline model: empty MJCF");
+  if (xml.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
+    throw InputError("inline model: too large");
   mjVFS vfs;
   mj_defaultVFS(&vfs);
   const char* name = "inline_model.xml";
-  if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0) {
+  int made = -1;
+  MujocoGuarded("mj_makeEmptyFileVFS",
+                [&] { made = mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())); });
+  if (made != 0) {
+    mj_deleteVFS(&vfs);
     throw InputError("inline model: cannot allocate virtual file");
   }
   int index = mj_findFileVFS(&vfs, name);
