@@ -142,9 +142,9 @@ struct GlobalPlanner::Problem {
   int first = 2;  // fixed coefficients at each end of the velocity splines
   int per_joint = 0, per_row = 0, n = 0;  // variables: per redundant joint, per free row, all
   std::vector<int> free_rows;             // task rows (0..rows-1) whose reference is offset
-  // basis values (velocity splines) and values / first derivatives (offset splines) at the
-  // knots t_k = k d, k = 0..ticks + 1 (the last one past T)
-  Eigen::MatrixXd V, D0, D1;
+  // the basis functions' values (V) and first derivatives (D1) at the knots t_k = k d,
+  // k = 0..ticks + 1 (the last one past T): column k, nb x (ticks + 2)
+  Eigen::MatrixXd V, D1;
   Eigen::VectorXd qd_r0;  // measured initial redundant velocities
   Eigen::VectorXd qpos0, qvel0;
 };
@@ -192,6 +192,29 @@ Eigen::VectorXd GlobalPlanner::Accelerations(const RolloutPoint& point,
   return PartitionedAccelerations(partition_, point.task.A, point.task.h, xdd, qdd_r);
 }
 
+Eigen::VectorXd GlobalPlanner::SplineAccelerations(
+    const RolloutPoint& point, const Eigen::MatrixXd& Cr, const Eigen::MatrixXd& Cd,
+    const Eigen::Ref<const Eigen::VectorXd>& basis, const Eigen::Ref<const Eigen::VectorXd>& rate,
+    const Eigen::Ref<const Eigen::VectorXd>& rate_next,
+    const Eigen::Ref<const Eigen::VectorXd>& basis_next, double d, Eigen::VectorXd* qdd_r,
+    Eigen::VectorXd* delta) const {
+  // the reference shifted by the offsets: xdd_cmd += delta'' + kd delta' + kp delta
+  Eigen::VectorXd xdd = point.xdd_cmd;
+  *delta = Eigen::VectorXd::Zero(task_rows_.size());
+  if (problem_->per_row > 0) {
+    *delta = Cd * basis;
+    Eigen::VectorXd delta_rate = Cd * rate;
+    Eigen::VectorXd delta_rate_next = Cd * rate_next;
+    xdd += (delta_rate_next - delta_rate) / d + setup_.gains.kd * delta_rate +
+           setup_.gains.kp * *delta;
+  }
+  // the redundant joints reach the velocity splines' value at t + d
+  Eigen::VectorXd qd_r(Cr.rows());
+  for (int c = 0; c < qd_r.size(); ++c) qd_r(c) = point.qd_a(partition_.redundant[c]);
+  *qdd_r = (Cr * basis_next - qd_r) / d;
+  return Accelerations(point, *qdd_r, xdd);
+}
+
 double GlobalPlanner::Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals) {
   ++evals_;
   const Problem& pb = *problem_;
@@ -208,26 +231,14 @@ double GlobalPlanner::Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals)
   // G at knot k with the tick's acceleration (the splines' velocity at the next knot reached
   // from the current velocity), trapezoid weight `weight`
   int k = 0;
-  Eigen::VectorXd qd_r(pb.nr);
   auto point_cost = [&](const RolloutPoint& p, double weight, Eigen::VectorXd* qdd_a) {
-    Eigen::VectorXd xdd = p.xdd_cmd;
-    if (pb.per_row > 0) {
-      Eigen::VectorXd delta = Cd * pb.D0.row(k).transpose();
-      Eigen::VectorXd rate = Cd * pb.D1.row(k).transpose();
-      Eigen::VectorXd next = Cd * pb.D1.row(k + 1).transpose();
-      xdd += (next - rate) / d + setup_.gains.kd * rate + setup_.gains.kp * delta;
-      for (int r = 0; r < pb.rows; ++r) {
-        if (!(std::abs(p.error(task_rows_[r]) + delta(r)) < kLostPath)) throw RolloutFailed{};
-      }
-    } else {
-      for (int r : task_rows_) {
-        if (!(std::abs(p.error(r)) < kLostPath)) throw RolloutFailed{};
-      }
-    }
     if (!p.qd_a.allFinite()) throw RolloutFailed{};
-    for (int c = 0; c < pb.nr; ++c) qd_r(c) = p.qd_a(partition_.redundant[c]);
-    Eigen::VectorXd qdd_r = (Cr * pb.V.row(k + 1).transpose() - qd_r) / d;
-    *qdd_a = Accelerations(p, qdd_r, xdd);
+    Eigen::VectorXd qdd_r, delta;
+    *qdd_a = SplineAccelerations(p, Cr, Cd, pb.V.col(k), pb.D1.col(k), pb.D1.col(k + 1),
+                                 pb.V.col(k + 1), d, &qdd_r, &delta);
+    for (int r = 0; r < pb.rows; ++r) {
+      if (!(std::abs(p.error(task_rows_[r]) + delta(r)) < kLostPath)) throw RolloutFailed{};
+    }
     if (!qdd_a->allFinite()) throw RolloutFailed{};
     Wrench w =
         ReactionAt(m, rollout_->scratch(), arm, FullAcceleration(m, arm, p.coupling, *qdd_a));
@@ -358,7 +369,7 @@ Eigen::VectorXd GlobalPlanner::WarmStart() {
   // least squares of the free velocity coefficients on the coarse knots
   Eigen::VectorXd x = Eigen::VectorXd::Zero(pb.n);
   if (pb.per_joint == 0) return x;
-  Eigen::MatrixXd A = pb.V.block(0, pb.first, pb.ticks + 1, pb.per_joint);
+  Eigen::MatrixXd A = pb.V.block(pb.first, 0, pb.per_joint, pb.ticks + 1).transpose();
   auto qr = A.colPivHouseholderQr();
   const int last = static_cast<int>(qd.cols()) - 1;
   for (int j = 0; j < pb.nr; ++j) {
@@ -366,7 +377,7 @@ Eigen::VectorXd GlobalPlanner::WarmStart() {
     for (int k = 0; k <= pb.ticks; ++k) {
       int tick = std::clamp(static_cast<int>(std::lround(k * pb.d / setup_.sim_dt)), 0, last);
       target(k) = qd(partition_.redundant[j], tick) -
-                  pb.qd_r0(j) * pb.V.row(k).head(pb.first).sum();
+                  pb.qd_r0(j) * pb.V.col(k).head(pb.first).sum();
     }
     x.segment(j * pb.per_joint, pb.per_joint) = qr.solve(target);
   }
@@ -445,14 +456,11 @@ void GlobalPlanner::Solve(const PlannerState& state) {
     if (task_rows_[r] < 3 || settings_.free_orientation) pb.free_rows.push_back(r);
   }
   pb.n = pb.nr * pb.per_joint + static_cast<int>(pb.free_rows.size()) * pb.per_row;
-  pb.V.resize(pb.ticks + 2, pb.nb);
-  pb.D0.resize(pb.ticks + 2, pb.nb);
-  pb.D1.resize(pb.ticks + 2, pb.nb);
+  pb.V.resize(pb.nb, pb.ticks + 2);
+  pb.D1.resize(pb.nb, pb.ticks + 2);
   for (int k = 0; k <= pb.ticks + 1; ++k) {
-    Eigen::VectorXd b = pb.spline.Basis(k * pb.d);
-    pb.V.row(k) = b.transpose();
-    pb.D0.row(k) = b.transpose();
-    pb.D1.row(k) = pb.spline.Basis(k * pb.d, 1).transpose();
+    pb.V.col(k) = pb.spline.Basis(k * pb.d);
+    pb.D1.col(k) = pb.spline.Basis(k * pb.d, 1);
   }
   pb.qpos0 = state.qpos;
   pb.qvel0 = state.qvel;
@@ -460,19 +468,20 @@ void GlobalPlanner::Solve(const PlannerState& state) {
   for (int j = 0; j < pb.nr; ++j) pb.qd_r0(j) = state.qvel(setup_.arm->dofs[partition_.redundant[j]]);
   result_.variables = pb.n;
 
-  // start: the better of the warm-start fit and rest
-  Eigen::VectorXd rest = Eigen::VectorXd::Zero(pb.n);
+  // start: the better of the warm-start fit and rest (with its residuals r)
+  Eigen::VectorXd rest = Eigen::VectorXd::Zero(pb.n), r, r_fit;
   x0_ = rest;
   result_.start = "rest";
-  result_.start_cost = Cost(rest, nullptr);
+  result_.start_cost = Cost(rest, &r);
   result_.warm_cost = std::numeric_limits<double>::quiet_NaN();
   if (warm_) {
     double t = Seconds();
     try {
       Eigen::VectorXd fit = WarmStart();
-      result_.warm_cost = Cost(fit, nullptr);
+      result_.warm_cost = Cost(fit, &r_fit);
       if (result_.warm_cost < result_.start_cost) {
         x0_ = fit;
+        r = r_fit;
         result_.start = "warm";
         result_.start_cost = result_.warm_cost;
       }
@@ -484,8 +493,7 @@ void GlobalPlanner::Solve(const PlannerState& state) {
 
   // the gradient at the start
   const int n = pb.n;
-  Eigen::VectorXd r;
-  double f = Cost(x0_, &r);
+  double f = result_.start_cost;
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(r.size(), n);
   if (n > 0 && f < kPenalty) J = Jacobian(x0_, r, n);
   result_.start_gradient_norm = (2 * J.transpose() * r).norm();
@@ -543,20 +551,14 @@ void GlobalPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   const int ticks = TicksUntil(state.time, setup_.NextStepBoundary(state.time), dt);
   plan->Reset(state.time, dt, setup_.arm->n());
   Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
-  Eigen::VectorXd qd_r(pb.nr);
   rollout_->Run(
       state.time, ticks,
       [&](const RolloutPoint& p) {
-        Eigen::VectorXd xdd = p.xdd_cmd;
-        if (pb.per_row > 0) {
-          Eigen::VectorXd delta = Cd_ * pb.spline.Basis(p.t);
-          Eigen::VectorXd rate = Cd_ * pb.spline.Basis(p.t, 1);
-          Eigen::VectorXd next = Cd_ * pb.spline.Basis(p.t + dt, 1);
-          xdd += (next - rate) / dt + setup_.gains.kd * rate + setup_.gains.kp * delta;
-        }
-        for (int c = 0; c < pb.nr; ++c) qd_r(c) = p.qd_a(partition_.redundant[c]);
-        Eigen::VectorXd qdd_r = (Cr_ * pb.spline.Basis(p.t + dt) - qd_r) / dt;
-        Eigen::VectorXd qdd = Accelerations(p, qdd_r, xdd);
+        const UniformBSpline& s = pb.spline;
+        Eigen::VectorXd qdd_r, delta;
+        Eigen::VectorXd qdd = SplineAccelerations(p, Cr_, Cd_, s.Basis(p.t), s.Basis(p.t, 1),
+                                                  s.Basis(p.t + dt, 1), s.Basis(p.t + dt), dt,
+                                                  &qdd_r, &delta);
         if (!qdd.allFinite()) {
           throw RunError(fmt::format(
               "global: non-finite accelerations at t = {} (A_n singular? redundant joints {})",

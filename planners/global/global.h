@@ -159,6 +159,19 @@ class GlobalPlanner : public Planner {
   // Coefficients of the redundant velocity splines (n_r x nb) and of the path offsets
   // (rows x nb) for the variables x.
   void Unpack(const Eigen::VectorXd& x, Eigen::MatrixXd* Cr, Eigen::MatrixXd* Cd) const;
+  // The spline law over one tick [t, t + d] at `point` (the rollout's and the executed plan's):
+  // the reference offset by delta = Cd basis(t) (free path; zero otherwise) with its feedback,
+  // the redundant joints accelerating from their current velocity to Cr basis(t + d), the
+  // others solving the path. `basis`, `rate` are the basis functions' values and derivatives at
+  // t, `rate_next`, `basis_next` at t + d (nb each). Returns the arm accelerations (n);
+  // qdd_r (n_r) and delta (task rows) are filled.
+  Eigen::VectorXd SplineAccelerations(const RolloutPoint& point, const Eigen::MatrixXd& Cr,
+                                      const Eigen::MatrixXd& Cd,
+                                      const Eigen::Ref<const Eigen::VectorXd>& basis,
+                                      const Eigen::Ref<const Eigen::VectorXd>& rate,
+                                      const Eigen::Ref<const Eigen::VectorXd>& rate_next,
+                                      const Eigen::Ref<const Eigen::VectorXd>& basis_next, double d,
+                                      Eigen::VectorXd* qdd_r, Eigen::VectorXd* delta) const;
   // Arm accelerations at `point` with the redundant ones set, the rest solving `xdd`.
   Eigen::VectorXd Accelerations(const RolloutPoint& point, const Eigen::VectorXd& qdd_r,
                                 const Eigen::VectorXd& xdd) const;

@@ -205,6 +205,15 @@ ResultRow RowFor(const RunSpec& r) {
   return row;
 }
 
+// The row of run `r` from its summary.json: values, status and reason.
+ResultRow RowFromSummary(const RunSpec& r, const nlohmann::json& summary) {
+  ResultRow row = RowFor(r);
+  FillFromSummary(summary, &row);
+  row.status = summary.value("status", "failed");
+  row.reason = summary.value("reason", "");
+  return row;
+}
+
 // Executes one run as a child process and reads its summary into a row.
 ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
   ResultRow row = RowFor(r);
@@ -224,10 +233,7 @@ ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
     row.status = "timeout";
     row.reason = fmt::format("killed after {} s", timeout);
   } else if (fs::exists(dir / "summary.json") && finished) {
-    nlohmann::json summary = ReadJsonFile(dir / "summary.json");
-    FillFromSummary(summary, &row);
-    row.status = summary.value("status", "failed");
-    row.reason = summary.value("reason", "");
+    row = RowFromSummary(r, ReadJsonFile(dir / "summary.json"));
   } else {
     row.status = child.exit_code == 2 ? "error" : child.cancelled ? "interrupted" : "crashed";
     row.reason = child.exit_code >= 0 ? fmt::format("exit {}: {}", child.exit_code, LastLine(child.output))
@@ -250,11 +256,7 @@ std::optional<ResultRow> FinishedRow(const RunSpec& r, const fs::path& out) {
   const std::string status = summary.value("status", "");
   if (status != "ok" && status != "failed") return std::nullopt;
   if (summary.value("git_sha", "") != BASEREACT_GIT_SHA) return std::nullopt;
-  ResultRow row = RowFor(r);
-  FillFromSummary(summary, &row);
-  row.status = status;
-  row.reason = summary.value("reason", "");
-  return row;
+  return RowFromSummary(r, summary);
 }
 
 // Plots per scenario/point/base and a time-lapse per scenario/point, from the rows' run

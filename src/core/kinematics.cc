@@ -167,15 +167,15 @@ PathKinematics CheckPathKinematics(const mjModel* m, mjData* d, const ArmIndex& 
   for (int k = 0; k <= samples; ++k) {
     const double t = path.duration() * k / samples;
     const PoseSample target = path.Evaluate(t);
-    // Newton on the free joints from the previous instant's solution
-    for (int it = 0; it < 50; ++it) {
+    // Newton on the free joints from the previous instant's solution (at most 50 steps); e and
+    // A end up describing the final qpos
+    for (int it = 0;; ++it) {
       evaluate(target, &e, &A);
-      if (e.norm() < 1e-10) break;
+      if (e.norm() < 1e-10 || it == 50) break;
       Eigen::VectorXd dq = A.completeOrthogonalDecomposition().solve(e);
       if (!dq.allFinite()) break;
       for (size_t c = 0; c < free.size(); ++c) qpos(arm.qpos[free[c]]) += dq(c);
     }
-    evaluate(target, &e, &A);
     const double error = e.norm(), sigma = sigma_min(A);
     if (!(error <= out.max_error)) out.max_error = error;  // NaN counts as the worst
     if (!(error <= tolerance) && out.t_first_miss < 0) {

@@ -381,8 +381,10 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   }
   run->q0.resize(arm.n());
   for (int i = 0; i < arm.n(); ++i) run->q0(i) = qpos(arm.qpos[i]);
+  std::vector<bool> locked(arm.n(), false);  // per arm joint
   for (int j : s.locked) {
     if (j < 1 || j > arm.n()) throw InputError(fmt::format("{}: locked joint {} out of range", file, j));
+    locked[j - 1] = true;
   }
 
   // path: from the tip at the initial configuration unless a start pose is given
@@ -403,8 +405,6 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
 
   // the path must be within reach and away from singularities, from a regular start
   {
-    std::vector<bool> locked(arm.n(), false);
-    for (int j : s.locked) locked[j - 1] = true;
     PathKinematics k = CheckPathKinematics(m, scratch.get(), arm, s.space, *run->path, locked, qpos,
                                            kReachTolerance);
     run->path_min_sigma = k.min_sigma;
@@ -458,8 +458,7 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   ps.arm = plan_arm;
   ps.path = run->path.get();
   ps.task = s.space;
-  ps.locked.assign(arm.n(), false);
-  for (int j : s.locked) ps.locked[j - 1] = true;
+  ps.locked = locked;
   ps.sim_dt = s.dt;
   ps.plan_steps = s.plan_steps;
   ps.w_force = s.w_force;
