@@ -45,14 +45,14 @@ file(GLOB BASEREACT_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/io/*.cc
   ${CMAKE_SOURCE_DIR}/planners/*.cc
   ${CMAKE_SOURCE_DIR}/planners/*/*.cc)
-add_library(basereact_lib STATIC ${BASEREACT_SOURCES})
+configure_file(${CMAKE_SOURCE_DIR}/src/core/build_info.cc.in ${CMAKE_BINARY_DIR}/generated/build_info.cc @ONLY)
+add_library(basereact_lib STATIC ${BASEREACT_SOURCES} ${CMAKE_BINARY_DIR}/generated/build_info.cc)
 target_include_directories(basereact_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_link_libraries(basereact_lib PUBLIC
   mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json
   NLopt::nlopt)
-target_compile_definitions(basereact_lib PUBLIC
-  BASEREACT_DATA_DIR="${CMAKE_SOURCE_DIR}"
-  BASEREACT_GIT_SHA="${BASEREACT_GIT_SHA}")
+# Tests, benchmarks and the fuzzer find the data through this; the library uses DataDirectory().
+set(BASEREACT_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}")
 
 # ---- rendering and plots: src/render (OSMesa offscreen, lodepng, gnuplot at run time) --------
 find_package(PkgConfig REQUIRED)
@@ -77,6 +77,7 @@ if(BASEREACT_FUZZ)
   add_executable(scenario_fuzzer ${CMAKE_SOURCE_DIR}/fuzz/scenario_fuzzer.cc)
   target_link_libraries(scenario_fuzzer PRIVATE basereact_render)
   target_link_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(scenario_fuzzer PRIVATE BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
 endif()
 
 if(BASEREACT_BUILD_TESTS)

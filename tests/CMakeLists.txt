@@ -5,7 +5,7 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(basereact_tests ${TEST_SOURCES})
 target_link_libraries(basereact_tests PRIVATE basereact_render GTest::gtest GTest::gtest_main GTest::gmock)
 target_compile_definitions(basereact_tests PRIVATE
-  BASEREACT_CLI="$<TARGET_FILE:basereact>")
+  BASEREACT_CLI="$<TARGET_FILE:basereact>" BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
 add_dependencies(basereact_tests basereact)
 # Tests run in the build tree so MuJoCo never litters the sources; each test is its own ctest entry.
 gtest_discover_tests(basereact_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/build_info.h"
 #include "core/errors.h"
 #include "core/interrupt.h"
 #include "io/results.h"
@@ -255,7 +256,7 @@ std::optional<ResultRow> FinishedRow(const RunSpec& r, const fs::path& out) {
   }
   const std::string status = summary.value("status", "");
   if (status != "ok" && status != "failed") return std::nullopt;
-  if (summary.value("git_sha", "") != BASEREACT_GIT_SHA) return std::nullopt;
+  if (summary.value("git_sha", "") != GitSha()) return std::nullopt;
   return RowFromSummary(r, summary);
 }
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <sstream>
 
+#include "core/build_info.h"
 #include "core/errors.h"
 #include "core/model.h"
 #include "io/run_log.h"
@@ -75,7 +76,7 @@ RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& ou
   j["status"] = result.ok ? "ok" : (result.interrupted ? "interrupted" : "failed");
   if (!result.ok) j["reason"] = result.reason;
   j["mujoco_version"] = MujocoVersion();
-  j["git_sha"] = BASEREACT_GIT_SHA;
+  j["git_sha"] = GitSha();
   j["sim_dt"] = scenario.dt;
   j["integrator"] = scenario.integrator;
   j["plan_steps"] = scenario.plan_steps;

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <sstream>
 
+#include "core/build_info.h"
 #include "core/errors.h"
 #include "core/rotation.h"
 #include "io/params.h"
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 
 constexpr double kDeg = M_PI / 180.0;
 
-fs::path DataDir() { return fs::path(BASEREACT_DATA_DIR); }
+fs::path DataDir() { return fs::path(DataDirectory()); }
 
 std::optional<Eigen::Vector3d> Vector3(Params& p, const std::string& key) {
   if (!p.Has(key)) {
