@@ -1,20 +1,31 @@
 #include "planners/compensated.h"
 
+#include "core/errors.h"
+#include "planners/planners.h"
+
 namespace basereact {
 
-CompensatedSettings CompensatedSettings::Parse(Params& p) {
-  CompensatedSettings s;
-  s.arm_planner = p.String("arm_planner", s.arm_planner);
-  std::string on_sat = p.String("on_saturation", "continue");
-  if (on_sat != "continue" && on_sat != "stop") p.Fail("on_saturation", "continue or stop");
-  s.stop_on_saturation = on_sat == "stop";
-  s.cancel.feedback_gain = p.Number("feedback_gain", s.cancel.feedback_gain);
-  if (!(s.cancel.feedback_gain >= 0 && s.cancel.feedback_gain <= 1)) {
-    p.Fail("feedback_gain", "must be in [0, 1]");
-  }
-  s.cancel.mass_error = p.Number("mass_error", s.cancel.mass_error);
-  if (!(s.cancel.mass_error > -1 && s.cancel.mass_error < 10)) p.Fail("mass_error", "must be in (-1, 10)");
-  return s;
+const SettingsDeclaration<CompensatedSettings>& CompensatedSettings::Declaration() {
+  using S = CompensatedSettings;
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("compensated")
+          .String("arm_planner", &S::arm_planner, "the arm planner run for the arm, by name")
+          .Rule(
+              [](const S& s) -> std::string {
+                try {
+                  if (FindPlanner(s.arm_planner).compensated()) {
+                    return "must be an arm planner, not '" + s.arm_planner + "'";
+                  }
+                } catch (const InputError& e) {
+                  return e.what();
+                }
+                return "";
+              },
+              "an arm planner")
+          .Enum("on_saturation", &S::stop_on_saturation, {{false, "continue"}, {true, "stop"}},
+                "what a saturated device does to the run: it continues, or stops with that reason")
+          .Include(&S::cancel, CancellationSettings::Declaration());
+  return declaration;
 }
 
 }  // namespace basereact

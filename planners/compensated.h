@@ -9,7 +9,7 @@
 
 #include "core/cancellation.h"
 #include "core/compensator.h"
-#include "io/params.h"
+#include "core/settings.h"
 
 namespace basereact {
 
@@ -18,8 +18,8 @@ struct CompensatedSettings {
   bool stop_on_saturation = false;          // on_saturation = "stop" | "continue"
   CancellationSettings cancel;              // feedback_gain, mass_error
 
-  // Reads arm_planner, on_saturation, feedback_gain and mass_error.
-  static CompensatedSettings Parse(Params& params);
+  // arm_planner, on_saturation, feedback_gain and mass_error.
+  static const SettingsDeclaration<CompensatedSettings>& Declaration();
 };
 
 // A compensated strategy built from its settings.

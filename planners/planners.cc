@@ -11,52 +11,81 @@
 #include "planners/unoptimized/unoptimized.h"
 
 namespace basereact {
+namespace {
+
+template <class S>
+const SettingsSchema& Schema() {
+  return S::Declaration();
+}
+
+// An arm planner with settings S built by `make`.
+template <class S>
+PlannerEntry ArmPlanner(const char* name, const char* summary,
+                        std::unique_ptr<Planner> (*make)(const S&)) {
+  PlannerEntry e{name, summary, &Schema<S>, nullptr, nullptr, nullptr, nullptr};
+  e.make = [make](const std::any& s) { return make(std::any_cast<const S&>(s)); };
+  return e;
+}
+
+// An arm planner P whose constructor takes its settings S.
+template <class P, class S>
+PlannerEntry ArmPlanner(const char* name, const char* summary) {
+  return ArmPlanner<S>(name, summary, [](const S& s) -> std::unique_ptr<Planner> {
+    return std::make_unique<P>(s);
+  });
+}
+
+// A compensated strategy: compensator C with settings S (S::common shared, S::Variant()).
+template <class C, class S>
+PlannerEntry Compensated(const char* name, const char* summary,
+                         std::string (*variant)(const S&)) {
+  PlannerEntry e{name, summary, &Schema<S>, nullptr, nullptr, nullptr, nullptr};
+  e.common = [](const std::any& s) { return std::any_cast<const S&>(s).common; };
+  e.variant = [variant](const std::any& s) { return variant(std::any_cast<const S&>(s)); };
+  e.make_compensated = [variant](const std::any& any) {
+    const S& s = std::any_cast<const S&>(any);
+    CompensatedStrategy strategy;
+    strategy.common = s.common;
+    strategy.variant = variant(s);
+    strategy.compensator = std::make_unique<C>(s);
+    return strategy;
+  };
+  return e;
+}
+
+}  // namespace
 
 const std::vector<PlannerEntry>& PlannerList() {
   static const std::vector<PlannerEntry> list = {
-      {"unoptimized", "paper's non-optimal comparison: redundant joints held, the rest solve the path",
-       [](Params& p) {
-         return std::make_unique<UnoptimizedPlanner>(UnoptimizedSettings::Parse(p));
-       },
-       nullptr},
-      {"pseudoinverse", "minimum-norm joint accelerations (Moore-Penrose), self-motion damped",
-       [](Params& p) {
-         return std::make_unique<PseudoinversePlanner>(PseudoinverseSettings::Parse(p));
-       },
-       nullptr},
-      {"local", "paper's local optimization (Sec. IV.B): Ritz redundant motion, least G at step ends",
-       [](Params& p) { return std::make_unique<LocalPlanner>(LocalSettings::Parse(p)); },
-       nullptr},
-      {"rns", "analytic local optimum at every tick: least base reaction on the path, self-motion damped",
-       [](Params& p) { return std::make_unique<RnsPlanner>(RnsSettings::Parse(p)); },
-       nullptr},
-      {"horizon", "receding horizon: redundant motion minimizing the predicted integral of G to the end",
-       [](Params& p) { return std::make_unique<HorizonPlanner>(HorizonSettings::Parse(p)); },
-       nullptr},
-      {"global", "paper Sec. IV.A: the whole maneuver's redundant motion (B-splines) minimizing the integral of G, once",
-       [](Params& p) { return MakeGlobalPlanner(p); },
-       nullptr},
-      {"base-actuators", "paper Sec. III: reaction wheels + proof masses (or thrusters) cancel the arm's reaction",
-       nullptr,
-       [](Params& p) {
-         CompensatedStrategy s;
-         s.common = CompensatedSettings::Parse(p);
-         BaseActuatorsSettings settings = BaseActuatorsSettings::Parse(p, s.common);
-         s.variant = settings.devices == "thrusters" ? "thrusters" : "devices";
-         s.compensator = std::make_unique<BaseActuatorsCompensator>(settings);
-         p.Finish();
-         return s;
-       }},
-      {"balancing-arm", "paper Sec. III, Fig. 1: a counter-arm on the base cancels the arm's reaction",
-       nullptr,
-       [](Params& p) {
-         CompensatedStrategy s;
-         s.common = CompensatedSettings::Parse(p);
-         s.variant = "balancing";
-         s.compensator = std::make_unique<BalancingArmCompensator>(BalancingArmSettings::Parse(p, s.common));
-         p.Finish();
-         return s;
-       }},
+        ArmPlanner<UnoptimizedPlanner, UnoptimizedSettings>(
+            "unoptimized",
+            "paper's non-optimal comparison: redundant joints held, the rest solve the path"),
+        ArmPlanner<PseudoinversePlanner, PseudoinverseSettings>(
+            "pseudoinverse", "minimum-norm joint accelerations (Moore-Penrose), self-motion damped"),
+        ArmPlanner<LocalPlanner, LocalSettings>(
+            "local",
+            "paper's local optimization (Sec. IV.B): Ritz redundant motion, least G at step ends"),
+        ArmPlanner<RnsPlanner, RnsSettings>(
+            "rns",
+            "analytic local optimum at every tick: least base reaction on the path, self-motion "
+            "damped"),
+        ArmPlanner<HorizonPlanner, HorizonSettings>(
+            "horizon",
+            "receding horizon: redundant motion minimizing the predicted integral of G to the end"),
+        ArmPlanner<GlobalSettings>(
+            "global",
+            "paper Sec. IV.A: the whole maneuver's redundant motion (B-splines) minimizing the "
+            "integral of G, once",
+            &MakeGlobalPlanner),
+        Compensated<BaseActuatorsCompensator, BaseActuatorsSettings>(
+            "base-actuators",
+            "paper Sec. III: reaction wheels + proof masses (or thrusters) cancel the arm's "
+            "reaction",
+            [](const BaseActuatorsSettings& s) { return s.Variant(); }),
+        Compensated<BalancingArmCompensator, BalancingArmSettings>(
+            "balancing-arm",
+            "paper Sec. III, Fig. 1: a counter-arm on the base cancels the arm's reaction",
+            [](const BalancingArmSettings&) { return std::string("balancing"); }),
   };
   return list;
 }
@@ -68,6 +97,25 @@ const PlannerEntry& FindPlanner(const std::string& name) {
     known += (known.empty() ? "" : ", ") + e.name;
   }
   throw InputError("unknown planner '" + name + "' (known: " + known + ")");
+}
+
+std::string SettingsDocument() {
+  std::string out =
+      "# Planner and compensator settings\n\n"
+      "Generated from the settings declarations (`basereact list --settings --markdown`); "
+      "tests/settings_test.cc fails when this file is stale. A scenario sets them in the table "
+      "`[planners.<name>]` (or `--set planners.<name>.<key>=<value>`); unknown keys and values "
+      "out of range are errors that name the key and its range. A range rule that names "
+      "another key is checked after that key.\n";
+  for (const PlannerEntry& e : PlannerList()) {
+    out += "\n## " + e.name + "\n\n" + e.summary + ".\n\n";
+    if (e.settings().Info().empty()) {
+      out += "No settings.\n";
+    } else {
+      out += SettingsTable(e.settings(), true);
+    }
+  }
+  return out;
 }
 
 }  // namespace basereact

@@ -305,8 +305,7 @@ TEST_F(PredictionTest, PredictedVelocitiesMatchTheSimulation) {
     auto run = PrepareRun(LoadScenario("example2", {"planner=rns", "base=" + base}));
     KinematicRollout rollout(run->setup.planner);
     const double T = run->path->duration();
-    Params defaults(nullptr, "test");
-    auto planner = FindPlanner("rns").make(defaults);
+    auto planner = FindPlanner("rns").make(FindPlanner("rns").settings().Defaults());
     planner->Reset(run->setup.planner);
     Eigen::MatrixXd predicted = PredictArmVelocities(*planner, run->setup.planner, &rollout, T);
 

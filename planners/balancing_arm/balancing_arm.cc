@@ -12,18 +12,22 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 }  // namespace
 
-BalancingArmSettings BalancingArmSettings::Parse(Params& p, const CompensatedSettings& common) {
-  BalancingArmSettings s;
-  s.cancel = common.cancel;
-  s.home_deg = p.Numbers("home_deg", {});
-  s.home_weight = p.Number("home_weight", s.home_weight);
-  if (!(s.home_weight >= 0)) p.Fail("home_weight", "must be >= 0");
-  s.home_kp = p.Number("home_kp", s.home_kp);
-  s.home_kd = p.Number("home_kd", s.home_kd);
-  if (!(s.home_kp >= 0) || !(s.home_kd >= 0)) p.Fail("home_kp", "home_kp and home_kd must be >= 0");
-  s.limit_margin = p.Number("limit_margin", s.limit_margin);
-  if (!(s.limit_margin >= 0)) p.Fail("limit_margin", "must be >= 0");
-  return s;
+const SettingsDeclaration<BalancingArmSettings>& BalancingArmSettings::Declaration() {
+  using S = BalancingArmSettings;
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("balancing-arm")
+          .Include(&S::common, CompensatedSettings::Declaration())
+          .Numbers("home_deg", &S::home_deg, "deg",
+                   "ARM2's home pose, one angle per counter-arm joint; [] = the default for its "
+                   "joints")
+          .Default("model-dependent: [0, 120, 60] (3 joints), [0, 30, 0, 90, 30, 0, 0] (7 joints)")
+          .Number("home_weight", &S::home_weight, AtLeast(0), "relative",
+                  "weight of the return to home, relative to the cancellation")
+          .Number("home_kp", &S::home_kp, AtLeast(0), "1/s^2", "home preference stiffness")
+          .Number("home_kd", &S::home_kd, AtLeast(0), "1/s", "home preference damping")
+          .Number("limit_margin", &S::limit_margin, AtLeast(0), "rad",
+                  "a joint this close to a range end counts as saturated");
+  return declaration;
 }
 
 Eigen::VectorXd BalancingArmCompensator::DefaultHome(int n) {
@@ -65,7 +69,7 @@ void BalancingArmCompensator::Reset(const CompensatorSetup& setup) {
       throw InputError("balancing-arm: home pose of '" + arm.aux_names[i] + "' is outside its range");
     }
   }
-  CancellationSettings cancel = settings_.cancel;
+  CancellationSettings cancel = settings_.common.cancel;
   cancel.pref_weight = settings_.home_weight;
   cancel.home_kp = settings_.home_kp;
   cancel.home_kd = settings_.home_kd;

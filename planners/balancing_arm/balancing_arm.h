@@ -22,19 +22,19 @@
 
 #include "core/cancellation.h"
 #include "core/compensator.h"
-#include "io/params.h"
+#include "core/settings.h"
 #include "planners/compensated.h"
 
 namespace basereact {
 
 struct BalancingArmSettings {
+  CompensatedSettings common;
   std::vector<double> home_deg;  // ARM2's home pose (deg); empty: the default for its joints
   double home_weight = 1e-4;     // relative weight of the return to home
   double home_kp = 4, home_kd = 4;  // 1/s^2, 1/s
   double limit_margin = 0.05;    // rad
-  CancellationSettings cancel;
 
-  static BalancingArmSettings Parse(Params& params, const CompensatedSettings& common);
+  static const SettingsDeclaration<BalancingArmSettings>& Declaration();
 };
 
 class BalancingArmCompensator : public Compensator {

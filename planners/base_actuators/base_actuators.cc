@@ -9,31 +9,43 @@
 
 namespace basereact {
 
-BaseActuatorsSettings BaseActuatorsSettings::Parse(Params& p, const CompensatedSettings& common) {
-  BaseActuatorsSettings s;
-  s.cancel = common.cancel;
-  s.devices = p.String("devices", s.devices);
-  if (s.devices != "momentum" && s.devices != "thrusters") p.Fail("devices", "momentum or thrusters");
-  s.wheel_max_speed = p.Number("wheel_max_speed", s.wheel_max_speed);
-  if (!(s.wheel_max_speed > 0)) p.Fail("wheel_max_speed", "must be > 0");
-  s.stroke_margin = p.Number("stroke_margin", s.stroke_margin);
-  if (!(s.stroke_margin >= 0)) p.Fail("stroke_margin", "must be >= 0");
-  return s;
+namespace {
+const std::vector<std::pair<BaseDevices, std::string>> kDeviceNames = {
+    {BaseDevices::kMomentum, "momentum"}, {BaseDevices::kThrusters, "thrusters"}};
+}  // namespace
+
+const SettingsDeclaration<BaseActuatorsSettings>& BaseActuatorsSettings::Declaration() {
+  using S = BaseActuatorsSettings;
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("base-actuators")
+          .Include(&S::common, CompensatedSettings::Declaration())
+          .Enum("devices", &S::devices, kDeviceNames,
+                "momentum: 3 reaction wheels + 3 proof masses (models/*_devices.xml); thrusters: "
+                "3 force + 3 couple channels (models/*_floating_thrusters.xml, floating base only)")
+          .Number("wheel_max_speed", &S::wheel_max_speed, Above(0), "rad/s",
+                  "wheel speed limit: a wheel at it gets no acceleration that would speed it up")
+          .Number("stroke_margin", &S::stroke_margin, AtLeast(0), "m",
+                  "kept free at each end of a proof mass's stroke (braked to stop there)");
+  return declaration;
+}
+
+std::string BaseActuatorsSettings::Variant() const {
+  return devices == BaseDevices::kThrusters ? "thrusters" : "devices";
 }
 
 void BaseActuatorsCompensator::Reset(const CompensatorSetup& setup) {
   setup_ = setup;
   const mjModel* m = setup.model;
   const ArmIndex& arm = *setup.arm;
-  if (settings_.devices == "momentum" && (arm.n_aux() == 0 || !arm.thrusters.empty())) {
+  if (settings_.devices == BaseDevices::kMomentum && (arm.n_aux() == 0 || !arm.thrusters.empty())) {
     throw InputError("base-actuators (devices = momentum) needs a model with wheels and proof "
                      "masses and no thrusters (models/*_devices.xml)");
   }
-  if (settings_.devices == "thrusters" && (arm.thrusters.empty() || arm.n_aux() != 0)) {
+  if (settings_.devices == BaseDevices::kThrusters && (arm.thrusters.empty() || arm.n_aux() != 0)) {
     throw InputError("base-actuators (devices = thrusters) needs a model with thrusters only "
                      "(models/*_floating_thrusters.xml)");
   }
-  canceller_.Reset(setup, settings_.cancel);
+  canceller_.Reset(setup, settings_.common.cancel);
 
   // per device: inertia about its axis (wheels) or mass (proof masses), braking capability
   spin_inertia_.assign(arm.n_aux(), 0);
@@ -114,7 +126,7 @@ void BaseActuatorsCompensator::Diagnostics(std::vector<double>* values) const {
 
 std::vector<std::pair<std::string, std::string>> BaseActuatorsCompensator::Info() const {
   std::vector<std::pair<std::string, std::string>> info = {
-      {"devices", settings_.devices},
+      {"devices", settings_.devices == BaseDevices::kThrusters ? "thrusters" : "momentum"},
       {"wheel_max_speed", fmt::format("{} rad/s", settings_.wheel_max_speed)},
       {"stroke_margin", fmt::format("{} m", settings_.stroke_margin)}};
   for (auto& entry : canceller_.Info()) info.push_back(std::move(entry));

@@ -25,18 +25,22 @@
 
 #include "core/cancellation.h"
 #include "core/compensator.h"
-#include "io/params.h"
+#include "core/settings.h"
 #include "planners/compensated.h"
 
 namespace basereact {
 
-struct BaseActuatorsSettings {
-  std::string devices = "momentum";  // momentum (wheels + proof masses) | thrusters
-  double wheel_max_speed = 300;      // rad/s
-  double stroke_margin = 0.02;       // m, kept free at each end of a proof mass's stroke
-  CancellationSettings cancel;
+enum class BaseDevices { kMomentum, kThrusters };
 
-  static BaseActuatorsSettings Parse(Params& params, const CompensatedSettings& common);
+struct BaseActuatorsSettings {
+  CompensatedSettings common;
+  BaseDevices devices = BaseDevices::kMomentum;  // wheels + proof masses, or thrusters
+  double wheel_max_speed = 300;                  // rad/s
+  double stroke_margin = 0.02;  // m, kept free at each end of a proof mass's stroke
+
+  static const SettingsDeclaration<BaseActuatorsSettings>& Declaration();
+  // The model variant the devices need: "devices" or "thrusters".
+  std::string Variant() const;
 };
 
 class BaseActuatorsCompensator : public Compensator {

@@ -63,71 +63,82 @@ double NloptObjective(unsigned /*n*/, const double* y, double* grad, void* data)
   return static_cast<GlobalPlanner*>(data)->Objective(y, grad);
 }
 
+const EnumNames<GlobalMode> kModeNames = {{GlobalMode::kPath, "path"},
+                                          {GlobalMode::kFreePath, "free_path"}};
+const EnumNames<GlobalContinuity> kContinuityNames = {
+    {GlobalContinuity::kVelocity, "velocity"}, {GlobalContinuity::kAcceleration, "acceleration"}};
+
 }  // namespace
 
 // ---- settings -------------------------------------------------------------------------------
 
-GlobalSettings GlobalSettings::Parse(Params& params, const toml::table** warm_settings) {
-  GlobalSettings s;
-  auto integer = [&](const char* key, int fallback, int min, int max) {
-    long v = params.Integer(key, fallback);
-    if (v < min || v > max)
-      params.Fail(key, fmt::format("must be an integer in [{}, {}]", min, max));
-    return static_cast<int>(v);
-  };
-  auto nonnegative = [&](const char* key, double fallback, bool positive) {
-    double v = params.Number(key, fallback);
-    if (!std::isfinite(v) || v < 0 || (positive && v == 0))
-      params.Fail(key, positive ? "must be a positive number" : "must be >= 0");
-    return v;
-  };
-  s.mode = params.String("mode", s.mode);
-  if (s.mode != "path" && s.mode != "free_path")
-    params.Fail("mode", "must be \"path\" (path specified) or \"free_path\" (end points only)");
-  s.intervals = integer("intervals", s.intervals, s.mode == "free_path" ? 4 : 2, 64);
-  s.continuity = params.String("continuity", s.continuity);
-  if (s.continuity != "velocity" && s.continuity != "acceleration")
-    params.Fail("continuity", "must be \"velocity\" or \"acceleration\"");
-  s.eval_ticks = integer("eval_ticks", s.eval_ticks, 2 * s.intervals, 100000);
-  s.warm_start = params.String("warm_start", s.warm_start);
-  *warm_settings = params.Table("warm_settings");
-  s.algorithm = params.String("algorithm", s.algorithm);
-  if (!Algorithms().count(s.algorithm)) {
-    std::string known;
-    for (const auto& [name, alg] : Algorithms()) known += (known.empty() ? "" : ", ") + name;
-    params.Fail("algorithm", "unknown algorithm '" + s.algorithm + "' (known: " + known + ")");
-  }
-  s.initial_step = nonnegative("initial_step", s.initial_step, true);
-  s.scaling = params.Bool("scaling", s.scaling);
-  s.free_orientation = params.Bool("free_orientation", s.free_orientation);
-  s.max_evals = integer("max_evals", s.max_evals, 1, 100000000);
-  s.ftol_rel = nonnegative("ftol_rel", s.ftol_rel, false);
-  s.xtol_rel = nonnegative("xtol_rel", s.xtol_rel, false);
-  s.fd_step = nonnegative("fd_step", s.fd_step, true);
-  s.accel_weight = nonnegative("accel_weight", s.accel_weight, false);
-  for (long j : params.Integers("redundant", {})) s.redundant.push_back(static_cast<int>(j));
-  params.Finish();
-  return s;
+const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
+  using S = GlobalSettings;
+  std::vector<std::string> algorithms;
+  for (const auto& [name, alg] : Algorithms()) algorithms.push_back(name);
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("global")
+          .Enum("mode", &S::mode, kModeNames,
+                "path: the path specified (the paper's (a)); free_path: only its end points, the "
+                "path offsets searched too (b)")
+          .Integer("intervals", &S::intervals, Closed(2, 64), "", "S, B-spline intervals over the maneuver")
+          .DependentRange(
+              [](const S& s) { return Closed(s.mode == GlobalMode::kFreePath ? 4 : 2, 64); },
+              "[2, 64]; [4, 64] with mode = \"free_path\"")
+          .Enum("continuity", &S::continuity, kContinuityNames,
+                "velocity: qd_r(0) measured, at rest at T; acceleration: also qdd_r = 0 at 0 and T")
+          .Integer("eval_ticks", &S::eval_ticks, Closed(16, 100000), "",
+                   "coarse rollout ticks over the maneuver for the cost")
+          .DependentRange([](const S& s) { return Closed(2 * s.intervals, 100000); },
+                          "[2 intervals, 100000]")
+          .String("warm_start", &S::warm_start,
+                  "the arm planner whose motion, run open loop, is the search's warm start; "
+                  "\"none\" = from rest")
+          .Rule(
+              [](const S& s) -> std::string {
+                if (s.warm_start == "none") return "";
+                if (s.warm_start == "global") return "cannot be \"global\" itself";
+                try {
+                  if (FindPlanner(s.warm_start).compensated()) {
+                    return "'" + s.warm_start +
+                           "' is a compensated strategy; give an arm planner or \"none\"";
+                  }
+                } catch (const InputError& e) {
+                  return e.what();
+                }
+                return "";
+              },
+              "an arm planner other than global, or \"none\"")
+          .Table(
+              "warm_settings", &S::warm_settings,
+              [](const S& s) -> const SettingsSchema* {
+                return s.warm_start == "none" ? nullptr : &FindPlanner(s.warm_start).settings();
+              },
+              "given with warm_start = \"none\"", "the settings of the warm_start planner",
+              "settings of the warm-start planner (its [planners.<name>] keys)")
+          .Choice("algorithm", &S::algorithm, algorithms, "NLopt algorithm")
+          .Number("initial_step", &S::initial_step, Above(0), "rad/s, m, rad",
+                  "derivative-free algorithms' first step")
+          .Bool("scaling", &S::scaling, "scale the variables by the Gauss-Newton Hessian diagonal")
+          .Bool("free_orientation", &S::free_orientation,
+                "free_path: offset the orientation rows too")
+          .Integer("max_evals", &S::max_evals, Closed(1, 100000000), "",
+                   "cost rollouts for the whole search")
+          .Number("ftol_rel", &S::ftol_rel, AtLeast(0), "", "NLopt's relative f tolerance")
+          .Number("xtol_rel", &S::xtol_rel, AtLeast(0), "", "NLopt's relative x tolerance")
+          .Number("fd_step", &S::fd_step, Above(0), "relative",
+                  "forward-difference step, relative to max(1, |x_i|)")
+          .Number("accel_weight", &S::accel_weight, AtLeast(0), "N^2 s^4 / rad^2",
+                  "weight of |qdd_r|^2 in the integrand")
+          .Integers("redundant", &S::redundant,
+                    "1-based redundant joints; [] = BestPartition on the model at the start");
+  return declaration;
 }
 
-std::unique_ptr<Planner> MakeGlobalPlanner(Params& params) {
-  const toml::table* warm_table = nullptr;
-  GlobalSettings settings = GlobalSettings::Parse(params, &warm_table);
+std::unique_ptr<Planner> MakeGlobalPlanner(const GlobalSettings& settings) {
   std::unique_ptr<Planner> warm;
-  if (settings.warm_start != "none") {
-    if (settings.warm_start == "global")
-      params.Fail("warm_start", "cannot be \"global\" itself");
-    const PlannerEntry& entry = FindPlanner(settings.warm_start);
-    if (entry.compensated()) {
-      params.Fail("warm_start", "'" + settings.warm_start +
-                                    "' is a compensated strategy; give an arm planner or \"none\"");
-    }
-    Params warm_params(warm_table, params.context() + " warm_settings");
-    warm = entry.make(warm_params);
-  } else if (warm_table) {
-    params.Fail("warm_settings", "given with warm_start = \"none\"");
-  }
-  return std::make_unique<GlobalPlanner>(std::move(settings), std::move(warm));
+  if (settings.warm_start != "none") warm = FindPlanner(settings.warm_start).make(settings.warm_settings);
+  return std::make_unique<GlobalPlanner>(settings, std::move(warm));
 }
 
 // ---- the discretized problem ----------------------------------------------------------------
@@ -449,9 +460,9 @@ void GlobalPlanner::Solve(const PlannerState& state) {
   pb.nb = pb.spline.size();
   pb.nr = static_cast<int>(partition_.redundant.size());
   pb.rows = static_cast<int>(task_rows_.size());
-  pb.first = settings_.continuity == "acceleration" ? 2 : 1;
+  pb.first = settings_.continuity == GlobalContinuity::kAcceleration ? 2 : 1;
   pb.per_joint = pb.nb - 2 * pb.first;
-  pb.per_row = settings_.mode == "free_path" ? pb.nb - 6 : 0;
+  pb.per_row = settings_.mode == GlobalMode::kFreePath ? pb.nb - 6 : 0;
   for (int r = 0; r < pb.rows && pb.per_row > 0; ++r) {
     if (task_rows_[r] < 3 || settings_.free_orientation) pb.free_rows.push_back(r);
   }
@@ -575,14 +586,14 @@ std::vector<std::string> GlobalPlanner::DiagnosticNames() const {
   // free path: the reference's offset from the straight line per task row (m or rad)
   static const char* kRow[6] = {"x", "y", "z", "rx", "ry", "rz"};
   std::vector<std::string> names;
-  if (settings_.mode != "free_path") return names;
+  if (settings_.mode != GlobalMode::kFreePath) return names;
   for (int r : task_rows_) names.push_back(std::string("offset_") + kRow[r]);
   return names;
 }
 
 void GlobalPlanner::Diagnostics(double t, std::vector<double>* values) const {
   values->clear();
-  if (settings_.mode != "free_path") return;
+  if (settings_.mode != GlobalMode::kFreePath) return;
   if (!problem_ || Cd_.rows() == 0) {
     values->assign(task_rows_.size(), 0.0);
     return;
@@ -594,10 +605,10 @@ void GlobalPlanner::Diagnostics(double t, std::vector<double>* values) const {
 std::vector<std::pair<std::string, std::string>> GlobalPlanner::Info() const {
   auto number = [](double v) { return fmt::format("{:.6g}", v); };
   std::vector<std::pair<std::string, std::string>> info = {
-      {"mode", settings_.mode},
+      {"mode", EnumName(kModeNames, settings_.mode)},
       {"free_orientation", settings_.free_orientation ? "true" : "false"},
       {"intervals", std::to_string(settings_.intervals)},
-      {"continuity", settings_.continuity},
+      {"continuity", EnumName(kContinuityNames, settings_.continuity)},
       {"eval_ticks", std::to_string(settings_.eval_ticks)},
       {"algorithm", settings_.algorithm},
       {"scaling", settings_.scaling ? "true" : "false"},

@@ -84,6 +84,7 @@
 #define BASEREACT_PLANNERS_GLOBAL_GLOBAL_H_
 
 #include <Eigen/Core>
+#include <any>
 #include <memory>
 #include <string>
 #include <utility>
@@ -93,16 +94,20 @@
 #include "core/planner.h"
 #include "core/redundancy.h"
 #include "core/rollout.h"
-#include "io/params.h"
+#include "core/settings.h"
 
 namespace basereact {
 
+enum class GlobalMode { kPath, kFreePath };                // "path" (a) | "free_path" (b)
+enum class GlobalContinuity { kVelocity, kAcceleration };  // also qdd_r = 0 at 0, T
+
 struct GlobalSettings {
-  std::string mode = "path";         // "path" (a) | "free_path" (b)
+  GlobalMode mode = GlobalMode::kPath;
   int intervals = 8;                 // S: B-spline intervals over the maneuver
-  std::string continuity = "velocity";  // "velocity" | "acceleration" (also qdd_r = 0 at 0, T)
+  GlobalContinuity continuity = GlobalContinuity::kVelocity;
   int eval_ticks = 120;              // coarse rollout ticks over the maneuver for the cost
   std::string warm_start = "rns";    // an arm planner's name, or "none" (rest)
+  std::any warm_settings;            // the warm-start planner's parsed settings (planners.h)
   std::string algorithm = "LD_LBFGS";
   double initial_step = 0.1;         // derivative-free algorithms' first step (rad/s, m, rad)
   bool scaling = true;               // scale the variables by the Gauss-Newton Hessian diagonal
@@ -113,9 +118,8 @@ struct GlobalSettings {
   double accel_weight = 0;           // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
   std::vector<int> redundant;        // 1-based joints; empty = BestPartition at the start
 
-  // Reads the settings (unknown keys and bad values are InputErrors); `warm_settings` receives
-  // the sub-table of the same name (null when absent) for the warm-start planner's settings.
-  static GlobalSettings Parse(Params& params, const toml::table** warm_settings);
+  // The table `warm_settings` follows the declaration of the planner warm_start names.
+  static const SettingsDeclaration<GlobalSettings>& Declaration();
 };
 
 class GlobalPlanner : public Planner {
@@ -222,8 +226,8 @@ class GlobalPlanner : public Planner {
   void* opt_ = nullptr;      // the nlopt_opt of the search in progress
 };
 
-// Builds `global` from its settings table, with the planner list for its warm start.
-std::unique_ptr<Planner> MakeGlobalPlanner(Params& params);
+// Builds `global` from its settings, with the planner list for its warm start.
+std::unique_ptr<Planner> MakeGlobalPlanner(const GlobalSettings& settings);
 
 }  // namespace basereact
 

@@ -59,46 +59,48 @@ struct OptDeleter {
 
 }  // namespace
 
-HorizonSettings HorizonSettings::Parse(Params& params) {
-  HorizonSettings s;
-  auto integer = [&](const char* key, int fallback, int min, int max) {
-    long v = params.Integer(key, fallback);
-    if (v < min || v > max)
-      params.Fail(key, fmt::format("must be an integer in [{}, {}]", min, max));
-    return static_cast<int>(v);
-  };
-  auto positive = [&](const char* key, double fallback) {
-    double v = params.Number(key, fallback);
-    if (!(v > 0) || !std::isfinite(v)) params.Fail(key, "must be a positive number");
-    return v;
-  };
-  s.horizon_steps = integer("horizon_steps", s.horizon_steps, 0, 1000000);
-  s.knots = integer("knots", s.knots, 3, 50);
-  s.eval_substeps = integer("eval_substeps", s.eval_substeps, 1, 1000);
-  s.algorithm = params.String("algorithm", s.algorithm);
-  if (s.algorithm != kLevenbergMarquardt && !NloptAlgorithms().count(s.algorithm)) {
-    std::string known = kLevenbergMarquardt;
-    for (const auto& [name, alg] : NloptAlgorithms()) known += ", " + name;
-    params.Fail("algorithm", "unknown algorithm '" + s.algorithm + "' (known: " + known + ")");
-  }
-  s.max_evals = integer("max_evals", s.max_evals, 1, 1000000);
-  s.first_max_evals = integer("first_max_evals", s.first_max_evals, 1, 1000000);
-  s.xtol_rel = positive("xtol_rel", s.xtol_rel);
-  s.ftol_rel = positive("ftol_rel", s.ftol_rel);
-  s.initial_step = positive("initial_step", s.initial_step);
-  s.warm_step = positive("warm_step", s.warm_step);
-  s.accel_bound = positive("accel_bound", s.accel_bound);
-  s.fd_step = positive("fd_step", s.fd_step);
-  s.accel_weight = params.Number("accel_weight", s.accel_weight);
-  if (!(s.accel_weight >= 0) || !std::isfinite(s.accel_weight))
-    params.Fail("accel_weight", "must be >= 0");
-  if (s.initial_step >= s.accel_bound || s.warm_step >= s.accel_bound) {
-    params.Fail("accel_bound", "must exceed initial_step and warm_step");
-  }
-  s.continuous = params.Bool("continuous", s.continuous);
-  for (long j : params.Integers("redundant", {})) s.redundant.push_back(static_cast<int>(j));
-  params.Finish();
-  return s;
+const SettingsDeclaration<HorizonSettings>& HorizonSettings::Declaration() {
+  using S = HorizonSettings;
+  std::vector<std::string> algorithms = {kLevenbergMarquardt};
+  for (const auto& [name, alg] : NloptAlgorithms()) algorithms.push_back(name);
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("horizon")
+          .Integer("horizon_steps", &S::horizon_steps, Closed(0, 1000000), "planner steps",
+                   "look-ahead; 0 = the rest of the maneuver")
+          .Integer("knots", &S::knots, Closed(3, 50), "",
+                   "control values of each redundant qdd_r(t) over the horizon")
+          .Integer("eval_substeps", &S::eval_substeps, Closed(1, 1000), "",
+                   "coarse ticks per planner step in the cost rollouts")
+          .Choice("algorithm", &S::algorithm, algorithms,
+                  "LM (Levenberg-Marquardt on the wrench residuals) or an NLopt local algorithm")
+          .Integer("max_evals", &S::max_evals, Closed(1, 1000000), "",
+                   "cost evaluations per planning call (warm start)")
+          .Integer("first_max_evals", &S::first_max_evals, Closed(1, 1000000), "",
+                   "cost evaluations of the first call (cold start)")
+          .Number("xtol_rel", &S::xtol_rel, Above(0), "",
+                  "stop when a step moves z by less than this relative amount")
+          .Number("ftol_rel", &S::ftol_rel, Above(0), "",
+                  "stop when a step lowers J by less than this relative amount")
+          .Number("initial_step", &S::initial_step, Above(0), "rad/s^2",
+                  "NLopt's initial step (cold start); LM ignores it")
+          .Number("warm_step", &S::warm_step, Above(0), "rad/s^2", "the same for warm starts")
+          .Number("accel_bound", &S::accel_bound, Above(0), "rad/s^2", "|z_k| <= accel_bound")
+          .Rule(
+              [](const S& s) -> std::string {
+                return s.initial_step >= s.accel_bound || s.warm_step >= s.accel_bound
+                           ? "must exceed initial_step and warm_step"
+                           : "";
+              },
+              "> initial_step and > warm_step")
+          .Number("fd_step", &S::fd_step, Above(0), "rad/s^2",
+                  "forward-difference step (relative to |z_k| above 1)")
+          .Number("accel_weight", &S::accel_weight, AtLeast(0), "N^2 s^4 / rad^2",
+                  "weight of |qdd_r|^2 next to G in the integrand")
+          .Bool("continuous", &S::continuous,
+                "c_0 = the previous plan's qdd_r(t_i): no acceleration jump at replanning")
+          .Integers("redundant", &S::redundant,
+                    "1-based redundant joints; [] = BestPartition on the model at the start");
+  return declaration;
 }
 
 // ---- profile ------------------------------------------------------------------------------

@@ -74,7 +74,7 @@
 #include "core/planner.h"
 #include "core/redundancy.h"
 #include "core/rollout.h"
-#include "io/params.h"
+#include "core/settings.h"
 
 namespace basereact {
 
@@ -95,7 +95,7 @@ struct HorizonSettings {
   double fd_step = 1e-4;         // rad/s^2 (relative to |z_k| above 1): forward differences
   std::vector<int> redundant;    // 1-based joints; empty = BestPartition at the start
 
-  static HorizonSettings Parse(Params& params);
+  static const SettingsDeclaration<HorizonSettings>& Declaration();
 };
 
 class HorizonPlanner : public Planner {

@@ -30,12 +30,6 @@ constexpr Algorithm kAlgorithms[] = {
     {"LN_NEWUOA_BOUND", NLOPT_LN_NEWUOA_BOUND},
 };
 
-std::string AlgorithmChoices() {
-  std::string out;
-  for (const Algorithm& a : kAlgorithms) out += (out.empty() ? "" : ", ") + std::string(a.name);
-  return out;
-}
-
 nlopt_algorithm AlgorithmId(const std::string& name) {
   for (const Algorithm& a : kAlgorithms) {
     if (name == a.name) return a.id;
@@ -73,52 +67,56 @@ double NloptObjective(unsigned /*n*/, const double* x, double* grad, void* data)
   return static_cast<LocalPlanner*>(data)->Objective(x, grad);
 }
 
+const EnumNames<LocalContinuity> kContinuityNames = {
+    {LocalContinuity::kVelocity, "velocity"}, {LocalContinuity::kAcceleration, "acceleration"}};
+const EnumNames<LocalCost> kCostNames = {{LocalCost::kEnd, "end"},
+                                         {LocalCost::kIntegral, "integral"}};
+
 }  // namespace
 
-LocalSettings LocalSettings::Parse(Params& params) {
-  LocalSettings s;
-  s.algorithm = params.String("algorithm", s.algorithm);
-  if (AlgorithmId(s.algorithm) == NLOPT_NUM_ALGORITHMS) {
-    params.Fail("algorithm", "unknown '" + s.algorithm + "' (choices: " + AlgorithmChoices() + ")");
-  }
-  s.shape_functions = static_cast<int>(params.Integer("shape_functions", s.shape_functions));
-  if (s.shape_functions < 2 || s.shape_functions > 8)
-    params.Fail("shape_functions", "must be 2..8");
-  s.continuity = params.String("continuity", s.continuity);
-  if (s.continuity != "velocity" && s.continuity != "acceleration") {
-    params.Fail("continuity", "must be \"velocity\" or \"acceleration\"");
-  }
-  if (s.continuity == "acceleration" && s.shape_functions < 3) {
-    params.Fail("continuity",
-                "\"acceleration\" fixes two columns of R: needs shape_functions >= 3");
-  }
-  s.cost = params.String("cost", s.cost);
-  if (s.cost != "end" && s.cost != "integral")
-    params.Fail("cost", "must be \"end\" or \"integral\"");
-  s.eval_substeps = static_cast<int>(params.Integer("eval_substeps", s.eval_substeps));
-  if (s.eval_substeps < 1) params.Fail("eval_substeps", "must be >= 1");
-  s.fd_step = params.Number("fd_step", s.fd_step);
-  if (!(s.fd_step > 0)) params.Fail("fd_step", "must be > 0");
-  s.bound = params.Number("bound", s.bound);
-  if (!(s.bound > 0)) params.Fail("bound", "must be > 0");
-  s.initial_step = params.Number("initial_step", s.initial_step);
-  if (!(s.initial_step > 0)) params.Fail("initial_step", "must be > 0");
-  s.xtol_rel = params.Number("xtol_rel", s.xtol_rel);
-  if (!(s.xtol_rel >= 0)) params.Fail("xtol_rel", "must be >= 0");
-  s.ftol_rel = params.Number("ftol_rel", s.ftol_rel);
-  if (!(s.ftol_rel >= 0)) params.Fail("ftol_rel", "must be >= 0");
-  s.max_evals = static_cast<int>(params.Integer("max_evals", s.max_evals));
-  if (s.max_evals < 1) params.Fail("max_evals", "must be >= 1");
-  s.rechoose_ratio = params.Number("rechoose_ratio", s.rechoose_ratio);
-  if (!(s.rechoose_ratio >= 0 && s.rechoose_ratio <= 1))
-    params.Fail("rechoose_ratio", "must be in [0, 1]");
-  for (long j : params.Integers("redundant", {})) s.redundant.push_back(static_cast<int>(j));
-  s.limit_weight = params.Number("limit_weight", s.limit_weight);
-  if (!(s.limit_weight >= 0)) params.Fail("limit_weight", "must be >= 0");
-  s.rest_weight = params.Number("rest_weight", s.rest_weight);
-  if (!(s.rest_weight >= 0)) params.Fail("rest_weight", "must be >= 0");
-  params.Finish();
-  return s;
+const SettingsDeclaration<LocalSettings>& LocalSettings::Declaration() {
+  using S = LocalSettings;
+  std::vector<std::string> algorithms;
+  for (const Algorithm& a : kAlgorithms) algorithms.push_back(a.name);
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("local")
+          .Choice("algorithm", &S::algorithm, algorithms,
+                  "NLopt algorithm; LD_* get forward-difference gradients")
+          .Integer("shape_functions", &S::shape_functions, Closed(2, 8), "",
+                   "m, Ritz shape functions per redundant joint (3: constant jerk, the paper's)")
+          .Enum("continuity", &S::continuity, kContinuityNames,
+                "velocity: the first column of R is the measured qd_r; acceleration: also the "
+                "second, the previous plan's end acceleration")
+          .Rule(
+              [](const S& s) -> std::string {
+                return s.continuity == LocalContinuity::kAcceleration && s.shape_functions < 3
+                           ? "\"acceleration\" fixes two columns of R: needs shape_functions >= 3"
+                           : "";
+              },
+              "\"acceleration\" needs shape_functions >= 3")
+          .Enum("cost", &S::cost, kCostNames,
+                "end: G at the step end (eq. 21, the paper's); integral: trapezoid of G over the step")
+          .Integer("eval_substeps", &S::eval_substeps, AtLeast(1), "",
+                   "coarse rollout ticks per step for the cost")
+          .Number("fd_step", &S::fd_step, Above(0), "relative",
+                  "forward-difference step, scaled by max(1, |x|)")
+          .Number("bound", &S::bound, Above(0), "rad/s^2", "|y| <= bound on the scaled variables")
+          .Number("initial_step", &S::initial_step, Above(0), "rad/s^2",
+                  "derivative-free algorithms' first step")
+          .Number("xtol_rel", &S::xtol_rel, AtLeast(0), "", "NLopt's relative x tolerance")
+          .Number("ftol_rel", &S::ftol_rel, AtLeast(0), "", "NLopt's relative f tolerance")
+          .Integer("max_evals", &S::max_evals, AtLeast(1), "", "NLopt objective calls per step")
+          .Number("rechoose_ratio", &S::rechoose_ratio, Closed(0, 1), "",
+                  "keep the partition while its sigma_min(A_n) >= ratio x the best's")
+          .Integers("redundant", &S::redundant,
+                    "1-based redundant joints; [] = automatic partition (BestPartition on the "
+                    "model at each step)")
+          .Number("limit_weight", &S::limit_weight, AtLeast(0), "N^2 / rad^2",
+                  "penalty on the violation of jnt_range (limited joints only)")
+          .Number("rest_weight", &S::rest_weight, AtLeast(0), "N^2 s^2 / rad^2",
+                  "weight of |qd_r|^2 at the step end (N^2 s^3 / rad^2 with cost = integral); 0 = "
+                  "the paper's method");
+  return declaration;
 }
 
 void LocalPlanner::NloptDeleter::operator()(void* opt) const {
@@ -139,8 +137,8 @@ void LocalPlanner::Reset(const PlannerSetup& setup) {
     throw InputError("local: fewer free joints than task coordinates");
   const int redundancy = static_cast<int>(free_.size() - rows_.size());
   m_ = settings_.shape_functions;
-  integral_ = settings_.cost == "integral";
-  accel_continuity_ = settings_.continuity == "acceleration";
+  integral_ = settings_.cost == LocalCost::kIntegral;
+  accel_continuity_ = settings_.continuity == LocalContinuity::kAcceleration;
   first_free_ = accel_continuity_ ? 2 : 1;
 
   // pinned partition: free joints, no repeats, as many as the redundancy
@@ -444,8 +442,8 @@ std::vector<std::pair<std::string, std::string>> LocalPlanner::Info() const {
                                                 settings_.rechoose_ratio);
   return {{"algorithm", settings_.algorithm},
           {"shape_functions", std::to_string(settings_.shape_functions)},
-          {"cost", settings_.cost},
-          {"continuity", settings_.continuity},
+          {"cost", EnumName(kCostNames, settings_.cost)},
+          {"continuity", EnumName(kContinuityNames, settings_.continuity)},
           {"eval_substeps", std::to_string(settings_.eval_substeps)},
           {"max_evals", std::to_string(settings_.max_evals)},
           {"rest_weight", fmt::format("{}", settings_.rest_weight)},

@@ -93,15 +93,18 @@
 #include "core/reaction_model.h"
 #include "core/redundancy.h"
 #include "core/rollout.h"
-#include "io/params.h"
+#include "core/settings.h"
 
 namespace basereact {
+
+enum class LocalContinuity { kVelocity, kAcceleration };
+enum class LocalCost { kEnd, kIntegral };
 
 struct LocalSettings {
   std::string algorithm = "LD_LBFGS";   // LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
   int shape_functions = 3;              // m >= 2
-  std::string continuity = "velocity";  // velocity | acceleration (needs m >= 3)
-  std::string cost = "end";             // end (eq. 21) | integral
+  LocalContinuity continuity = LocalContinuity::kVelocity;  // acceleration needs m >= 3
+  LocalCost cost = LocalCost::kEnd;     // end (eq. 21) | integral
   int eval_substeps = 4;                // coarse rollout ticks per step for the cost
   double fd_step = 1e-4;                // forward-difference step, scaled by max(1, |x|)
   double bound = 1e3;                   // |y| <= bound (rad/s^2, scaled variables)
@@ -113,7 +116,7 @@ struct LocalSettings {
   double limit_weight = 1e6;    // N^2 / rad^2
   double rest_weight = 0;       // N^2 s^2 / rad^2; 0 = the paper's method
 
-  static LocalSettings Parse(Params& params);
+  static const SettingsDeclaration<LocalSettings>& Declaration();
 };
 
 class LocalPlanner : public Planner {

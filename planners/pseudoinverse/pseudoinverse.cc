@@ -8,12 +8,13 @@
 
 namespace basereact {
 
-PseudoinverseSettings PseudoinverseSettings::Parse(Params& params) {
-  PseudoinverseSettings s;
-  s.null_damping = params.Number("null_damping", s.null_damping);
-  if (s.null_damping < 0) params.Fail("null_damping", "must be >= 0");
-  params.Finish();
-  return s;
+const SettingsDeclaration<PseudoinverseSettings>& PseudoinverseSettings::Declaration() {
+  using S = PseudoinverseSettings;
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("pseudoinverse")
+          .Number("null_damping", &S::null_damping, AtLeast(0), "1/s",
+                  "damping of the self-motion velocity; 0 = the pure minimum-norm acceleration");
+  return declaration;
 }
 
 void PseudoinversePlanner::Reset(const PlannerSetup& setup) {

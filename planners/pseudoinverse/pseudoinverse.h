@@ -14,14 +14,14 @@
 
 #include "core/planner.h"
 #include "core/rollout.h"
-#include "io/params.h"
+#include "core/settings.h"
 
 namespace basereact {
 
 struct PseudoinverseSettings {
   double null_damping = 20;  // 1/s
 
-  static PseudoinverseSettings Parse(Params& params);
+  static const SettingsDeclaration<PseudoinverseSettings>& Declaration();
 };
 
 // The law above for one rollout point: accelerations of all n arm joints (zero off `free`);

@@ -11,20 +11,21 @@
 
 namespace basereact {
 
-RnsSettings RnsSettings::Parse(Params& params) {
-  RnsSettings s;
-  s.damping = params.Number("damping", s.damping);
-  s.gain = params.Number("gain", s.gain);
-  s.rest_fraction = params.Number("rest_fraction", s.rest_fraction);
-  s.rest_boost = params.Number("rest_boost", s.rest_boost);
-  s.rest_rate = params.Number("rest_rate", s.rest_rate);
-  if (s.damping < 0) params.Fail("damping", "must be >= 0");
-  if (s.gain < 0) params.Fail("gain", "must be >= 0");
-  if (s.rest_fraction < 0 || s.rest_fraction > 1) params.Fail("rest_fraction", "must be in [0, 1]");
-  if (s.rest_boost < 0) params.Fail("rest_boost", "must be >= 0");
-  if (s.rest_rate < 0) params.Fail("rest_rate", "must be >= 0");
-  params.Finish();
-  return s;
+const SettingsDeclaration<RnsSettings>& RnsSettings::Declaration() {
+  using S = RnsSettings;
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("rns")
+          .Number("damping", &S::damping, AtLeast(0), "N^2 s^4 / rad^2",
+                  "lambda, weight of the stabilizer; 0 = the pure instantaneous optimum")
+          .Number("gain", &S::gain, AtLeast(0), "1/s",
+                  "k, rate at which the stabilizer damps the self-motion")
+          .Number("rest_fraction", &S::rest_fraction, Closed(0, 1), "",
+                  "share of the maneuver, at its end, over which lambda grows (the rest phase)")
+          .Number("rest_boost", &S::rest_boost, AtLeast(0), "",
+                  "lambda grows to damping * (1 + rest_boost) by the end")
+          .Number("rest_rate", &S::rest_rate, AtLeast(0), "",
+                  "in the rest phase k >= rest_rate / (time to go): the self-motion stops at T");
+  return declaration;
 }
 
 void RnsPlanner::Reset(const PlannerSetup& setup) {

@@ -16,7 +16,7 @@
 // step from 0 to 1, and k(t) >= rest_rate / (T - t), the rate that stops the self-motion at the
 // end T: the redundant motion is brought to rest by the end. damping = 0 is the pure instantaneous
 // optimum, which is short-sighted: it holds G near zero early by building up self-motion that
-// it must pay for later (README, "rns: the trap and the fix").
+// it must pay for later (docs: "rns: the trap and the fix").
 //
 // Closed loop at every tick: each plan is one simulation tick from the measured state. On a
 // floating base A and B include the base's reaction through momentum (dynamics.h), so the path
@@ -31,7 +31,7 @@
 
 #include "core/planner.h"
 #include "core/rollout.h"
-#include "io/params.h"
+#include "core/settings.h"
 
 namespace basereact {
 
@@ -42,7 +42,7 @@ struct RnsSettings {
   double rest_boost = 10.0;    // lambda grows to damping * (1 + rest_boost)
   double rest_rate = 2.0;      // in the rest phase k >= rest_rate / (time to go): stopped at T
 
-  static RnsSettings Parse(Params& params);
+  static const SettingsDeclaration<RnsSettings>& Declaration();
 };
 
 class RnsPlanner : public Planner {

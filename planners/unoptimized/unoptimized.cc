@@ -12,11 +12,14 @@
 
 namespace basereact {
 
-UnoptimizedSettings UnoptimizedSettings::Parse(Params& params) {
-  UnoptimizedSettings s;
-  for (long j : params.Integers("held", {})) s.held.push_back(static_cast<int>(j));
-  params.Finish();
-  return s;
+const SettingsDeclaration<UnoptimizedSettings>& UnoptimizedSettings::Declaration() {
+  using S = UnoptimizedSettings;
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("unoptimized")
+          .Integers("held", &S::held,
+                    "1-based joints held still; [] = the set whose task matrix stays best "
+                    "conditioned over the maneuver (chosen from the model and path)");
+  return declaration;
 }
 
 Eigen::VectorXd UnoptimizedPlanner::Law(const RolloutPoint& point, const std::vector<int>& solving,

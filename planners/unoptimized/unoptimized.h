@@ -16,14 +16,14 @@
 
 #include "core/planner.h"
 #include "core/rollout.h"
-#include "io/params.h"
+#include "core/settings.h"
 
 namespace basereact {
 
 struct UnoptimizedSettings {
   std::vector<int> held;  // 1-based joint numbers; empty = automatic choice
 
-  static UnoptimizedSettings Parse(Params& params);
+  static const SettingsDeclaration<UnoptimizedSettings>& Declaration();
 };
 
 class UnoptimizedPlanner : public Planner {

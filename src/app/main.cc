@@ -46,6 +46,28 @@ int List() {
   return 0;
 }
 
+// `list --settings [NAME]`: every setting of every strategy (or of NAME), from the declarations.
+int ListSettings(const std::string& name, bool markdown) {
+  if (markdown && name.empty()) {
+    std::cout << SettingsDocument();
+    return 0;
+  }
+  std::vector<const PlannerEntry*> entries;
+  if (!name.empty()) {
+    entries.push_back(&FindPlanner(name));
+  } else {
+    for (const PlannerEntry& e : PlannerList()) entries.push_back(&e);
+  }
+  for (const PlannerEntry* e : entries) {
+    if (markdown) {
+      std::cout << "## " << e->name << "\n\n" << SettingsTable(e->settings(), true);
+    } else {
+      std::cout << "[planners." << e->name << "]\n" << SettingsTable(e->settings(), false) << "\n";
+    }
+  }
+  return 0;
+}
+
 
 struct CompareArgs {
   std::string scenarios = "example1,example2,example3,example4,example5,example6";
@@ -201,6 +223,15 @@ int main(int argc, char** argv) {
   plot->add_option("--title", plot_args.title, "title prefix");
   plot->add_flag("--log-cost", plot_args.log_cost, "cost figure on a logarithmic axis");
   CLI::App* list = app.add_subcommand("list", "list built-in scenarios, planners and bases");
+  std::string settings_of;
+  bool settings_markdown = false;
+  CLI::Option* list_settings =
+      list->add_option("--settings", settings_of,
+                       "list every planner's and compensator's settings (or NAME's): default, "
+                       "range, unit, doc")
+          ->expected(0, 1);
+  list->add_flag("--markdown", settings_markdown,
+                 "with --settings: markdown tables (docs/settings.md is this output)");
 
   CompareArgs cmp;
   CLI::App* compare = app.add_subcommand(
@@ -250,6 +281,7 @@ int main(int argc, char** argv) {
   // SIGINT / SIGTERM end runs cleanly (interrupt.h)
   InstallStopHandlers();
   try {
+    if (list->parsed() && list_settings->count()) return ListSettings(settings_of, settings_markdown);
     if (list->parsed()) return List();
     if (compare->parsed()) return Compare(cmp);
     if (bench->parsed()) return Bench(bench_args);

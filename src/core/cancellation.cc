@@ -10,6 +10,17 @@
 
 namespace basereact {
 
+const SettingsDeclaration<CancellationSettings>& CancellationSettings::Declaration() {
+  using S = CancellationSettings;
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("cancellation")
+          .Number("feedback_gain", &S::feedback_gain, Closed(0, 1), "1/tick",
+                  "integral feedback gain k on the measured reaction; 0 = feed-forward only")
+          .Number("mass_error", &S::mass_error, Open(-1, 10), "relative",
+                  "error of every arm link's mass and inertia in the canceller's model");
+  return declaration;
+}
+
 void ReactionCanceller::Reset(const CompensatorSetup& setup, const CancellationSettings& settings) {
   arm_ = setup.arm;
   settings_ = settings;

@@ -27,6 +27,7 @@
 #include "core/compensator.h"
 #include "core/model.h"
 #include "core/reaction_model.h"
+#include "core/settings.h"
 
 namespace basereact {
 
@@ -39,6 +40,9 @@ struct CancellationSettings {
   double home_kp = 0, home_kd = 0;  // 1/s^2, 1/s
   Eigen::VectorXd home;             // n_aux (empty: zeros)
   double thrust_weight = 1e-9;      // mu of the thrusts, relative like pref_weight
+
+  // The keys a scenario sets (feedback_gain, mass_error); the compensators set the rest.
+  static const SettingsDeclaration<CancellationSettings>& Declaration();
 };
 
 class ReactionCanceller {

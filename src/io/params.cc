@@ -25,10 +25,6 @@ std::vector<std::string> SplitList(const std::string& text) {
 Params::Params(const toml::table* table, std::string context)
     : table_(table), context_(std::move(context)) {}
 
-void Params::Fail(const std::string& key, const std::string& problem) const {
-  throw InputError(context_ + ": key '" + key + "': " + problem);
-}
-
 const toml::node* Params::Get(const std::string& key) {
   used_.insert(key);
   if (!table_) return nullptr;
@@ -96,7 +92,11 @@ std::vector<long> Params::Integers(const std::string& key, const std::vector<lon
   return out;
 }
 
-const toml::table* Params::Table(const std::string& key) {
+std::unique_ptr<SettingsSource> Params::Table(const std::string& key) {
+  return std::make_unique<Params>(TomlTable(key), context_ + " " + key);
+}
+
+const toml::table* Params::TomlTable(const std::string& key) {
   const toml::node* n = Get(key);
   if (!n) return nullptr;
   if (!n->is_table()) Fail(key, "expected a table");
@@ -112,6 +112,12 @@ void Params::Finish() const {
     }
   }
   if (!unknown.empty()) throw InputError(context_ + ": unknown key " + unknown);
+}
+
+std::any ParseSettings(const SettingsSchema& schema, const toml::table* table,
+                       const std::string& context) {
+  Params params(table, context);
+  return schema.Parse(params);
 }
 
 }  // namespace basereact

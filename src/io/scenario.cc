@@ -140,35 +140,148 @@ void ParseFloating(Params& p, Scenario* s) {
   p.Finish();
 }
 
-// Each [planners.<name>] table must name a planner and hold only its settings.
-void CheckPlannerTables(const toml::table* planners, const std::string& file) {
-  if (!planners) return;
-  for (const auto& [name, node] : *planners) {
-    std::string n(name.str());
-    const PlannerEntry& entry = FindPlanner(n);
-    if (!node.is_table()) throw InputError(file + ": [planners." + n + "] must be a table");
-    Params settings(node.as_table(), file + ": [planners." + n + "]");
-    if (entry.compensated()) {
-      entry.make_compensated(settings);
-    } else {
-      entry.make(settings);
-    }
-  }
-}
-
 // Settings table of strategy `name` (may be null).
 const toml::table* StrategyTable(const Scenario& s, const std::string& name) {
   const toml::table* planners = s.table["planners"].as_table();
   return planners ? (*planners)[name].as_table() : nullptr;
 }
 
+// The settings of strategy `name` parsed against its declaration from [planners.<name>] (every
+// key absent when there is no such table).
+std::any ParseStrategySettings(const Scenario& s, const std::string& name) {
+  return ParseSettings(FindPlanner(name).settings(), StrategyTable(s, name),
+                       s.file.string() + ": [planners." + name + "]");
+}
+
+// Each [planners.<name>] table must name a strategy and parse against its declaration.
+void CheckPlannerTables(const toml::table* planners, const Scenario& s) {
+  if (!planners) return;
+  for (const auto& [name, node] : *planners) {
+    std::string n(name.str());
+    FindPlanner(n);
+    if (!node.is_table()) throw InputError(s.file.string() + ": [planners." + n + "] must be a table");
+    ParseStrategySettings(s, n);
+  }
+}
+
+// Parsed at load; parsed here for a scenario assembled by hand.
+const std::any& SettingsOf(const Scenario& s, const std::string& name, const std::any& parsed,
+                           std::any* scratch) {
+  if (parsed.has_value()) return parsed;
+  *scratch = ParseStrategySettings(s, name);
+  return *scratch;
+}
+
 CompensatedStrategy MakeCompensated(const Scenario& s) {
-  Params params(StrategyTable(s, s.planner), s.file.string() + ": [planners." + s.planner + "]");
-  return FindPlanner(s.planner).make_compensated(params);
+  std::any scratch;
+  return FindPlanner(s.planner).make_compensated(
+      SettingsOf(s, s.planner, s.strategy_settings, &scratch));
+}
+
+std::unique_ptr<Planner> MakeArmPlanner(const Scenario& s) {
+  std::any scratch;
+  return FindPlanner(s.arm_planner).make(
+      SettingsOf(s, s.arm_planner, s.arm_planner_settings, &scratch));
+}
+
+// ---- LoadScenario's steps ---------------------------------------------------------------------
+
+// The file's table with the overrides applied.
+toml::table ReadScenarioTable(const fs::path& path, const std::vector<std::string>& overrides) {
+  const std::string file = path.string();
+  toml::table table;
+  try {
+    table = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << file << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+        << e.description();
+    throw InputError(msg.str());
+  }
+  for (const std::string& o : overrides) ApplyOverride(&table, o);
+  return table;
+}
+
+// The top-level keys of the scenario itself; model and plan_model as written.
+void ParseTopLevel(Params& top, Scenario* s, std::string* model, std::string* plan_model) {
+  s->description = top.String("description", "");
+  s->arm = top.String("arm", "");
+  s->base = top.String("base", "mounted");
+  s->planner = top.String("planner", "pseudoinverse");
+  *model = top.String("model", "");
+  *plan_model = top.String("plan_model", "");
+  if (s->base != "mounted" && s->base != "floating") top.Fail("base", "mounted or floating");
+}
+
+// The strategy, every [planners.*] table parsed, and for a compensated strategy its arm planner
+// and model variant.
+void ParseStrategy(Params& top, Scenario* s) {
+  const PlannerEntry& strategy = FindPlanner(s->planner);
+  s->compensated = strategy.compensated();
+  CheckPlannerTables(top.TomlTable("planners"), *s);
+  s->strategy_settings = ParseStrategySettings(*s, s->planner);
+  s->arm_planner = s->planner;
+  if (s->compensated) {
+    s->arm_planner = strategy.common(s->strategy_settings).arm_planner;
+    s->variant = strategy.variant(s->strategy_settings);
+    if (s->variant == "thrusters" && s->base != "floating") {
+      throw InputError(s->file.string() +
+                       ": thrusters are modelled on floating bases only (MuJoCo applies no "
+                       "force from a site actuator on a welded base); use base = \"floating\"");
+    }
+    s->arm_planner_settings = ParseStrategySettings(*s, s->arm_planner);
+  } else {
+    s->arm_planner_settings = s->strategy_settings;
+  }
+}
+
+// The MJCF run and, for compensated strategies, the planner's model of the arm alone.
+void ResolveModels(Params& top, const std::string& model, const std::string& plan_model,
+                   Scenario* s) {
+  auto resolve = [&](const std::string& path) {
+    return fs::path(path).is_absolute() ? fs::path(path) : s->file.parent_path() / path;
+  };
+  if (model.empty()) {
+    if (s->arm.empty()) top.Fail("arm", "give arm (model family) or model (an MJCF path)");
+    std::string suffix = s->compensated ? "_" + s->variant : "";
+    s->model = DataDir() / "models" / (s->arm + "_" + s->base + suffix + ".xml");
+  } else {
+    s->model = resolve(model);
+  }
+  if (s->compensated) {
+    if (!plan_model.empty()) {
+      s->plan_model = resolve(plan_model);
+    } else if (!s->arm.empty()) {
+      s->plan_model = DataDir() / "models" / (s->arm + "_mounted.xml");
+    } else {
+      top.Fail("plan_model", "a compensated strategy with an explicit model needs plan_model "
+                             "(the arm alone) or arm");
+    }
+  } else if (!plan_model.empty()) {
+    top.Fail("plan_model", "only compensated strategies (base-actuators, balancing-arm) use it");
+  }
+}
+
+// [initial], [task] (required), [sim], [plan], [control], [floating].
+void ParseSections(Params& top, Scenario* s) {
+  const std::string file = s->file.string();
+  auto section = [&](const char* key, void (*parse)(Params&, Scenario*), bool required) {
+    const toml::table* t = top.TomlTable(key);
+    if (!t && required) top.Fail(key, "missing table");
+    Params p(t, file + ": [" + key + "]");
+    parse(p, s);
+  };
+  section("initial", ParseInitial, true);
+  section("task", ParseTask, true);
+  section("sim", ParseSim, false);
+  section("plan", ParsePlan, false);
+  section("control", ParseControl, false);
+  section("floating", ParseFloating, false);
 }
 
 // A sweep axis from `key = [values]` (context names the source in messages).
-SweepAxis SweepFromNode(const std::string& key, const toml::node& node, const std::string& context) {
+SweepAxis SweepFromNode(const std::string& key, const toml::node& node,
+                        const std::string& context) {
   const toml::array* values = node.as_array();
   if (!values || values->empty()) {
     throw InputError(context + ": '" + key + "' must be a non-empty array of the values to sweep");
@@ -215,82 +328,16 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
   Scenario s;
   s.file = ResolveScenario(name_or_path);
   s.name = s.file.stem().string();
-  const std::string file = s.file.string();
-  try {
-    s.table = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << file << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
-        << e.description();
-    throw InputError(msg.str());
-  }
-  for (const std::string& o : overrides) ApplyOverride(&s.table, o);
-
-  // top level
-  Params top(&s.table, file);
-  s.description = top.String("description", "");
-  s.arm = top.String("arm", "");
-  s.base = top.String("base", "mounted");
-  s.planner = top.String("planner", "pseudoinverse");
-  std::string model = top.String("model", "");
-  std::string plan_model = top.String("plan_model", "");
-  if (s.base != "mounted" && s.base != "floating") top.Fail("base", "mounted or floating");
-  const PlannerEntry& strategy = FindPlanner(s.planner);
-  s.compensated = strategy.compensated();
-  s.arm_planner = s.planner;
-  CheckPlannerTables(top.Table("planners"), file);
-  if (s.compensated) {
-    CompensatedStrategy c = MakeCompensated(s);
-    s.arm_planner = c.common.arm_planner;
-    s.variant = c.variant;
-    if (FindPlanner(s.arm_planner).compensated()) {
-      throw InputError(file + ": [planners." + s.planner + "] arm_planner must be an arm planner, not '" +
-                       s.arm_planner + "'");
-    }
-    if (s.variant == "thrusters" && s.base != "floating") {
-      throw InputError(file + ": thrusters are modelled on floating bases only (MuJoCo applies no "
-                       "force from a site actuator on a welded base); use base = \"floating\"");
-    }
-  }
-  auto resolve = [&](const std::string& path) {
-    return fs::path(path).is_absolute() ? fs::path(path) : s.file.parent_path() / path;
-  };
-  if (model.empty()) {
-    if (s.arm.empty()) top.Fail("arm", "give arm (model family) or model (an MJCF path)");
-    std::string suffix = s.compensated ? "_" + s.variant : "";
-    s.model = DataDir() / "models" / (s.arm + "_" + s.base + suffix + ".xml");
-  } else {
-    s.model = resolve(model);
-  }
-  if (s.compensated) {
-    if (!plan_model.empty()) {
-      s.plan_model = resolve(plan_model);
-    } else if (!s.arm.empty()) {
-      s.plan_model = DataDir() / "models" / (s.arm + "_mounted.xml");
-    } else {
-      top.Fail("plan_model", "a compensated strategy with an explicit model needs plan_model "
-                             "(the arm alone) or arm");
-    }
-  } else if (!plan_model.empty()) {
-    top.Fail("plan_model", "only compensated strategies (base-actuators, balancing-arm) use it");
-  }
-
-  // tables
-  auto table = [&](const char* key, void (*parse)(Params&, Scenario*), bool required) {
-    const toml::table* t = top.Table(key);
-    if (!t && required) top.Fail(key, "missing table");
-    Params p(t, file + ": [" + key + "]");
-    parse(p, &s);
-  };
-  table("initial", ParseInitial, true);
-  table("task", ParseTask, true);
-  table("sim", ParseSim, false);
-  table("plan", ParsePlan, false);
-  table("control", ParseControl, false);
-  table("floating", ParseFloating, false);
-  if (const toml::table* sweep = top.Table("sweep")) {
+  s.table = ReadScenarioTable(s.file, overrides);
+  Params top(&s.table, s.file.string());
+  std::string model, plan_model;
+  ParseTopLevel(top, &s, &model, &plan_model);
+  ParseStrategy(top, &s);
+  ResolveModels(top, model, plan_model, &s);
+  ParseSections(top, &s);
+  if (const toml::table* sweep = top.TomlTable("sweep")) {
     for (const auto& [key, node] : *sweep) {
-      s.sweep.push_back(SweepFromNode(std::string(key.str()), node, file + ": [sweep]"));
+      s.sweep.push_back(SweepFromNode(std::string(key.str()), node, s.file.string() + ": [sweep]"));
     }
   }
   top.Finish();
@@ -431,8 +478,7 @@ std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   }
 
   // the arm planner (the strategy itself, or the one a compensated strategy runs)
-  Params params(StrategyTable(s, s.arm_planner), file + ": [planners." + s.arm_planner + "]");
-  run->planner = FindPlanner(s.arm_planner).make(params);
+  run->planner = MakeArmPlanner(s);
 
   // compensator: its auxiliary joints start where it wants them
   if (s.compensated) {

@@ -1,10 +1,12 @@
 // Scenarios: model + base + task + initial configuration + planner + options, one TOML file
-// each (scenarios/exampleK.toml). Every key is documented in the README ("Scenario files");
+// each (scenarios/exampleK.toml). Every key is documented in docs/ (the planners' settings in
+// docs/settings.md, generated from their declarations);
 // unknown keys are errors; any key can be overridden with KEY=VALUE (dotted keys).
 #ifndef BASEREACT_IO_SCENARIO_H_
 #define BASEREACT_IO_SCENARIO_H_
 
 #include <Eigen/Core>
+#include <any>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -46,6 +48,9 @@ struct Scenario {
   std::string arm_planner;      // == planner for arm planners
   std::string variant;
   std::filesystem::path plan_model;
+  // [planners.<planner>] and [planners.<arm_planner>] parsed against their declarations
+  // (planners.h; the settings struct of each, defaults where a table is absent)
+  std::any strategy_settings, arm_planner_settings;
 
   // [initial]
   std::vector<double> q_deg;        // initial joint angles (deg), or

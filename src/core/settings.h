@@ -1,0 +1,411 @@
+// Settings declared once: every setting of a planner or compensator is one entry of its
+// declaration, with key, type, default (the settings struct's own), range, unit and a one-line
+// doc. Parsing, validation and the error messages come from the declaration, and so do
+// `basereact list --settings` and docs/settings.md. No file format here: a SettingsSource
+// (io/params.h reads TOML) supplies the values.
+//
+// Rules that involve more than one key are attached to the later key and see every key declared
+// before it: a range that depends on another key (DependentRange), a check (Rule), a nested
+// table whose schema depends on another key (Table). Keys are read, range-checked and ruled in
+// declaration order, so the first bad key in that order is the one reported.
+#ifndef BASEREACT_CORE_SETTINGS_H_
+#define BASEREACT_CORE_SETTINGS_H_
+
+#include <fmt/format.h>
+
+#include <any>
+#include <climits>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace basereact {
+
+// Where settings come from: one table of key = value. Getters are called for present keys only
+// and throw InputError naming the key on a value of the wrong type.
+class SettingsSource {
+ public:
+  virtual ~SettingsSource() = default;
+  // Prefix of messages, e.g. "scenarios/example1.toml: [planners.local]".
+  virtual const std::string& context() const = 0;
+  virtual bool Has(const std::string& key) const = 0;
+  virtual double Number(const std::string& key) = 0;  // an integer or a finite float
+  virtual long Integer(const std::string& key) = 0;
+  virtual bool Bool(const std::string& key) = 0;
+  virtual std::string String(const std::string& key) = 0;
+  virtual std::vector<double> Numbers(const std::string& key) = 0;
+  virtual std::vector<long> Integers(const std::string& key) = 0;
+  // The sub-table `key` (error when it is not a table); context "<context> <key>".
+  virtual std::unique_ptr<SettingsSource> Table(const std::string& key) = 0;
+  // Marks `key` as known without reading it.
+  virtual void Accept(const std::string& key) = 0;
+  // Throws InputError listing the keys nothing read or accepted.
+  virtual void Finish() const = 0;
+  // Throws InputError "<context>: key '<key>': <problem>".
+  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;
+};
+
+// A source with every key absent: the defaults.
+class NoSettings : public SettingsSource {
+ public:
+  explicit NoSettings(std::string context) : context_(std::move(context)) {}
+  const std::string& context() const override { return context_; }
+  bool Has(const std::string&) const override { return false; }
+  double Number(const std::string& key) override { Absent(key); }
+  long Integer(const std::string& key) override { Absent(key); }
+  bool Bool(const std::string& key) override { Absent(key); }
+  std::string String(const std::string& key) override { Absent(key); }
+  std::vector<double> Numbers(const std::string& key) override { Absent(key); }
+  std::vector<long> Integers(const std::string& key) override { Absent(key); }
+  std::unique_ptr<SettingsSource> Table(const std::string& key) override { Absent(key); }
+  void Accept(const std::string&) override {}
+  void Finish() const override {}
+
+ private:
+  [[noreturn]] void Absent(const std::string& key) const;
+  std::string context_;
+};
+
+// A closed, open or half-open interval of numbers; infinite ends are unbounded.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+
+  bool Contains(double v) const;
+  // "[0, 1]", "(-1, 10)", ">= 0", "> 0", "<= 5", "any".
+  std::string Text() const;
+};
+inline Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+inline Range Above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
+inline Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
+inline Range Open(double lo, double hi) { return {lo, hi, true, true}; }
+inline Range Any() { return {}; }
+
+// One row of a declaration, as listed and documented.
+struct SettingInfo {
+  std::string key;
+  std::string type;           // number, integer, bool, enum, string, list of numbers, ..., table
+  std::string default_value;  // the struct's default as TOML text, or a note (model-dependent)
+  bool default_is_note = false;
+  std::string range;          // interval, choices, and the rules attached to the key
+  std::string unit;
+  std::string doc;
+};
+
+// The type-free face of a declaration: what the registry, `list` and the docs use.
+class SettingsSchema {
+ public:
+  virtual ~SettingsSchema() = default;
+  virtual const std::string& name() const = 0;
+  virtual std::vector<SettingInfo> Info() const = 0;
+  // Reads every declared key of `source`, checks ranges and rules, rejects unknown keys; the
+  // settings struct, in a std::any. Throws InputError naming the key and its range.
+  virtual std::any Parse(SettingsSource& source) const = 0;
+  // Parse of an empty table.
+  std::any Defaults() const;
+};
+
+// The names of an enum's values, as settings write them.
+template <class E>
+using EnumNames = std::vector<std::pair<E, std::string>>;
+
+// The name of `value` in `names` ("?" when absent).
+template <class E>
+std::string EnumName(const EnumNames<E>& names, E value) {
+  for (const auto& [v, name] : names) {
+    if (v == value) return name;
+  }
+  return "?";
+}
+
+// Why `value` is outside `range` ("must be >= 0", "must be an integer in [2, 8]"), or "".
+std::string RangeProblem(const Range& range, double value, bool integer);
+
+// The settings table of one schema: markdown (docs/settings.md) or plain text (`list`).
+std::string SettingsTable(const SettingsSchema& schema, bool markdown);
+
+// A declaration for the settings struct S, built by chaining one call per key; modifiers
+// (Default, Rule, DependentRange) apply to the key declared last.
+template <class S>
+class SettingsDeclaration : public SettingsSchema {
+ public:
+  using Check = std::function<std::string(const S&)>;  // "" when fine, else the problem
+
+  explicit SettingsDeclaration(std::string name) : name_(std::move(name)) {}
+
+  SettingsDeclaration& Number(const char* key, double S::*member, Range range, const char* unit,
+                              const char* doc) {
+    Add(key, "number", unit, doc,
+        [key, member](S& s, SettingsSource& src) { s.*member = src.Number(key); },
+        [member](const S& s) { return fmt::format("{:g}", s.*member); });
+    last().value = [member](const S& s) { return s.*member; };
+    SetRange(range, false);
+    return *this;
+  }
+
+  SettingsDeclaration& Integer(const char* key, int S::*member, Range range, const char* unit,
+                               const char* doc) {
+    Add(key, "integer", unit, doc,
+        [key, member](S& s, SettingsSource& src) {
+          long v = src.Integer(key);
+          if (v < INT_MIN || v > INT_MAX) src.Fail(key, "out of range");
+          s.*member = static_cast<int>(v);
+        },
+        [member](const S& s) { return std::to_string(s.*member); });
+    last().value = [member](const S& s) { return static_cast<double>(s.*member); };
+    SetRange(range, true);
+    return *this;
+  }
+
+  SettingsDeclaration& Bool(const char* key, bool S::*member, const char* doc) {
+    Add(key, "bool", "", doc, [key, member](S& s, SettingsSource& src) { s.*member = src.Bool(key); },
+        [member](const S& s) { return std::string(s.*member ? "true" : "false"); });
+    return *this;
+  }
+
+  // A typed enum (E may be bool) written as one of `names`.
+  template <class E>
+  SettingsDeclaration& Enum(const char* key, E S::*member, std::vector<std::pair<E, std::string>> names,
+                            const char* doc) {
+    std::string choices = Quoted(names);
+    Add(key, "enum", "", doc,
+        [key, member, names, choices](S& s, SettingsSource& src) {
+          std::string text = src.String(key);
+          for (const auto& [value, name] : names) {
+            if (name == text) {
+              s.*member = value;
+              return;
+            }
+          }
+          src.Fail(key, "must be " + choices + ", not \"" + text + "\"");
+        },
+        [member, names](const S& s) {
+          for (const auto& [value, name] : names) {
+            if (value == s.*member) return "\"" + name + "\"";
+          }
+          return std::string("?");
+        });
+    last().info.range = choices;
+    return *this;
+  }
+
+  // A string among `choices` (kept as text, e.g. an NLopt algorithm name).
+  SettingsDeclaration& Choice(const char* key, std::string S::*member,
+                              std::vector<std::string> choices, const char* doc) {
+    std::string list;
+    for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
+    Add(key, "enum", "", doc,
+        [key, member, choices, list](S& s, SettingsSource& src) {
+          std::string text = src.String(key);
+          for (const std::string& c : choices) {
+            if (c == text) {
+              s.*member = text;
+              return;
+            }
+          }
+          src.Fail(key, "unknown '" + text + "' (choices: " + list + ")");
+        },
+        [member](const S& s) { return "\"" + s.*member + "\""; });
+    last().info.range = list;
+    return *this;
+  }
+
+  // Any string; give its rule with Rule.
+  SettingsDeclaration& String(const char* key, std::string S::*member, const char* doc) {
+    Add(key, "string", "", doc,
+        [key, member](S& s, SettingsSource& src) { s.*member = src.String(key); },
+        [member](const S& s) { return "\"" + s.*member + "\""; });
+    return *this;
+  }
+
+  SettingsDeclaration& Numbers(const char* key, std::vector<double> S::*member, const char* unit,
+                               const char* doc) {
+    Add(key, "list of numbers", unit, doc,
+        [key, member](S& s, SettingsSource& src) { s.*member = src.Numbers(key); },
+        [member](const S& s) { return fmt::format("[{}]", Join(s.*member)); });
+    return *this;
+  }
+
+  SettingsDeclaration& Integers(const char* key, std::vector<int> S::*member, const char* doc) {
+    Add(key, "list of integers", "", doc,
+        [key, member](S& s, SettingsSource& src) {
+          (s.*member).clear();
+          for (long v : src.Integers(key)) {
+            if (v < INT_MIN || v > INT_MAX) src.Fail(key, "out of range");
+            (s.*member).push_back(static_cast<int>(v));
+          }
+        },
+        [member](const S& s) { return fmt::format("[{}]", Join(s.*member)); });
+    return *this;
+  }
+
+  // A nested table parsed against the schema `schema_of` gives for the keys before it (null:
+  // no table allowed, `none` says why). The result lands in `member`, parsed from an empty
+  // table when the key is absent.
+  SettingsDeclaration& Table(const char* key, std::any S::*member,
+                             std::function<const SettingsSchema*(const S&)> schema_of,
+                             const char* none, const char* range, const char* doc) {
+    Add(key, "table", "", doc,
+        [key, member, schema_of, none](S& s, SettingsSource& src) {
+          const SettingsSchema* schema = schema_of(s);
+          if (!schema) {
+            if (src.Has(key)) src.Fail(key, none);
+            s.*member = std::any();
+            return;
+          }
+          if (src.Has(key)) {
+            s.*member = schema->Parse(*src.Table(key));
+          } else {
+            NoSettings empty(src.context() + " " + key);
+            s.*member = schema->Parse(empty);
+          }
+        },
+        [](const S&) { return std::string("{}"); });
+    last().always_read = true;
+    last().info.range = range;
+    return *this;
+  }
+
+  // The keys of `inner`, stored in s.*member (settings shared by several strategies).
+  template <class T>
+  SettingsDeclaration& Include(T S::*member, const SettingsDeclaration<T>& inner) {
+    for (const auto& e : inner.entries_) {
+      Entry wrapped;
+      wrapped.info = e.info;
+      wrapped.always_read = e.always_read;
+      auto read = e.read;
+      auto show = e.show;
+      wrapped.read = [member, read](S& s, SettingsSource& src) { read(s.*member, src); };
+      wrapped.show = [member, show](const S& s) { return show(s.*member); };
+      for (const auto& check : e.checks) {
+        wrapped.checks.push_back([member, check](const S& s) { return check(s.*member); });
+      }
+      entries_.push_back(std::move(wrapped));
+    }
+    return *this;
+  }
+
+  // The default shown in the docs when it is not the struct's (e.g. chosen from the model).
+  SettingsDeclaration& Default(const char* text) {
+    last().default_note = text;
+    return *this;
+  }
+
+  // A rule checked after the key is read; `doc` is appended to its range.
+  SettingsDeclaration& Rule(Check check, const char* doc) {
+    last().checks.push_back(std::move(check));
+    Append(doc);
+    return *this;
+  }
+
+  // Replaces the key's range by one that depends on the keys before it, described by `doc`.
+  SettingsDeclaration& DependentRange(std::function<Range(const S&)> range, const char* doc) {
+    Entry& e = last();
+    e.checks.erase(e.checks.begin());  // the static range is always the first check
+    const bool integer = e.info.type == "integer";
+    e.checks.insert(e.checks.begin(), RangeCheck(std::move(range), e.value, integer));
+    e.info.range = doc;
+    return *this;
+  }
+
+  const std::string& name() const override { return name_; }
+
+  std::vector<SettingInfo> Info() const override {
+    const S defaults{};
+    std::vector<SettingInfo> out;
+    for (const Entry& e : entries_) {
+      SettingInfo info = e.info;
+      info.default_value = e.default_note.empty() ? e.show(defaults) : e.default_note;
+      info.default_is_note = !e.default_note.empty();
+      out.push_back(info);
+    }
+    return out;
+  }
+
+  std::any Parse(SettingsSource& source) const override { return ParseTyped(source); }
+
+  S ParseTyped(SettingsSource& source) const {
+    S s{};
+    for (const Entry& e : entries_) {
+      if (e.always_read || source.Has(e.info.key)) e.read(s, source);
+      for (const Check& check : e.checks) {
+        std::string problem = check(s);
+        if (!problem.empty()) source.Fail(e.info.key, problem);
+      }
+    }
+    source.Finish();
+    return s;
+  }
+
+ private:
+  template <class U>
+  friend class SettingsDeclaration;
+
+  struct Entry {
+    SettingInfo info;
+    std::string default_note;
+    bool always_read = false;
+    std::function<void(S&, SettingsSource&)> read;
+    std::function<std::string(const S&)> show;
+    std::function<double(const S&)> value;  // numbers and integers: the member's value
+    std::vector<Check> checks;
+  };
+
+  template <class V>
+  static std::string Join(const std::vector<V>& values) {
+    std::string out;
+    for (const V& v : values) out += (out.empty() ? "" : ", ") + fmt::format("{:g}", static_cast<double>(v));
+    return out;
+  }
+
+  template <class E>
+  static std::string Quoted(const std::vector<std::pair<E, std::string>>& names) {
+    std::string out;
+    for (size_t i = 0; i < names.size(); ++i) {
+      out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("\"" + names[i].second + "\"");
+    }
+    return out;
+  }
+
+  static Check RangeCheck(std::function<Range(const S&)> range_of,
+                          std::function<double(const S&)> value, bool integer) {
+    return [range_of, value, integer](const S& s) -> std::string {
+      return RangeProblem(range_of(s), value(s), integer);
+    };
+  }
+
+  void Add(const char* key, const char* type, const char* unit, const char* doc,
+           std::function<void(S&, SettingsSource&)> read, std::function<std::string(const S&)> show) {
+    Entry e;
+    e.info.key = key;
+    e.info.type = type;
+    e.info.unit = unit;
+    e.info.doc = doc;
+    e.read = std::move(read);
+    e.show = std::move(show);
+    entries_.push_back(std::move(e));
+  }
+
+  void SetRange(Range range, bool integer) {
+    last().info.range = range.Text();
+    last().checks.push_back(RangeCheck([range](const S&) { return range; }, last().value, integer));
+  }
+
+  void Append(const char* doc) {
+    std::string& range = last().info.range;
+    range += (range.empty() ? "" : "; ") + std::string(doc);
+  }
+
+  Entry& last() { return entries_.back(); }
+
+  std::string name_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_SETTINGS_H_
