@@ -30,15 +30,13 @@ PlannerEntry ArmPlanner(const char* name, const char* summary,
 // An arm planner P whose constructor takes its settings S.
 template <class P, class S>
 PlannerEntry ArmPlanner(const char* name, const char* summary) {
-  return ArmPlanner<S>(name, summary, [](const S& s) -> std::unique_ptr<Planner> {
-    return std::make_unique<P>(s);
-  });
+  return ArmPlanner<S>(
+      name, summary, [](const S& s) -> std::unique_ptr<Planner> { return std::make_unique<P>(s); });
 }
 
 // A compensated strategy: compensator C with settings S (S::common shared, S::Variant()).
 template <class C, class S>
-PlannerEntry Compensated(const char* name, const char* summary,
-                         std::string (*variant)(const S&)) {
+PlannerEntry Compensated(const char* name, const char* summary, std::string (*variant)(const S&)) {
   PlannerEntry e{name, summary, &Schema<S>, nullptr, nullptr, nullptr, nullptr};
   e.common = [](const std::any& s) { return std::any_cast<const S&>(s).common; };
   e.variant = [variant](const std::any& s) { return variant(std::any_cast<const S&>(s)); };
@@ -57,35 +55,35 @@ PlannerEntry Compensated(const char* name, const char* summary,
 
 const std::vector<PlannerEntry>& PlannerList() {
   static const std::vector<PlannerEntry> list = {
-        ArmPlanner<UnoptimizedPlanner, UnoptimizedSettings>(
-            "unoptimized",
-            "paper's non-optimal comparison: redundant joints held, the rest solve the path"),
-        ArmPlanner<PseudoinversePlanner, PseudoinverseSettings>(
-            "pseudoinverse", "minimum-norm joint accelerations (Moore-Penrose), self-motion damped"),
-        ArmPlanner<LocalPlanner, LocalSettings>(
-            "local",
-            "paper's local optimization (Sec. IV.B): Ritz redundant motion, least G at step ends"),
-        ArmPlanner<RnsPlanner, RnsSettings>(
-            "rns",
-            "analytic local optimum at every tick: least base reaction on the path, self-motion "
-            "damped"),
-        ArmPlanner<HorizonPlanner, HorizonSettings>(
-            "horizon",
-            "receding horizon: redundant motion minimizing the predicted integral of G to the end"),
-        ArmPlanner<GlobalSettings>(
-            "global",
-            "paper Sec. IV.A: the whole maneuver's redundant motion (B-splines) minimizing the "
-            "integral of G, once",
-            &MakeGlobalPlanner),
-        Compensated<BaseActuatorsCompensator, BaseActuatorsSettings>(
-            "base-actuators",
-            "paper Sec. III: reaction wheels + proof masses (or thrusters) cancel the arm's "
-            "reaction",
-            [](const BaseActuatorsSettings& s) { return s.Variant(); }),
-        Compensated<BalancingArmCompensator, BalancingArmSettings>(
-            "balancing-arm",
-            "paper Sec. III, Fig. 1: a counter-arm on the base cancels the arm's reaction",
-            [](const BalancingArmSettings&) { return std::string("balancing"); }),
+      ArmPlanner<UnoptimizedPlanner, UnoptimizedSettings>(
+          "unoptimized",
+          "paper's non-optimal comparison: redundant joints held, the rest solve the path"),
+      ArmPlanner<PseudoinversePlanner, PseudoinverseSettings>(
+          "pseudoinverse", "minimum-norm joint accelerations (Moore-Penrose), self-motion damped"),
+      ArmPlanner<LocalPlanner, LocalSettings>(
+          "local",
+          "paper's local optimization (Sec. IV.B): Ritz redundant motion, least G at step ends"),
+      ArmPlanner<RnsPlanner, RnsSettings>(
+          "rns",
+          "analytic local optimum at every tick: least base reaction on the path, self-motion "
+          "damped"),
+      ArmPlanner<HorizonPlanner, HorizonSettings>(
+          "horizon",
+          "receding horizon: redundant motion minimizing the predicted integral of G to the end"),
+      ArmPlanner<GlobalSettings>(
+          "global",
+          "paper Sec. IV.A: the whole maneuver's redundant motion (B-splines) minimizing the "
+          "integral of G, once",
+          &MakeGlobalPlanner),
+      Compensated<BaseActuatorsCompensator, BaseActuatorsSettings>(
+          "base-actuators",
+          "paper Sec. III: reaction wheels + proof masses (or thrusters) cancel the arm's "
+          "reaction",
+          [](const BaseActuatorsSettings& s) { return s.Variant(); }),
+      Compensated<BalancingArmCompensator, BalancingArmSettings>(
+          "balancing-arm",
+          "paper Sec. III, Fig. 1: a counter-arm on the base cancels the arm's reaction",
+          [](const BalancingArmSettings&) { return std::string("balancing"); }),
   };
   return list;
 }
@@ -97,6 +95,29 @@ const PlannerEntry& FindPlanner(const std::string& name) {
     known += (known.empty() ? "" : ", ") + e.name;
   }
   throw InputError("unknown planner '" + name + "' (known: " + known + ")");
+}
+
+const StrategySettings& FindStrategySettings(const std::string& name) {
+  static const std::vector<StrategySettings> list = [] {
+    std::vector<StrategySettings> out;
+    for (const PlannerEntry& e : PlannerList()) {
+      StrategySettings s;
+      s.name = e.name;
+      s.schema = &e.settings();
+      s.compensated = e.compensated();
+      if (e.compensated()) {
+        s.arm_planner = [common = e.common](const std::any& a) { return common(a).arm_planner; };
+        s.variant = e.variant;
+      }
+      out.push_back(std::move(s));
+    }
+    return out;
+  }();
+  const PlannerEntry& entry = FindPlanner(name);  // the error listing the known names
+  for (const StrategySettings& s : list) {
+    if (s.name == entry.name) return s;
+  }
+  throw InputError("unknown planner '" + name + "'");
 }
 
 std::string SettingsDocument() {

@@ -14,6 +14,7 @@
 
 #include "core/planner.h"
 #include "core/settings.h"
+#include "core/strategies.h"
 #include "planners/compensated.h"
 
 namespace basereact {
@@ -41,6 +42,8 @@ const std::vector<PlannerEntry>& PlannerList();
 
 // The entry named `name`; throws InputError listing the known names otherwise.
 const PlannerEntry& FindPlanner(const std::string& name);
+
+// FindStrategySettings (core/strategies.h) is defined in planners.cc from this list.
 
 // docs/settings.md: every strategy's settings table, from the declarations.
 std::string SettingsDocument();

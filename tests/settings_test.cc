@@ -1,5 +1,7 @@
 // Settings declared once (core/settings.h): parsing, validation and messages come from the
 // declaration; every strategy's settings are listed; docs/settings.md is generated from them.
+#include "core/settings.h"
+
 #include <gtest/gtest.h>
 
 #include <any>
@@ -9,7 +11,6 @@
 #include <string>
 
 #include "core/errors.h"
-#include "core/settings.h"
 #include "io/params.h"
 #include "io/scenario.h"
 #include "planners/balancing_arm/balancing_arm.h"
@@ -29,8 +30,8 @@ enum class Colour { kRed, kGreen };
 struct Inner {
   double gain = 0.5;
   static const SettingsDeclaration<Inner>& Declaration() {
-    static const SettingsDeclaration<Inner> d =
-        SettingsDeclaration<Inner>("inner").Number("gain", &Inner::gain, Closed(0, 1), "", "a gain");
+    static const SettingsDeclaration<Inner> d = SettingsDeclaration<Inner>("inner").Number(
+        "gain", &Inner::gain, Closed(0, 1), "", "a gain");
     return d;
   }
 };
@@ -55,9 +56,13 @@ const SettingsDeclaration<Toy>& ToyDeclaration() {
           .Number("weight", &Toy::weight, AtLeast(0), "kg", "a weight")
           .Integer("count", &Toy::count, Closed(1, 5), "", "a count")
           .Bool("flag", &Toy::flag, "a flag")
-          .Enum("colour", &Toy::colour, {{Colour::kRed, "red"}, {Colour::kGreen, "green"}}, "a colour")
-          .Rule([](const Toy& t) { return t.colour == Colour::kGreen && t.count < 2 ? "green needs count >= 2" : ""; },
-                "green needs count >= 2")
+          .Enum("colour", &Toy::colour, {{Colour::kRed, "red"}, {Colour::kGreen, "green"}},
+                "a colour")
+          .Rule(
+              [](const Toy& t) {
+                return t.colour == Colour::kGreen && t.count < 2 ? "green needs count >= 2" : "";
+              },
+              "green needs count >= 2")
           .Choice("algorithm", &Toy::algorithm, {"A", "B"}, "an algorithm")
           .Integers("joints", &Toy::joints, "joints")
           .Numbers("angles", &Toy::angles, "deg", "angles")
@@ -186,11 +191,11 @@ TEST(SettingsTest, StrategiesParseToTypedSettings) {
   EXPECT_EQ(global.mode, GlobalMode::kFreePath);
   EXPECT_EQ(std::any_cast<const RnsSettings&>(global.warm_settings).damping, 2);
 
-  Scenario c = LoadScenario("example1", {"planner=base-actuators", "base=floating",
-                                         "planners.base-actuators.devices=\"thrusters\"",
-                                         "planners.base-actuators.arm_planner=\"rns\"",
-                                         "planners.base-actuators.feedback_gain=0.25",
-                                         "planners.rns.gain=5"});
+  Scenario c = LoadScenario(
+      "example1",
+      {"planner=base-actuators", "base=floating", "planners.base-actuators.devices=\"thrusters\"",
+       "planners.base-actuators.arm_planner=\"rns\"", "planners.base-actuators.feedback_gain=0.25",
+       "planners.rns.gain=5"});
   const auto& ba = std::any_cast<const BaseActuatorsSettings&>(c.strategy_settings);
   EXPECT_EQ(ba.devices, BaseDevices::kThrusters);
   EXPECT_EQ(ba.common.cancel.feedback_gain, 0.25);
@@ -208,9 +213,10 @@ TEST(SettingsTest, CompensatedRulesComeFromTheDeclaration) {
     }
     return std::string();
   };
-  EXPECT_NE(message({"planner=balancing-arm", "planners.balancing-arm.arm_planner=\"base-actuators\""})
-                .find("key 'arm_planner': must be an arm planner"),
-            std::string::npos);
+  EXPECT_NE(
+      message({"planner=balancing-arm", "planners.balancing-arm.arm_planner=\"base-actuators\""})
+          .find("key 'arm_planner': must be an arm planner"),
+      std::string::npos);
   EXPECT_NE(message({"planner=balancing-arm", "planners.balancing-arm.on_saturation=\"halt\""})
                 .find("key 'on_saturation': must be \"continue\" or \"stop\""),
             std::string::npos);

@@ -81,7 +81,8 @@ const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
           .Enum("mode", &S::mode, kModeNames,
                 "path: the path specified (the paper's (a)); free_path: only its end points, the "
                 "path offsets searched too (b)")
-          .Integer("intervals", &S::intervals, Closed(2, 64), "", "S, B-spline intervals over the maneuver")
+          .Integer("intervals", &S::intervals, Closed(2, 64), "",
+                   "S, B-spline intervals over the maneuver")
           .DependentRange(
               [](const S& s) { return Closed(s.mode == GlobalMode::kFreePath ? 4 : 2, 64); },
               "[2, 64]; [4, 64] with mode = \"free_path\"")
@@ -137,7 +138,9 @@ const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
 
 std::unique_ptr<Planner> MakeGlobalPlanner(const GlobalSettings& settings) {
   std::unique_ptr<Planner> warm;
-  if (settings.warm_start != "none") warm = FindPlanner(settings.warm_start).make(settings.warm_settings);
+  if (settings.warm_start != "none") {
+    warm = FindPlanner(settings.warm_start).make(settings.warm_settings);
+  }
   return std::make_unique<GlobalPlanner>(settings, std::move(warm));
 }
 

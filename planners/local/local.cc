@@ -95,7 +95,8 @@ const SettingsDeclaration<LocalSettings>& LocalSettings::Declaration() {
               },
               "\"acceleration\" needs shape_functions >= 3")
           .Enum("cost", &S::cost, kCostNames,
-                "end: G at the step end (eq. 21, the paper's); integral: trapezoid of G over the step")
+                "end: G at the step end (eq. 21, the paper's); integral: trapezoid of G over the "
+                "step")
           .Integer("eval_substeps", &S::eval_substeps, AtLeast(1), "",
                    "coarse rollout ticks per step for the cost")
           .Number("fd_step", &S::fd_step, Above(0), "relative",

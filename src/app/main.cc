@@ -281,7 +281,9 @@ int main(int argc, char** argv) {
   // SIGINT / SIGTERM end runs cleanly (interrupt.h)
   InstallStopHandlers();
   try {
-    if (list->parsed() && list_settings->count()) return ListSettings(settings_of, settings_markdown);
+    if (list->parsed() && list_settings->count()) {
+      return ListSettings(settings_of, settings_markdown);
+    }
     if (list->parsed()) return List();
     if (compare->parsed()) return Compare(cmp);
     if (bench->parsed()) return Bench(bench_args);

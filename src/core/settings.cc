@@ -64,8 +64,8 @@ std::string SettingsTable(const SettingsSchema& schema, bool markdown) {
     for (const SettingInfo& s : info) {
       const std::string value =
           s.default_is_note ? Cell(s.default_value) : "`" + Cell(s.default_value) + "`";
-      out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", s.key, s.type, value,
-                         Cell(s.range), Cell(s.unit), Cell(s.doc));
+      out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", s.key, s.type, value, Cell(s.range),
+                         Cell(s.unit), Cell(s.doc));
     }
     return out;
   }

@@ -79,7 +79,9 @@ struct Range {
   // "[0, 1]", "(-1, 10)", ">= 0", "> 0", "<= 5", "any".
   std::string Text() const;
 };
-inline Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+inline Range AtLeast(double lo) {
+  return {lo, std::numeric_limits<double>::infinity(), false, false};
+}
 inline Range Above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
 inline Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
 inline Range Open(double lo, double hi) { return {lo, hi, true, true}; }
@@ -91,7 +93,7 @@ struct SettingInfo {
   std::string type;           // number, integer, bool, enum, string, list of numbers, ..., table
   std::string default_value;  // the struct's default as TOML text, or a note (model-dependent)
   bool default_is_note = false;
-  std::string range;          // interval, choices, and the rules attached to the key
+  std::string range;  // interval, choices, and the rules attached to the key
   std::string unit;
   std::string doc;
 };
@@ -139,7 +141,8 @@ class SettingsDeclaration : public SettingsSchema {
 
   SettingsDeclaration& Number(const char* key, double S::*member, Range range, const char* unit,
                               const char* doc) {
-    Add(key, "number", unit, doc,
+    Add(
+        key, "number", unit, doc,
         [key, member](S& s, SettingsSource& src) { s.*member = src.Number(key); },
         [member](const S& s) { return fmt::format("{:g}", s.*member); });
     last().value = [member](const S& s) { return s.*member; };
@@ -149,7 +152,8 @@ class SettingsDeclaration : public SettingsSchema {
 
   SettingsDeclaration& Integer(const char* key, int S::*member, Range range, const char* unit,
                                const char* doc) {
-    Add(key, "integer", unit, doc,
+    Add(
+        key, "integer", unit, doc,
         [key, member](S& s, SettingsSource& src) {
           long v = src.Integer(key);
           if (v < INT_MIN || v > INT_MAX) src.Fail(key, "out of range");
@@ -162,17 +166,20 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   SettingsDeclaration& Bool(const char* key, bool S::*member, const char* doc) {
-    Add(key, "bool", "", doc, [key, member](S& s, SettingsSource& src) { s.*member = src.Bool(key); },
+    Add(
+        key, "bool", "", doc,
+        [key, member](S& s, SettingsSource& src) { s.*member = src.Bool(key); },
         [member](const S& s) { return std::string(s.*member ? "true" : "false"); });
     return *this;
   }
 
   // A typed enum (E may be bool) written as one of `names`.
   template <class E>
-  SettingsDeclaration& Enum(const char* key, E S::*member, std::vector<std::pair<E, std::string>> names,
-                            const char* doc) {
+  SettingsDeclaration& Enum(const char* key, E S::*member,
+                            std::vector<std::pair<E, std::string>> names, const char* doc) {
     std::string choices = Quoted(names);
-    Add(key, "enum", "", doc,
+    Add(
+        key, "enum", "", doc,
         [key, member, names, choices](S& s, SettingsSource& src) {
           std::string text = src.String(key);
           for (const auto& [value, name] : names) {
@@ -198,7 +205,8 @@ class SettingsDeclaration : public SettingsSchema {
                               std::vector<std::string> choices, const char* doc) {
     std::string list;
     for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
-    Add(key, "enum", "", doc,
+    Add(
+        key, "enum", "", doc,
         [key, member, choices, list](S& s, SettingsSource& src) {
           std::string text = src.String(key);
           for (const std::string& c : choices) {
@@ -216,7 +224,8 @@ class SettingsDeclaration : public SettingsSchema {
 
   // Any string; give its rule with Rule.
   SettingsDeclaration& String(const char* key, std::string S::*member, const char* doc) {
-    Add(key, "string", "", doc,
+    Add(
+        key, "string", "", doc,
         [key, member](S& s, SettingsSource& src) { s.*member = src.String(key); },
         [member](const S& s) { return "\"" + s.*member + "\""; });
     return *this;
@@ -224,14 +233,16 @@ class SettingsDeclaration : public SettingsSchema {
 
   SettingsDeclaration& Numbers(const char* key, std::vector<double> S::*member, const char* unit,
                                const char* doc) {
-    Add(key, "list of numbers", unit, doc,
+    Add(
+        key, "list of numbers", unit, doc,
         [key, member](S& s, SettingsSource& src) { s.*member = src.Numbers(key); },
         [member](const S& s) { return fmt::format("[{}]", Join(s.*member)); });
     return *this;
   }
 
   SettingsDeclaration& Integers(const char* key, std::vector<int> S::*member, const char* doc) {
-    Add(key, "list of integers", "", doc,
+    Add(
+        key, "list of integers", "", doc,
         [key, member](S& s, SettingsSource& src) {
           (s.*member).clear();
           for (long v : src.Integers(key)) {
@@ -249,7 +260,8 @@ class SettingsDeclaration : public SettingsSchema {
   SettingsDeclaration& Table(const char* key, std::any S::*member,
                              std::function<const SettingsSchema*(const S&)> schema_of,
                              const char* none, const char* range, const char* doc) {
-    Add(key, "table", "", doc,
+    Add(
+        key, "table", "", doc,
         [key, member, schema_of, none](S& s, SettingsSource& src) {
           const SettingsSchema* schema = schema_of(s);
           if (!schema) {
@@ -358,7 +370,8 @@ class SettingsDeclaration : public SettingsSchema {
   template <class V>
   static std::string Join(const std::vector<V>& values) {
     std::string out;
-    for (const V& v : values) out += (out.empty() ? "" : ", ") + fmt::format("{:g}", static_cast<double>(v));
+    for (const V& v : values)
+      out += (out.empty() ? "" : ", ") + fmt::format("{:g}", static_cast<double>(v));
     return out;
   }
 
@@ -366,7 +379,10 @@ class SettingsDeclaration : public SettingsSchema {
   static std::string Quoted(const std::vector<std::pair<E, std::string>>& names) {
     std::string out;
     for (size_t i = 0; i < names.size(); ++i) {
-      out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("\"" + names[i].second + "\"");
+      out += (i == 0                  ? ""
+              : i + 1 == names.size() ? " or "
+                                      : ", ") +
+             ("\"" + names[i].second + "\"");
     }
     return out;
   }
@@ -379,7 +395,8 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   void Add(const char* key, const char* type, const char* unit, const char* doc,
-           std::function<void(S&, SettingsSource&)> read, std::function<std::string(const S&)> show) {
+           std::function<void(S&, SettingsSource&)> read,
+           std::function<std::string(const S&)> show) {
     Entry e;
     e.info.key = key;
     e.info.type = type;

@@ -8,8 +8,9 @@
 #include "core/build_info.h"
 #include "core/errors.h"
 #include "core/rotation.h"
+#include "core/strategies.h"
 #include "io/params.h"
-#include "planners/planners.h"
+#include "planners/planners.h"  // PrepareRun only (run assembly): the parser uses core/strategies.h
 
 namespace basereact {
 namespace {
@@ -149,7 +150,7 @@ const toml::table* StrategyTable(const Scenario& s, const std::string& name) {
 // The settings of strategy `name` parsed against its declaration from [planners.<name>] (every
 // key absent when there is no such table).
 std::any ParseStrategySettings(const Scenario& s, const std::string& name) {
-  return ParseSettings(FindPlanner(name).settings(), StrategyTable(s, name),
+  return ParseSettings(*FindStrategySettings(name).schema, StrategyTable(s, name),
                        s.file.string() + ": [planners." + name + "]");
 }
 
@@ -158,30 +159,12 @@ void CheckPlannerTables(const toml::table* planners, const Scenario& s) {
   if (!planners) return;
   for (const auto& [name, node] : *planners) {
     std::string n(name.str());
-    FindPlanner(n);
-    if (!node.is_table()) throw InputError(s.file.string() + ": [planners." + n + "] must be a table");
+    FindStrategySettings(n);
+    if (!node.is_table()) {
+      throw InputError(s.file.string() + ": [planners." + n + "] must be a table");
+    }
     ParseStrategySettings(s, n);
   }
-}
-
-// Parsed at load; parsed here for a scenario assembled by hand.
-const std::any& SettingsOf(const Scenario& s, const std::string& name, const std::any& parsed,
-                           std::any* scratch) {
-  if (parsed.has_value()) return parsed;
-  *scratch = ParseStrategySettings(s, name);
-  return *scratch;
-}
-
-CompensatedStrategy MakeCompensated(const Scenario& s) {
-  std::any scratch;
-  return FindPlanner(s.planner).make_compensated(
-      SettingsOf(s, s.planner, s.strategy_settings, &scratch));
-}
-
-std::unique_ptr<Planner> MakeArmPlanner(const Scenario& s) {
-  std::any scratch;
-  return FindPlanner(s.arm_planner).make(
-      SettingsOf(s, s.arm_planner, s.arm_planner_settings, &scratch));
 }
 
 // ---- LoadScenario's steps ---------------------------------------------------------------------
@@ -216,13 +199,13 @@ void ParseTopLevel(Params& top, Scenario* s, std::string* model, std::string* pl
 // The strategy, every [planners.*] table parsed, and for a compensated strategy its arm planner
 // and model variant.
 void ParseStrategy(Params& top, Scenario* s) {
-  const PlannerEntry& strategy = FindPlanner(s->planner);
-  s->compensated = strategy.compensated();
+  const StrategySettings& strategy = FindStrategySettings(s->planner);
+  s->compensated = strategy.compensated;
   CheckPlannerTables(top.TomlTable("planners"), *s);
   s->strategy_settings = ParseStrategySettings(*s, s->planner);
   s->arm_planner = s->planner;
   if (s->compensated) {
-    s->arm_planner = strategy.common(s->strategy_settings).arm_planner;
+    s->arm_planner = strategy.arm_planner(s->strategy_settings);
     s->variant = strategy.variant(s->strategy_settings);
     if (s->variant == "thrusters" && s->base != "floating") {
       throw InputError(s->file.string() +
@@ -355,6 +338,31 @@ SweepAxis ParseSweepAxis(const std::string& text) {
   }
   return SweepFromNode(text.substr(0, eq), *parsed.get("v"), "--sweep");
 }
+
+// ---- run assembly (moves with PrepareRun to the layer above io and planners) -------------------
+namespace {
+
+// Parsed at load; parsed here for a scenario assembled by hand.
+const std::any& SettingsOf(const Scenario& s, const std::string& name, const std::any& parsed,
+                           std::any* scratch) {
+  if (parsed.has_value()) return parsed;
+  *scratch = ParseStrategySettings(s, name);
+  return *scratch;
+}
+
+CompensatedStrategy MakeCompensated(const Scenario& s) {
+  std::any scratch;
+  return FindPlanner(s.planner).make_compensated(
+      SettingsOf(s, s.planner, s.strategy_settings, &scratch));
+}
+
+std::unique_ptr<Planner> MakeArmPlanner(const Scenario& s) {
+  std::any scratch;
+  return FindPlanner(s.arm_planner).make(
+      SettingsOf(s, s.arm_planner, s.arm_planner_settings, &scratch));
+}
+
+}  // namespace
 
 std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
   auto run = std::make_unique<PreparedRun>();

@@ -1,0 +1,30 @@
+// The strategies a scenario may name, as the scenario parser (io/scenario.h) sees them: the
+// declaration of each one's settings and, for compensated strategies, what their parsed settings
+// choose before anything is built. The registry (planners/planners.cc) defines
+// FindStrategySettings, so that parsing needs no planner header.
+#ifndef BASEREACT_CORE_STRATEGIES_H_
+#define BASEREACT_CORE_STRATEGIES_H_
+
+#include <any>
+#include <functional>
+#include <string>
+
+#include "core/settings.h"
+
+namespace basereact {
+
+struct StrategySettings {
+  std::string name;
+  const SettingsSchema* schema = nullptr;  // [planners.<name>]
+  bool compensated = false;
+  // compensated strategies: the arm planner and the model variant (models/*_<variant>.xml)
+  // their parsed settings choose
+  std::function<std::string(const std::any& settings)> arm_planner, variant;
+};
+
+// The strategy named `name`; throws InputError listing the known names otherwise.
+const StrategySettings& FindStrategySettings(const std::string& name);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_CORE_STRATEGIES_H_
