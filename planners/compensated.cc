@@ -9,7 +9,9 @@ const SettingsDeclaration<CompensatedSettings>& CompensatedSettings::Declaration
   using S = CompensatedSettings;
   static const SettingsDeclaration<S> declaration =
       SettingsDeclaration<S>("compensated")
-          .String("arm_planner", &S::arm_planner, "the arm planner run for the arm, by name")
+          .String("arm_planner", &S::arm_planner,
+                  "the arm planner run for the arm, by name; its settings are its own table "
+                  "[planners.<arm_planner>]")
           .Rule(
               [](const S& s) -> std::string {
                 try {
