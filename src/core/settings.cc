@@ -43,12 +43,16 @@ std::any SettingsSchema::Defaults() const {
 
 namespace {
 
-// Markdown table cells: pipes escaped.
+// Markdown table cells: pipes escaped, '<' written as an entity (no HTML tags).
 std::string Cell(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '|') out += "\\";
-    out += c;
+    if (c == '|')
+      out += "\\|";
+    else if (c == '<')
+      out += "&lt;";
+    else
+      out += c;
   }
   return out;
 }
