@@ -39,10 +39,11 @@ if(BASEREACT_SANITIZE)
   add_link_options(-fsanitize=${BASEREACT_SANITIZE})
 endif()
 
-# ---- core library: src/core, src/io, planners --------------------------------
+# ---- core library: src/core, src/io, src/optim, planners --------------------------------
 file(GLOB BASEREACT_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/core/*.cc
   ${CMAKE_SOURCE_DIR}/src/io/*.cc
+  ${CMAKE_SOURCE_DIR}/src/optim/*.cc
   ${CMAKE_SOURCE_DIR}/planners/*.cc
   ${CMAKE_SOURCE_DIR}/planners/*/*.cc)
 configure_file(${CMAKE_SOURCE_DIR}/src/core/build_info.cc.in ${CMAKE_BINARY_DIR}/generated/build_info.cc @ONLY)

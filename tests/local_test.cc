@@ -19,6 +19,7 @@
 #include "core/runner.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
+#include "optim/nlopt_solver.h"
 #include "tests/fixture.h"
 
 namespace basereact {
@@ -232,7 +233,7 @@ TEST(LocalSettingsTest, BadSettingsAreInputErrors) {
   EXPECT_NE(InputErrorMessage(1, {"no_such_key=1"}).find("no_such_key"), std::string::npos);
   std::string algorithm = InputErrorMessage(1, {"algorithm=\"LD_NEWTON\""});
   EXPECT_NE(algorithm.find("LD_NEWTON"), std::string::npos);
-  EXPECT_NE(algorithm.find("LD_LBFGS, LD_SLSQP, LN_BOBYQA, LN_NEWUOA_BOUND"), std::string::npos);
+  EXPECT_NE(algorithm.find(optim::NloptAlgorithmList()), std::string::npos);  // the one table
   EXPECT_NE(InputErrorMessage(1, {"shape_functions=1"}).find("shape_functions"), std::string::npos);
   EXPECT_NE(
       InputErrorMessage(1, {"shape_functions=2", "continuity=\"acceleration\""}).find("continuity"),

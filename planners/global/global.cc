@@ -2,66 +2,28 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlopt.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
 
 #include "core/errors.h"
 #include "core/interrupt.h"
-#include "core/reaction.h"
-#include "core/reaction_model.h"
+#include "optim/finite_difference.h"
+#include "optim/nlopt_solver.h"
 #include "planners/planners.h"
 
 namespace basereact {
 namespace {
-
-const std::map<std::string, nlopt_algorithm>& Algorithms() {
-  static const std::map<std::string, nlopt_algorithm> list = {
-      {"LD_LBFGS", NLOPT_LD_LBFGS},
-      {"LD_SLSQP", NLOPT_LD_SLSQP},
-      {"LD_MMA", NLOPT_LD_MMA},
-      {"LD_TNEWTON_PRECOND_RESTART", NLOPT_LD_TNEWTON_PRECOND_RESTART},
-      {"LN_BOBYQA", NLOPT_LN_BOBYQA},
-      {"LN_NEWUOA_BOUND", NLOPT_LN_NEWUOA_BOUND},
-      {"LN_SBPLX", NLOPT_LN_SBPLX},
-  };
-  return list;
-}
-
-// Cost of a rollout that left the path or went non-finite: large, finite.
-constexpr double kPenalty = 1e12;
-
-// Distance from the (shifted) reference beyond which a candidate rollout counts as failed (m or
-// rad).
-constexpr double kLostPath = 0.01;
 
 // |coefficient| bound (rad/s, m or rad): far outside any useful motion.
 constexpr double kCoefficientBound = 1e3;
 
 // Cubic splines: continuous accelerations of the redundant joints and of the path offsets.
 constexpr int kDegree = 3;
-
-struct RolloutFailed {};
-
-double Seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-struct OptDeleter {
-  void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
-};
-
-double NloptObjective(unsigned /*n*/, const double* y, double* grad, void* data) {
-  return static_cast<GlobalPlanner*>(data)->Objective(y, grad);
-}
 
 }  // namespace
 
@@ -92,10 +54,9 @@ GlobalSettings GlobalSettings::Parse(Params& params, const toml::table** warm_se
   s.warm_start = params.String("warm_start", s.warm_start);
   *warm_settings = params.Table("warm_settings");
   s.algorithm = params.String("algorithm", s.algorithm);
-  if (!Algorithms().count(s.algorithm)) {
-    std::string known;
-    for (const auto& [name, alg] : Algorithms()) known += (known.empty() ? "" : ", ") + name;
-    params.Fail("algorithm", "unknown algorithm '" + s.algorithm + "' (known: " + known + ")");
+  if (!optim::IsNloptAlgorithm(s.algorithm)) {
+    params.Fail("algorithm", "unknown algorithm '" + s.algorithm +
+                                 "' (known: " + optim::NloptAlgorithmList() + ")");
   }
   s.initial_step = nonnegative("initial_step", s.initial_step, true);
   s.scaling = params.Bool("scaling", s.scaling);
@@ -142,6 +103,7 @@ struct GlobalPlanner::Problem {
   int first = 2;  // fixed coefficients at each end of the velocity splines
   int per_joint = 0, per_row = 0, n = 0;  // variables: per redundant joint, per free row, all
   std::vector<int> free_rows;             // task rows (0..rows-1) whose reference is offset
+  optim::RolloutGrid grid;                // the coarse knots as the objective sees them
   // the basis functions' values (V) and first derivatives (D1) at the knots t_k = k d,
   // k = 0..ticks + 1 (the last one past T): column k, nb x (ticks + 2)
   Eigen::MatrixXd V, D1;
@@ -159,7 +121,11 @@ void GlobalPlanner::Reset(const PlannerSetup& setup) {
   rollout_ = std::make_unique<KinematicRollout>(setup_);
   task_rows_ = TaskRows(setup_.task);
   const RolloutPoint& p0 = rollout_->Evaluate(0, setup_.qpos0, setup_.qvel0);
-  partition_ = StartPartition(setup_, p0.task.A, settings_.redundant, "global", &partition_choice_);
+  partition_ =
+      StartPartition(setup_, p0.task.A, settings_.redundant, "global", &partition_choice_);
+  objective_ = std::make_unique<optim::ReactionObjective>(
+      setup_, rollout_.get(), static_cast<int>(partition_.redundant.size()),
+      settings_.accel_weight);
   problem_.reset();
   solved_ = false;
   result_ = Result();
@@ -216,145 +182,72 @@ Eigen::VectorXd GlobalPlanner::SplineAccelerations(
 }
 
 double GlobalPlanner::Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals) {
+  // the shared reaction objective with the spline law at every coarse knot (the splines'
+  // velocity at the next knot reached from the current velocity; the offset reference)
   ++evals_;
   const Problem& pb = *problem_;
-  const mjModel* m = setup_.model;
-  const ArmIndex& arm = *setup_.arm;
-  const double d = pb.d;
-  const double sf = std::sqrt(setup_.w_force), sm = std::sqrt(setup_.w_moment);
-  const double sa = std::sqrt(settings_.accel_weight);
-  const int per_tick = 6 + pb.nr;
   Eigen::MatrixXd Cr, Cd;
   Unpack(x, &Cr, &Cd);
-  if (residuals) residuals->setZero(per_tick * (pb.ticks + 1));
-
-  // G at knot k with the tick's acceleration (the splines' velocity at the next knot reached
-  // from the current velocity), trapezoid weight `weight`
-  int k = 0;
-  auto point_cost = [&](const RolloutPoint& p, double weight, Eigen::VectorXd* qdd_a) {
-    if (!p.qd_a.allFinite()) throw RolloutFailed{};
-    Eigen::VectorXd qdd_r, delta;
-    *qdd_a = SplineAccelerations(p, Cr, Cd, pb.V.col(k), pb.D1.col(k), pb.D1.col(k + 1),
-                                 pb.V.col(k + 1), d, &qdd_r, &delta);
-    for (int r = 0; r < pb.rows; ++r) {
-      if (!(std::abs(p.error(task_rows_[r]) + delta(r)) < kLostPath)) throw RolloutFailed{};
-    }
-    if (!qdd_a->allFinite()) throw RolloutFailed{};
-    Wrench w =
-        ReactionAt(m, rollout_->scratch(), arm, FullAcceleration(m, arm, p.coupling, *qdd_a));
-    if (residuals) {
-      double s = std::sqrt(weight * d);
-      residuals->segment<3>(per_tick * k) = (s * sf) * w.force;
-      residuals->segment<3>(per_tick * k + 3) = (s * sm) * w.moment;
-      residuals->segment(per_tick * k + 6, pb.nr) = (s * sa) * qdd_r;
-    }
-    ++k;
-    return weight * (ReactionCost(w, setup_.w_force, setup_.w_moment) +
-                     settings_.accel_weight * qdd_r.squaredNorm());
+  auto law = [&](const RolloutPoint& p, int k, optim::TickMotion* motion) {
+    motion->qdd_a = SplineAccelerations(p, Cr, Cd, pb.V.col(k), pb.D1.col(k), pb.D1.col(k + 1),
+                                        pb.V.col(k + 1), pb.d, &motion->qdd_r, &motion->offset);
   };
-
-  double cost = 0;
-  try {
-    Eigen::VectorXd qpos = pb.qpos0, qvel = pb.qvel0;
-    auto law = [&](const RolloutPoint& p) {
-      Eigen::VectorXd qdd_a;
-      cost += point_cost(p, k == 0 ? 0.5 : 1.0, &qdd_a);
-      return qdd_a;
-    };
-    rollout_->Run(0, pb.ticks, law, &qpos, &qvel, nullptr, d);
-    Eigen::VectorXd qdd_a;
-    cost += point_cost(rollout_->Evaluate(pb.T, qpos, qvel, d), 0.5, &qdd_a);
-    cost *= d;
-    if (!std::isfinite(cost)) cost = kPenalty;
-  } catch (...) {  // RolloutFailed, or anything else: never unwind through NLopt
-    cost = kPenalty;
-  }
-  cost = std::min(cost, kPenalty);
-  if (cost >= kPenalty && residuals)
-    residuals->setConstant(std::sqrt(kPenalty / residuals->size()));
-  return cost;
+  return objective_->Evaluate(pb.grid, pb.qpos0, pb.qvel0, law, residuals);
 }
 
 Eigen::MatrixXd GlobalPlanner::Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r,
                                         int active) {
   // forward differences along the first `active` variables, step relative to max(1, |x_i|)
-  Eigen::MatrixXd J(r.size(), active);
-  Eigen::VectorXd r_step, xs = x;
-  for (int i = 0; i < active; ++i) {
-    double h = settings_.fd_step * std::max(1.0, std::abs(x(i)));
-    xs(i) = x(i) + h;
-    double f = Cost(xs, &r_step);
-    xs(i) = x(i);
-    // a failed neighbour: no information along i
-    J.col(i) = f >= kPenalty ? Eigen::VectorXd::Zero(r.size()) : Eigen::VectorXd((r_step - r) / h);
-  }
-  return J;
+  optim::FiniteDifference fd;
+  fd.step = settings_.fd_step;
+  optim::ResidualFunction f = [this](const Eigen::VectorXd& xs, Eigen::VectorXd* rs) {
+    return Cost(xs, rs);
+  };
+  return optim::ForwardDifferenceJacobian(f, x, r, fd, active);
 }
 
 // ---- search ---------------------------------------------------------------------------------
 
-void GlobalPlanner::Report(int iteration, double cost, double gradient_norm) {
-  if (!setup_.on_iteration) return;
-  PlannerIteration it;
-  it.plan_time = 0;
-  it.stage = stage_;
-  it.iteration = iteration;
-  it.evals = evals_;
-  it.cost = cost;
-  it.best_cost = std::min(cost, logged_best_);
-  logged_best_ = it.best_cost;
-  it.gradient_norm = gradient_norm;
-  it.wall_s = Seconds() - search_start_;
-  setup_.on_iteration(it);
-}
-
 double GlobalPlanner::Objective(const double* y_data, double* grad) {
   const int n = active_;
-  try {
-    // the rollout budget, and stop requests (SIGINT / SIGTERM), end the search
-    if (evals_ >= settings_.max_evals || StopSignal()) {
-      budget_hit_ = evals_ >= settings_.max_evals;
-      nlopt_force_stop(static_cast<nlopt_opt>(opt_));
-      if (grad) std::fill(grad, grad + n, 0.0);
-      return best_cost_;
-    }
-    Eigen::Map<const Eigen::VectorXd> y(y_data, n);
-    Eigen::VectorXd x = x0_;
-    x.head(n) += y.cwiseQuotient(scale_);
-    double f = 0;
-    Eigen::VectorXd gx;
-    if (y.isZero(0) && start_gradient_.size() == n) {
-      // the start: its cost and gradient are known (NLopt always begins there)
-      f = start_cost_;
-      gx = start_gradient_;
-    } else {
-      Eigen::VectorXd r;
-      f = Cost(x, grad ? &r : nullptr);
-      if (grad && f < kPenalty) gx = 2 * Jacobian(x, r, n).transpose() * r;
-    }
-    if (f < best_cost_) {
-      best_cost_ = f;
-      best_y_ = x.head(n) - x0_.head(n);
-    }
-    ++iterations_;
-    if (grad) {
-      Eigen::Map<Eigen::VectorXd> g(grad, n);
-      if (f >= kPenalty) {
-        g.setZero();
-        Report(iterations_, f, std::numeric_limits<double>::quiet_NaN());
-      } else {
-        g = gx.cwiseQuotient(scale_);  // d/dy = (d/dx) / scale
-        Report(iterations_, f, gx.norm());
-      }
-    } else {
-      Report(iterations_, f, std::numeric_limits<double>::quiet_NaN());
-    }
-    return f;
-  } catch (...) {  // NLopt swallows exceptions: nothing may escape
+  // the rollout budget, and stop requests (SIGINT / SIGTERM), end the search
+  if (evals_ >= settings_.max_evals || StopSignal()) {
+    budget_hit_ = evals_ >= settings_.max_evals;
+    if (solver_) solver_->ForceStop();
     if (grad) std::fill(grad, grad + n, 0.0);
-    if (opt_) nlopt_force_stop(static_cast<nlopt_opt>(opt_));
-    return kPenalty;
+    return best_cost_;
   }
+  Eigen::Map<const Eigen::VectorXd> y(y_data, n);
+  Eigen::VectorXd x = x0_;
+  x.head(n) += y.cwiseQuotient(scale_);
+  double f = 0;
+  Eigen::VectorXd gx;
+  if (y.isZero(0) && start_gradient_.size() == n) {
+    // the start: its cost and gradient are known (NLopt always begins there)
+    f = start_cost_;
+    gx = start_gradient_;
+  } else {
+    Eigen::VectorXd r;
+    f = Cost(x, grad ? &r : nullptr);
+    if (grad && !optim::Failed(f)) gx = 2 * Jacobian(x, r, n).transpose() * r;
+  }
+  if (f < best_cost_) {
+    best_cost_ = f;
+    best_y_ = x.head(n) - x0_.head(n);
+  }
+  ++iterations_;
+  double gradient_norm = std::numeric_limits<double>::quiet_NaN();
+  if (grad) {
+    Eigen::Map<Eigen::VectorXd> g(grad, n);
+    if (optim::Failed(f)) {
+      g.setZero();
+    } else {
+      g = gx.cwiseQuotient(scale_);  // d/dy = (d/dx) / scale
+      gradient_norm = gx.norm();
+    }
+  }
+  observer_.Report(iterations_, evals_, f, gradient_norm);
+  return f;
 }
 
 Eigen::VectorXd GlobalPlanner::WarmStart() {
@@ -384,68 +277,62 @@ Eigen::VectorXd GlobalPlanner::WarmStart() {
   return x;
 }
 
+void GlobalPlanner::ScaleVariables(const Eigen::MatrixXd& J) {
+  // s_i = sqrt(H_ii), H = J^T J the Gauss-Newton Hessian (so J changes by about y_i^2 along
+  // each y_i), floored at 1e-6 of the largest
+  scale_ = Eigen::VectorXd::Ones(J.cols());
+  if (!settings_.scaling) return;
+  Eigen::VectorXd h = J.colwise().norm().transpose();
+  const double floor = 1e-6 * std::max(h.maxCoeff(), 1e-300);
+  scale_ = h.cwiseMax(floor);
+}
+
 int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::MatrixXd& J,
                           const Eigen::VectorXd& r) {
-  // NLopt on the first `active` variables, scaled: y = s (x - x0) with s_i = sqrt(H_ii),
-  // H = J^T J the Gauss-Newton Hessian at x (so J changes by about y_i^2 along each y_i);
-  // the best point evaluated is kept in best_y_
+  // NLopt on the first `active` variables, scaled: y = s (x - x0); the best point evaluated is
+  // kept in best_y_
   const int active = static_cast<int>(J.cols());
   x0_ = x;
   active_ = active;
-  scale_ = Eigen::VectorXd::Ones(active);
-  if (settings_.scaling) {
-    Eigen::VectorXd h = J.colwise().norm().transpose();
-    const double floor = 1e-6 * std::max(h.maxCoeff(), 1e-300);
-    scale_ = h.cwiseMax(floor);
-  }
+  ScaleVariables(J);
   best_cost_ = f;
   best_y_ = Eigen::VectorXd::Zero(active);
   start_cost_ = f;
   start_gradient_ = 2 * J.transpose() * r;
-  std::unique_ptr<nlopt_opt_s, OptDeleter> opt{
-      nlopt_create(Algorithms().at(settings_.algorithm), static_cast<unsigned>(active))};
-  if (!opt) throw RunError("global: NLopt could not create " + settings_.algorithm);
-  opt_ = opt.get();
+  optim::NloptSolver solver(settings_.algorithm, active);
   std::vector<double> lower(active), upper(active);
   for (int i = 0; i < active; ++i) {
     lower[i] = (-kCoefficientBound - x(i)) * scale_(i);
     upper[i] = (kCoefficientBound - x(i)) * scale_(i);
   }
-  nlopt_set_lower_bounds(opt.get(), lower.data());
-  nlopt_set_upper_bounds(opt.get(), upper.data());
-  nlopt_set_min_objective(opt.get(), NloptObjective, this);
-  nlopt_set_ftol_rel(opt.get(), settings_.ftol_rel);
-  nlopt_set_xtol_rel(opt.get(), settings_.xtol_rel);
+  solver.SetBounds(lower, upper);
+  solver.SetFtolRel(settings_.ftol_rel);
+  solver.SetXtolRel(settings_.xtol_rel);
   Eigen::VectorXd step = settings_.initial_step * scale_;
-  nlopt_set_initial_step(opt.get(), step.data());
+  solver.SetInitialStep(std::vector<double>(step.data(), step.data() + step.size()));
+  solver_ = &solver;
   std::vector<double> y(active, 0.0);
   double fmin = 0;
-  int status = nlopt_optimize(opt.get(), y.data(), &fmin);
-  opt_ = nullptr;
+  int status = solver.Minimize([this](const double* yp, double* g) { return Objective(yp, g); },
+                               &y, &fmin);
+  solver_ = nullptr;
   start_gradient_.resize(0);
   // the budget (counted in rollouts, not NLopt calls) reads as NLopt's own limit
-  if (budget_hit_) status = NLOPT_MAXEVAL_REACHED;
+  if (budget_hit_) status = optim::kNloptMaxevalReached;
   return status;
 }
 
-void GlobalPlanner::Solve(const PlannerState& state) {
-  search_start_ = Seconds();
-  evals_ = 0;
-  iterations_ = 0;
-  stage_ = 1;
-  budget_hit_ = false;
-  logged_best_ = std::numeric_limits<double>::infinity();
-  if (state.time > 1e-9) {
-    throw RunError(fmt::format("global: the first plan must start the maneuver (t = 0), not {}",
-                               state.time));
-  }
-
-  // the problem: coarse knots and the basis there
+void GlobalPlanner::MakeProblem(const PlannerState& state) {
+  // the coarse knots, the basis there, the variables and the fixed coefficients
   problem_ = std::make_unique<Problem>(setup_.path->duration(), settings_.intervals);
   Problem& pb = *problem_;
   pb.T = setup_.path->duration();
   pb.ticks = settings_.eval_ticks;
   pb.d = pb.T / pb.ticks;
+  pb.grid.t0 = 0;
+  pb.grid.t_end = pb.T;
+  pb.grid.ticks = pb.ticks;
+  pb.grid.dt = pb.d;
   pb.nb = pb.spline.size();
   pb.nr = static_cast<int>(partition_.redundant.size());
   pb.rows = static_cast<int>(task_rows_.size());
@@ -465,76 +352,96 @@ void GlobalPlanner::Solve(const PlannerState& state) {
   pb.qpos0 = state.qpos;
   pb.qvel0 = state.qvel;
   pb.qd_r0.resize(pb.nr);
-  for (int j = 0; j < pb.nr; ++j) pb.qd_r0(j) = state.qvel(setup_.arm->dofs[partition_.redundant[j]]);
+  for (int j = 0; j < pb.nr; ++j) {
+    pb.qd_r0(j) = state.qvel(setup_.arm->dofs[partition_.redundant[j]]);
+  }
   result_.variables = pb.n;
+}
 
-  // start: the better of the warm-start fit and rest (with its residuals r)
-  Eigen::VectorXd rest = Eigen::VectorXd::Zero(pb.n), r, r_fit;
+double GlobalPlanner::ChooseStart(Eigen::VectorXd* r) {
+  // the better of the warm-start fit and rest, into x0_ (with its residuals r)
+  Eigen::VectorXd rest = Eigen::VectorXd::Zero(problem_->n), r_fit;
   x0_ = rest;
   result_.start = "rest";
-  result_.start_cost = Cost(rest, &r);
+  result_.start_cost = Cost(rest, r);
   result_.warm_cost = std::numeric_limits<double>::quiet_NaN();
-  if (warm_) {
-    double t = Seconds();
-    try {
-      Eigen::VectorXd fit = WarmStart();
-      result_.warm_cost = Cost(fit, &r_fit);
-      if (result_.warm_cost < result_.start_cost) {
-        x0_ = fit;
-        r = r_fit;
-        result_.start = "warm";
-        result_.start_cost = result_.warm_cost;
-      }
-    } catch (const RunError& e) {  // its InputErrors are bad input, as for the planner itself
-      result_.warm_failure = e.what();
+  if (!warm_) return result_.start_cost;
+  double t = optim::SteadySeconds();
+  try {
+    Eigen::VectorXd fit = WarmStart();
+    result_.warm_cost = Cost(fit, &r_fit);
+    if (result_.warm_cost < result_.start_cost) {
+      x0_ = fit;
+      *r = r_fit;
+      result_.start = "warm";
+      result_.start_cost = result_.warm_cost;
     }
-    result_.warm_s = Seconds() - t;
+  } catch (const RunError& e) {  // its InputErrors are bad input, as for the planner itself
+    result_.warm_failure = e.what();
   }
+  result_.warm_s = optim::SteadySeconds() - t;
+  return result_.start_cost;
+}
 
-  // the gradient at the start
-  const int n = pb.n;
-  double f = result_.start_cost;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(r.size(), n);
-  if (n > 0 && f < kPenalty) J = Jacobian(x0_, r, n);
-  result_.start_gradient_norm = (2 * J.transpose() * r).norm();
-  Report(0, f, result_.start_gradient_norm);
-
+int GlobalPlanner::RunStages(Eigen::VectorXd* x, double* f, Eigen::VectorXd* r,
+                             Eigen::MatrixXd J) {
   // free path: the redundant motion alone first, then everything from there (the path-specified
   // optimum is a point of the free-path problem, so the second stage can only improve on it)
-  Eigen::VectorXd x = x0_;
-  int status = 0;
+  const Problem& pb = *problem_;
+  const int n = pb.n;
   const int redundant_vars = pb.nr * pb.per_joint;
   std::vector<int> stages = {n};
   if (pb.per_row > 0 && redundant_vars > 0) stages = {redundant_vars, n};
-  for (size_t s = 0; s < stages.size() && n > 0 && f < kPenalty; ++s) {
-    if (s > 0) J = Jacobian(x, r, n);
+  int status = 0;
+  for (size_t s = 0; s < stages.size() && n > 0 && !optim::Failed(*f); ++s) {
+    if (s > 0) J = Jacobian(*x, *r, n);
     if (evals_ >= settings_.max_evals || StopSignal()) break;
-    stage_ = static_cast<int>(s) + 1;
-    status = Search(x, f, J.leftCols(stages[s]), r);
-    x = x0_;
-    x.head(stages[s]) += best_y_;  // best_y_ holds x - x0 (unscaled)
-    f = Cost(x, &r);
+    observer_.set_stage(static_cast<int>(s) + 1);
+    status = Search(*x, *f, J.leftCols(stages[s]), *r);
+    *x = x0_;
+    x->head(stages[s]) += best_y_;  // best_y_ holds x - x0 (unscaled)
+    *f = Cost(*x, r);
   }
+  return status;
+}
 
-  // the gradient at the solution
-  result_.cost = f;
-  if (n > 0 && f < kPenalty) {
-    result_.gradient_norm = (2 * Jacobian(x, r, n).transpose() * r).norm();
-  } else {
-    result_.gradient_norm = 0;
+void GlobalPlanner::Solve(const PlannerState& state) {
+  if (state.time > 1e-9) {
+    throw RunError(fmt::format("global: the first plan must start the maneuver (t = 0), not {}",
+                               state.time));
   }
-  result_.status = status;
+  observer_.Begin(setup_.on_iteration, 0);
+  evals_ = 0;
+  iterations_ = 0;
+  budget_hit_ = false;
+  MakeProblem(state);
+  const int n = problem_->n;
+
+  // the start and its gradient
+  Eigen::VectorXd r;
+  double f = ChooseStart(&r);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(r.size(), n);
+  if (n > 0 && !optim::Failed(f)) J = Jacobian(x0_, r, n);
+  result_.start_gradient_norm = (2 * J.transpose() * r).norm();
+  observer_.Report(0, evals_, f, result_.start_gradient_norm);
+
+  // the search, and the gradient at the solution
+  Eigen::VectorXd x = x0_;
+  result_.status = RunStages(&x, &f, &r, J);
+  result_.cost = f;
+  result_.gradient_norm =
+      n > 0 && !optim::Failed(f) ? (2 * Jacobian(x, r, n).transpose() * r).norm() : 0;
   result_.evals = evals_;
   result_.iterations = iterations_;
-  Report(iterations_ + 1, result_.cost, result_.gradient_norm);
-  if (result_.cost >= kPenalty) {
+  observer_.Report(iterations_ + 1, evals_, result_.cost, result_.gradient_norm);
+  if (optim::Failed(result_.cost)) {
     throw RunError(fmt::format(
         "global: no motion along the path could be evaluated (redundant joints {}; A_n singular "
         "or the path lost by {} m)",
-        OneBased(partition_.redundant), kLostPath));
+        OneBased(partition_.redundant), optim::kLostPath));
   }
   Unpack(x, &Cr_, &Cd_);
-  result_.search_s = Seconds() - search_start_;
+  result_.search_s = observer_.elapsed();
 }
 
 // ---- planning -------------------------------------------------------------------------------
@@ -611,7 +518,8 @@ std::vector<std::pair<std::string, std::string>> GlobalPlanner::Info() const {
         {"variables", std::to_string(result_.variables)},
         {"start", result_.start},
         {"warm_start_cost", std::isnan(result_.warm_cost) ? "-" : number(result_.warm_cost)},
-        {"converged", result_.status == NLOPT_FTOL_REACHED || result_.status == NLOPT_XTOL_REACHED
+        {"converged", result_.status == optim::kNloptFtolReached ||
+                                  result_.status == optim::kNloptXtolReached
                           ? "true" : "false"},
         {"start_cost", number(result_.start_cost)},
         {"predicted_cost", number(result_.cost)},

@@ -21,15 +21,13 @@
 //   "velocity" (default): the first column is the measured initial velocity qd_r(0) and the last
 //     is zero (at rest at T); the S + 1 others are the variables. The accelerations qdd_r(0) and
 //     qdd_r(T) are free: the reference acceleration may jump at the start and where the arm
-//     stops, as `local` and `horizon` allow (measured on example 1: 24 rad/s^2 at t = 0, -35 at
-//     T, and G at t = 0 is the run's peak).
+//     stops, as `local` and `horizon` allow (on example 1 G at t = 0 is the run's peak).
 //   "acceleration": also qdd_r(0) = 0 and qdd_r(T) = 0 (the first two columns at qd_r(0), the
-//     last two zero; S - 1 variables): a smooth start and stop, at a higher integral (+7% on
-//     example 1).
-// The redundant accelerations are piecewise quadratic and continuous inside (0, T); the
-// positions, q_r(t) = q_r(0) + integral qd_r, end wherever the optimum puts them. Every basis function
-// spans at most four intervals: the local support that Chung & Desa obtained by partitioning
-// the shape functions into beginning, middle and end sets comes with B-splines for free.
+//     last two zero; S - 1 variables): a smooth start and stop, at a higher integral.
+// The redundant accelerations are piecewise quadratic and continuous inside (0, T); the positions,
+// q_r(t) = q_r(0) + integral qd_r, end wherever the optimum puts them. Every basis function spans
+// at most four intervals: the local support that Chung & Desa obtained by partitioning the shape
+// functions into beginning, middle and end sets comes with B-splines for free.
 // Mode "free_path" (the paper's (b), only the end points given): in addition the end-effector
 // path is free. The reference becomes x_d(t) + delta(t), delta a cubic B-spline per task row
 // (m or rad) whose first and last three coefficients are zero, so delta, its velocity and its
@@ -42,6 +40,10 @@
 // the end pose is what must be reached. Offsets are bounded only by the rollout staying within
 // kLostPath (1 cm) of the shifted reference and A_n staying invertible.
 //
+// Cost: the shared optim::ReactionObjective (src/optim/reaction_objective.h) with the spline law
+// at every coarse knot and the offset reference for its lost-path check; a failed candidate
+// costs optim::kFailedEvaluation (the layer's one policy).
+//
 // The rollout realizes the splines exactly at its knots: the redundant acceleration over a tick
 // [t, t + d] is (qd_r(t + d) - qd_r,now) / d, so the integrated velocity is C_r phi at every
 // knot (and a measured deviation is removed within one tick when the plan is executed).
@@ -49,17 +51,17 @@
 // Search. Warm start: the planner `warm_start` (default `rns`; any arm planner, with its
 // settings from the table `warm_settings`) run open loop on the rollout (PredictArmVelocities),
 // its redundant velocities fitted by least squares on the coarse knots; the better of that fit
-// and rest (all variables zero, which is `unoptimized` in mode "path") starts. NLopt then
-// minimizes J over the coefficients (default LD_LBFGS; LD_SLSQP, LD_MMA,
-// LD_TNEWTON_PRECOND_RESTART, LN_BOBYQA, LN_NEWUOA_BOUND, LN_SBPLX by name) with the gradient
-// dJ/dx = 2 J_r^T r from a forward-difference residual Jacobian J_r (n + 1 rollouts; the step
+// and rest (all variables zero, which is `unoptimized` in mode "path") starts. NLopt
+// (optim::NloptSolver) then minimizes J over the coefficients (default LD_LBFGS; any algorithm
+// of optim/nlopt_solver.h by name) with the gradient dJ/dx = 2 J_r^T r from the forward-
+// difference residual Jacobian J_r (optim::ForwardDifferenceJacobian, n + 1 rollouts; the step
 // fd_step max(1, |x_i|)), which drops the O(h) term of the cost's own curvature that
 // differencing J would carry (that of the residuals, O(h) r . r'', remains). With `scaling`
 // (default) NLopt sees y_i = s_i (x_i - x0_i), s_i = |column i of J_r| at the stage's start (the
 // square root of the Gauss-Newton Hessian's diagonal), so that a unit step in any y_i changes J
-// alike. Measured: no effect in mode "path" (0.85-1.2x the rollouts of unscaled, examples 1-6,
-// where all coefficients are rad/s), half the rollouts in "free_path" on example 1 (1602 vs
-// 3356), where metres of offset meet rad/s; full whitening by the Hessian (L^-T) did no better.
+// alike. It matters where metres of offset meet rad/s (mode "free_path": about half the
+// rollouts), not in mode "path", where all coefficients are rad/s; full whitening by the Hessian
+// (L^-T) did no better (measured: docs/).
 // xtol_rel applies to y, i.e. to the change from the stage's start; initial_step (the
 // derivative-free algorithms' first step) is in the coefficients' own units (rad/s, m, rad). In
 // mode "free_path" the search runs twice: over the redundant coefficients alone (mode "path"),
@@ -69,13 +71,13 @@
 // (converged = NLopt's tolerance reached), and the best point evaluated is used. The gradient
 // there is computed once more and reported (gradient_norm, |dJ/dx|).
 //
-// Convergence: one PlannerIteration per NLopt objective call (line-search trial points included;
-// best_cost is the monotone curve; the start is iteration 0, the solution with its final
-// gradient the last row) through PlannerSetup::on_iteration; `run` writes them to
-// convergence.csv. Planning happens in the first Plan call; later calls roll the optimal splines
-// out at the simulation tick from the measured state to the next planner step (closed loop on
-// the path through the non-redundant joints and the task feedback). After T the splines are at
-// rest: the arm holds.
+// Convergence (optim::IterationObserver): one PlannerIteration per NLopt objective call
+// (line-search trial points included; best_cost is the monotone curve; the start is iteration 0,
+// the solution with its final gradient the last row) through PlannerSetup::on_iteration; `run`
+// writes them to convergence.csv. Planning happens in the first Plan call; later calls roll the
+// optimal splines out at the simulation tick from the measured state to the next planner step
+// (closed loop on the path through the non-redundant joints and the task feedback). After T the
+// splines are at rest: the arm holds.
 //
 // Floating base: the rollout's task model eliminates the base through momentum (path in the
 // inertial frame), ReactionAt with the coupled base acceleration is the arm-on-base wrench: the
@@ -94,6 +96,9 @@
 #include "core/redundancy.h"
 #include "core/rollout.h"
 #include "io/params.h"
+#include "optim/iteration_observer.h"
+#include "optim/nlopt_solver.h"
+#include "optim/reaction_objective.h"
 
 namespace basereact {
 
@@ -183,14 +188,23 @@ class GlobalPlanner : public Planner {
   Eigen::MatrixXd Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r, int active);
   // Variables fitted to the warm-start planner's predicted motion (throws on its failure).
   Eigen::VectorXd WarmStart();
+  // The variables' scales for a search from a point with residual Jacobian J (scale_).
+  void ScaleVariables(const Eigen::MatrixXd& J);
   // One NLopt search over the first J.cols() variables from x (cost f, residuals r and their
   // Jacobian J there), until max_evals rollouts in all. The best point is x0_ with best_y_
   // added to its first variables; returns NLopt's result code.
   int Search(const Eigen::VectorXd& x, double f, const Eigen::MatrixXd& J,
              const Eigen::VectorXd& r);
+  // The discretized problem from the initial state (problem_).
+  void MakeProblem(const PlannerState& state);
+  // The start (x0_: the better of the warm-start fit and rest); returns its cost, its residuals
+  // in r. Fills result_'s start fields.
+  double ChooseStart(Eigen::VectorXd* r);
+  // The search stages from x (cost f, residuals r, Jacobian J there): one in mode "path", two in
+  // "free_path". x, f, r receive the solution; returns the last stage's NLopt result code.
+  int RunStages(Eigen::VectorXd* x, double* f, Eigen::VectorXd* r, Eigen::MatrixXd J);
   // The whole search from the initial state.
   void Solve(const PlannerState& state);
-  void Report(int iteration, double cost, double gradient_norm);
 
   GlobalSettings settings_;
   std::unique_ptr<Planner> warm_;
@@ -200,6 +214,7 @@ class GlobalPlanner : public Planner {
   std::vector<int> task_rows_;
   std::string partition_choice_;
   std::unique_ptr<Problem> problem_;
+  std::unique_ptr<optim::ReactionObjective> objective_;
   bool solved_ = false;
   Result result_;
 
@@ -209,17 +224,16 @@ class GlobalPlanner : public Planner {
   // search bookkeeping
   Eigen::VectorXd x0_;
   int active_ = 0;          // variables searched: x = x0_ + [y / scale_; 0]
-  int stage_ = 1;
   bool budget_hit_ = false;
-  double start_cost_ = 0, logged_best_ = 0;
+  double start_cost_ = 0;
   Eigen::VectorXd start_gradient_;  // dJ/dx at x0_ (known when a stage starts)
   Eigen::VectorXd scale_;   // their scales
   Eigen::VectorXd best_y_;
   double best_cost_ = 0;
   long evals_ = 0;
   int iterations_ = 0;
-  double search_start_ = 0;  // steady clock, s
-  void* opt_ = nullptr;      // the nlopt_opt of the search in progress
+  optim::IterationObserver observer_;
+  optim::NloptSolver* solver_ = nullptr;  // the search in progress
 };
 
 // Builds `global` from its settings table, with the planner list for its warm start.

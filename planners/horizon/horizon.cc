@@ -1,48 +1,25 @@
 #include "planners/horizon/horizon.h"
 
-#include "planners/pseudoinverse/pseudoinverse.h"
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlopt.h>
 
-#include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
 
 #include "core/errors.h"
-#include "core/reaction.h"
-#include "core/reaction_model.h"
+#include "optim/least_squares.h"
+#include "optim/nlopt_solver.h"
+#include "planners/pseudoinverse/pseudoinverse.h"
 
 namespace basereact {
 namespace {
 
-// The search algorithms: "LM" (our Levenberg-Marquardt on the wrench residuals) and the local
-// NLopt algorithms that need nothing but bounds (LD_* get forward-difference gradients).
+// The search algorithms: "LM" (Levenberg-Marquardt on the wrench residuals, optim/least_squares.h)
+// or any NLopt algorithm of optim/nlopt_solver.h (LD_* get forward-difference gradients).
 constexpr const char* kLevenbergMarquardt = "LM";
-const std::map<std::string, nlopt_algorithm>& NloptAlgorithms() {
-  static const std::map<std::string, nlopt_algorithm> list = {
-      {"LN_BOBYQA", NLOPT_LN_BOBYQA},
-      {"LN_COBYLA", NLOPT_LN_COBYLA},
-      {"LN_NEWUOA_BOUND", NLOPT_LN_NEWUOA_BOUND},
-      {"LN_SBPLX", NLOPT_LN_SBPLX},
-      {"LN_NELDERMEAD", NLOPT_LN_NELDERMEAD},
-      {"LD_LBFGS", NLOPT_LD_LBFGS},
-      {"LD_SLSQP", NLOPT_LD_SLSQP},
-      {"LD_MMA", NLOPT_LD_MMA},
-  };
-  return list;
-}
-
-// A rollout that left the path or went non-finite.
-struct RolloutFailed {};
-
-// Cost of a failed rollout: large, finite, so that no algorithm breaks on it.
-constexpr double kPenalty = 1e12;
 
 // Fewest coarse ticks per knot interval of the profile in the cost rollouts.
 constexpr int kTicksPerSegment = 4;
@@ -50,12 +27,8 @@ constexpr int kTicksPerSegment = 4;
 // Self-motion damping of the minimum-norm motion a cold start may begin from (1/s).
 constexpr double kStartDamping = 20;
 
-// Path error beyond which a candidate rollout counts as failed (m or rad).
-constexpr double kLostPath = 0.01;
-
-struct OptDeleter {
-  void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
-};
+// Warm and cold starts stay this far inside the bounds.
+constexpr double kStartMargin = 0.99;
 
 }  // namespace
 
@@ -76,10 +49,9 @@ HorizonSettings HorizonSettings::Parse(Params& params) {
   s.knots = integer("knots", s.knots, 3, 50);
   s.eval_substeps = integer("eval_substeps", s.eval_substeps, 1, 1000);
   s.algorithm = params.String("algorithm", s.algorithm);
-  if (s.algorithm != kLevenbergMarquardt && !NloptAlgorithms().count(s.algorithm)) {
-    std::string known = kLevenbergMarquardt;
-    for (const auto& [name, alg] : NloptAlgorithms()) known += ", " + name;
-    params.Fail("algorithm", "unknown algorithm '" + s.algorithm + "' (known: " + known + ")");
+  if (s.algorithm != kLevenbergMarquardt && !optim::IsNloptAlgorithm(s.algorithm)) {
+    params.Fail("algorithm", "unknown algorithm '" + s.algorithm + "' (known: " +
+                                 kLevenbergMarquardt + ", " + optim::NloptAlgorithmList() + ")");
   }
   s.max_evals = integer("max_evals", s.max_evals, 1, 1000000);
   s.first_max_evals = integer("first_max_evals", s.first_max_evals, 1, 1000000);
@@ -138,7 +110,11 @@ void HorizonPlanner::Reset(const PlannerSetup& setup) {
 
   // the partition at the initial state
   const RolloutPoint& p0 = rollout_->Evaluate(0, setup_.qpos0, setup_.qvel0);
-  partition_ = StartPartition(setup_, p0.task.A, settings_.redundant, "horizon", &partition_choice_);
+  partition_ =
+      StartPartition(setup_, p0.task.A, settings_.redundant, "horizon", &partition_choice_);
+  objective_ = std::make_unique<optim::ReactionObjective>(
+      setup_, rollout_.get(), static_cast<int>(partition_.redundant.size()),
+      settings_.accel_weight);
 
   have_previous_ = false;
   status_ = evals_ = 0;
@@ -172,67 +148,18 @@ HorizonPlanner::Profile HorizonPlanner::MakeProfile(const Problem& problem, cons
 }
 
 double HorizonPlanner::Cost(const Problem& problem, const double* z, Eigen::VectorXd* residuals) {
+  // the shared reaction objective with the profile's mean acceleration over each coarse tick
   auto start = std::chrono::steady_clock::now();
   ++evals_;
-  Profile profile = MakeProfile(problem, z);
-  const mjModel* m = setup_.model;
-  const ArmIndex& arm = *setup_.arm;
-  const double dt = problem.dt_c;
-  const double sf = std::sqrt(setup_.w_force), sm = std::sqrt(setup_.w_moment);
-  const int nr = static_cast<int>(partition_.redundant.size());
-  const int per_tick = 6 + nr;
-  const double sa = std::sqrt(settings_.accel_weight);
-  if (residuals) residuals->setZero(per_tick * (problem.ticks + 1));
-
-  // G at a point (trapezoid weight `weight`) with the profile's mean acceleration over the tick
-  // starting there; the residuals are the weighted wrench components, cost = their squared norm
-  int k = 0;
-  double g_integral = 0;
-  auto point_cost = [&](const RolloutPoint& p, double weight, Eigen::VectorXd* qdd_a) {
-    for (int r : task_rows_) {
-      if (!(std::abs(p.error(r)) < kLostPath)) throw RolloutFailed{};
-    }
-    if (!p.qd_a.allFinite()) throw RolloutFailed{};
-    Eigen::VectorXd qdd_r = profile.Mean(p.t, dt);
-    *qdd_a = Accelerations(p, qdd_r);
-    if (!qdd_a->allFinite()) throw RolloutFailed{};
-    Wrench w =
-        ReactionAt(m, rollout_->scratch(), arm, FullAcceleration(m, arm, p.coupling, *qdd_a));
-    if (residuals) {
-      double s = std::sqrt(weight * dt);
-      residuals->segment<3>(per_tick * k) = (s * sf) * w.force;
-      residuals->segment<3>(per_tick * k + 3) = (s * sm) * w.moment;
-      residuals->segment(per_tick * k + 6, nr) = (s * sa) * qdd_r;
-    }
-    ++k;
-    double g = weight * ReactionCost(w, setup_.w_force, setup_.w_moment);
-    g_integral += g;
-    return g + weight * settings_.accel_weight * qdd_r.squaredNorm();
+  const Profile profile = MakeProfile(problem, z);
+  const double dt = problem.grid.dt;
+  auto law = [&](const RolloutPoint& p, int /*k*/, optim::TickMotion* motion) {
+    motion->qdd_r = profile.Mean(p.t, dt);
+    motion->qdd_a = Accelerations(p, motion->qdd_r);
   };
-
-  double cost = 0;
-  try {
-    // trapezoid: half weight at both ends of the horizon
-    Eigen::VectorXd qpos = problem.state->qpos, qvel = problem.state->qvel;
-    auto law = [&](const RolloutPoint& p) {
-      Eigen::VectorXd qdd_a;
-      cost += point_cost(p, k == 0 ? 0.5 : 1.0, &qdd_a);
-      return qdd_a;
-    };
-    rollout_->Run(problem.t_i, problem.ticks, law, &qpos, &qvel, nullptr, dt);
-    Eigen::VectorXd qdd_a;
-    const RolloutPoint& end = rollout_->Evaluate(problem.t_h, qpos, qvel, dt);
-    cost += point_cost(end, 0.5, &qdd_a);
-    cost *= dt;
-    g_integral *= dt;
-    if (!std::isfinite(cost)) cost = kPenalty;
-  } catch (const RolloutFailed&) {
-    cost = kPenalty;
-  } catch (...) {  // never let anything unwind through NLopt
-    cost = kPenalty;
-  }
-  if (cost >= kPenalty && residuals)
-    residuals->setConstant(std::sqrt(kPenalty / residuals->size()));
+  double g_integral = 0;
+  double cost = objective_->Evaluate(problem.grid, problem.state->qpos, problem.state->qvel, law,
+                                     residuals, &g_integral);
   total_eval_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (cost < best_cost_) {
     best_cost_ = cost;
@@ -242,75 +169,54 @@ double HorizonPlanner::Cost(const Problem& problem, const double* z, Eigen::Vect
   return cost;
 }
 
-int HorizonPlanner::LeastSquares(const Problem& problem, std::vector<double>* z, int budget) {
+int HorizonPlanner::LeastSquares(const Problem& problem, const std::vector<double>& z,
+                                 int budget) {
   // Levenberg-Marquardt on the residuals r(z) (cost = |r|^2), forward-difference Jacobian
-  const int n = static_cast<int>(z->size());
-  const double bound = settings_.accel_bound;
-  Eigen::Map<Eigen::VectorXd> x(z->data(), n);
-  Eigen::VectorXd r, r_trial;
-  double f = Cost(problem, x.data(), &r);
-  if (f >= kPenalty) return NLOPT_FAILURE;
-  double mu = 1e-3;
-  Eigen::MatrixXd J(r.size(), n);
-  Eigen::VectorXd xs(n);
-  while (evals_ + n + 1 <= budget) {
-    for (int i = 0; i < n; ++i) {
-      double step = settings_.fd_step * std::max(1.0, std::abs(x(i)));
-      xs = x;
-      xs(i) += step;
-      double fi = Cost(problem, xs.data(), &r_trial);
-      // a failed neighbour: no information along i, the step will not move there
-      J.col(i) =
-          fi >= kPenalty ? Eigen::VectorXd::Zero(r.size()) : Eigen::VectorXd((r_trial - r) / step);
-    }
-    Eigen::VectorXd g = J.transpose() * r;
-    Eigen::MatrixXd H = J.transpose() * J;
-    bool accepted = false;
-    double f_new = f;
-    // damped Gauss-Newton steps until one lowers the cost (Marquardt's scaling by diag H)
-    const double floor = 1e-12 * H.diagonal().maxCoeff() + 1e-300;
-    while (evals_ < budget) {
-      Eigen::MatrixXd A = H;
-      A.diagonal() += mu * H.diagonal() + Eigen::VectorXd::Constant(n, floor);
-      Eigen::VectorXd delta = -A.ldlt().solve(g);
-      xs = (x + delta).cwiseMax(-bound).cwiseMin(bound);
-      f_new = Cost(problem, xs.data(), &r_trial);
-      if (f_new < f) {
-        accepted = true;
-        mu = std::max(mu / 3, 1e-9);
-        break;
-      }
-      mu *= 4;
-      if (mu > 1e8) break;
-    }
-    if (!accepted) return mu > 1e8 ? NLOPT_XTOL_REACHED : NLOPT_MAXEVAL_REACHED;
-    double step_norm = (xs - x).norm();
-    double decrease = f - f_new;
-    x = xs;
-    r = r_trial;
-    f = f_new;
-    if (decrease <= settings_.ftol_rel * f) return NLOPT_FTOL_REACHED;
-    if (step_norm <= settings_.xtol_rel * (x.norm() + settings_.xtol_rel))
-      return NLOPT_XTOL_REACHED;
-  }
-  return NLOPT_MAXEVAL_REACHED;
+  optim::LeastSquaresOptions options;
+  options.max_evals = budget;
+  options.ftol_rel = settings_.ftol_rel;
+  options.xtol_rel = settings_.xtol_rel;
+  options.bound = settings_.accel_bound;
+  options.fd.step = settings_.fd_step;
+  optim::ResidualFunction residuals = [&](const Eigen::VectorXd& x, Eigen::VectorXd* r) {
+    return Cost(problem, x.data(), r);
+  };
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(z.data(), z.size());
+  optim::LeastSquaresResult result = least_squares_ == LeastSquaresMethod::kEigen
+                                         ? optim::EigenLevenbergMarquardt(residuals, &x, options)
+                                         : optim::LevenbergMarquardt(residuals, &x, options);
+  return result.status;
 }
 
-double HorizonPlanner::Objective(unsigned n, const double* z, double* grad, void* data) {
-  // value, and forward differences when the algorithm asks for a gradient
-  auto* self = static_cast<HorizonPlanner*>(data);
-  const Problem& problem = *self->problem_;
-  double f = self->Cost(problem, z);
-  if (grad) {
-    std::vector<double> zs(z, z + n);
-    for (unsigned i = 0; i < n; ++i) {
-      double step = self->settings_.fd_step * std::max(1.0, std::abs(z[i]));
-      zs[i] = z[i] + step;
-      grad[i] = (self->Cost(problem, zs.data()) - f) / step;
-      zs[i] = z[i];
+int HorizonPlanner::NloptSearch(const Problem& problem, const std::vector<double>& z, int budget,
+                                bool warm) {
+  // NLopt by name; LD_* algorithms get forward differences of J (n + 1 evaluations per call)
+  const int n = static_cast<int>(z.size());
+  const bool gradient = optim::NeedsGradient(settings_.algorithm);
+  optim::NloptSolver solver(settings_.algorithm, n);
+  solver.SetBounds(-settings_.accel_bound, settings_.accel_bound);
+  solver.SetMaxEvals(gradient ? std::max(1, budget / (n + 1)) : budget);
+  solver.SetXtolRel(settings_.xtol_rel);
+  solver.SetFtolRel(settings_.ftol_rel);
+  solver.SetInitialStep(warm ? settings_.warm_step : settings_.initial_step);
+  optim::FiniteDifference fd;
+  fd.step = settings_.fd_step;
+  optim::ResidualFunction value = [&](const Eigen::VectorXd& x, Eigen::VectorXd* r) {
+    double f = Cost(problem, x.data());
+    *r = Eigen::VectorXd::Constant(1, f);
+    return f;
+  };
+  auto objective = [&](const double* zp, double* grad) {
+    Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(zp, n), r;
+    double f = value(x, &r);
+    if (grad && !optim::Failed(f)) {
+      Eigen::Map<Eigen::VectorXd>(grad, n) = ForwardDifferenceJacobian(value, x, r, fd).row(0);
     }
-  }
-  return f;
+    return f;
+  };
+  std::vector<double> x = z;
+  double fmin = 0;
+  return solver.Minimize(objective, &x, &fmin);
 }
 
 std::vector<double> HorizonPlanner::MinimumNormStart(const Problem& problem) {
@@ -318,8 +224,10 @@ std::vector<double> HorizonPlanner::MinimumNormStart(const Problem& problem) {
   // the horizon, its redundant accelerations recorded per coarse tick
   const int K = problem.K;
   const int nr = static_cast<int>(partition_.redundant.size());
+  const int ticks = problem.grid.ticks;
+  const double dt = problem.grid.dt;
   std::vector<int> free = FreeJoints(setup_);
-  Eigen::MatrixXd Q(problem.ticks, nr);
+  Eigen::MatrixXd Q(ticks, nr);
   int k = 0;
   auto law = [&](const RolloutPoint& p) {
     Eigen::VectorXd qdd = MinimumNormAcceleration(p, free, kStartDamping);
@@ -331,35 +239,31 @@ std::vector<double> HorizonPlanner::MinimumNormStart(const Problem& problem) {
   if (problem.m == 0) return z;
   try {
     Eigen::VectorXd qpos = problem.state->qpos, qvel = problem.state->qvel;
-    rollout_->Run(problem.t_i, problem.ticks, law, &qpos, &qvel, nullptr, problem.dt_c);
+    rollout_->Run(problem.t_i, ticks, law, &qpos, &qvel, nullptr, dt);
   } catch (...) {  // a failed minimum-norm rollout: start from rest
     return z;
   }
   if (!Q.allFinite()) return z;
 
   // least-squares fit of the profile's tick means, which are linear in the knot values
-  Eigen::MatrixXd S(problem.ticks, K);
+  Eigen::MatrixXd S(ticks, K);
   Profile unit;
   unit.t0 = problem.t_i;
   unit.h = (problem.t_h - problem.t_i) / (K - 1);
   for (int m = 0; m < K; ++m) {
     unit.c = Eigen::MatrixXd::Zero(1, K);
     unit.c(0, m) = 1;
-    for (int t = 0; t < problem.ticks; ++t) {
-      S(t, m) = unit.Mean(problem.t_i + t * problem.dt_c, problem.dt_c)(0);
-    }
+    for (int t = 0; t < ticks; ++t) S(t, m) = unit.Mean(problem.t_i + t * dt, dt)(0);
   }
   const int f = problem.first, nx = K - 1 - f;
   Eigen::MatrixXd Sx = S.middleCols(f, nx);
   auto qr = (Sx * problem.N).colPivHouseholderQr();
+  const double bound = kStartMargin * settings_.accel_bound;
   for (int j = 0; j < nr; ++j) {
     Eigen::VectorXd target = Q.col(j) - Sx * problem.x_p.segment(j * nx, nx);
     if (f == 1) target -= S.col(0) * problem.c0(j);
     Eigen::VectorXd zj = qr.solve(target);
-    for (int i = 0; i < problem.m; ++i) {
-      z[j * problem.m + i] =
-          std::clamp(zj(i), -0.99 * settings_.accel_bound, 0.99 * settings_.accel_bound);
-    }
+    for (int i = 0; i < problem.m; ++i) z[j * problem.m + i] = std::clamp(zj(i), -bound, bound);
   }
   return z;
 }
@@ -384,13 +288,13 @@ void HorizonPlanner::PlanHold(const PlannerState& state, JointPlan* plan) {
   have_previous_ = false;
 }
 
-void HorizonPlanner::Plan(const PlannerState& state, JointPlan* plan) {
+HorizonPlanner::Problem HorizonPlanner::MakeProblem(const PlannerState& state) const {
+  // the horizon and its coarse ticks: eval_substeps per step, but at least kTicksPerSegment per
+  // knot interval (a short horizon's fine profile must be resolved, or the search exploits what
+  // the coarse ticks miss), and no finer than the simulation tick
   const double T = setup_.path->duration();
   const double step = setup_.StepLength();
   const double t_i = state.time;
-  if (t_i >= T - 1e-6 * step) return PlanHold(state, plan);
-
-  // the horizon and its coarse ticks
   Problem problem;
   problem.state = &state;
   problem.t_i = t_i;
@@ -399,13 +303,13 @@ void HorizonPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   if (problem.t_h < setup_.NextStepBoundary(t_i))
     problem.t_h = std::min(T, setup_.NextStepBoundary(t_i));
   const int K = problem.K = settings_.knots;
-  // eval_substeps per step, but at least kTicksPerSegment per knot interval (a short horizon's
-  // fine profile must be resolved, or the search exploits what the coarse ticks miss), and no
-  // finer than the simulation tick
-  problem.ticks = std::max(TicksUntil(t_i, problem.t_h, step / settings_.eval_substeps),
-                           kTicksPerSegment * (K - 1));
-  problem.ticks = std::min(problem.ticks, TicksUntil(t_i, problem.t_h, setup_.sim_dt));
-  problem.dt_c = (problem.t_h - t_i) / problem.ticks;
+  int ticks = std::max(TicksUntil(t_i, problem.t_h, step / settings_.eval_substeps),
+                       kTicksPerSegment * (K - 1));
+  ticks = std::min(ticks, TicksUntil(t_i, problem.t_h, setup_.sim_dt));
+  problem.grid.t0 = t_i;
+  problem.grid.t_end = problem.t_h;
+  problem.grid.ticks = ticks;
+  problem.grid.dt = (problem.t_h - t_i) / ticks;
 
   // the first knot: the acceleration planned for t_i (continuous; rest on a cold start), or free
   const int nr = static_cast<int>(partition_.redundant.size());
@@ -428,70 +332,52 @@ void HorizonPlanner::Plan(const PlannerState& state, JointPlan* plan) {
     double rhs = -qd_r - (f == 1 ? 0.5 * h * problem.c0(j) : 0.0);
     problem.x_p.segment(j * nx, nx) = rhs * w / w.squaredNorm();
   }
+  return problem;
+}
 
-  // start: the previous solution shifted to the new knots and projected; cold, the better of
-  // rest (z = 0) and the fit of the minimum-norm motion
-  problem_ = &problem;
-  evals_ = 0;
-  best_cost_ = std::numeric_limits<double>::infinity();
-  const int n = nr * problem.m;
-  std::vector<double> z(n, 0.0);
-  best_z_ = z;
-  const bool warm = have_previous_;
-  if (!warm) {
-    std::vector<double> fit = MinimumNormStart(problem);
-    if (Cost(problem, fit.data()) < Cost(problem, z.data())) z = fit;
-  } else {
-    for (int j = 0; j < nr; ++j) {
-      Eigen::VectorXd x(nx);
-      for (int k = 0; k < nx; ++k) x(k) = previous_.At(t_i + (f + k) * h)(j);
-      Eigen::VectorXd zj = problem.N.transpose() * (x - problem.x_p.segment(j * nx, nx));
-      for (int k = 0; k < problem.m; ++k) {
-        z[j * problem.m + k] =
-            std::clamp(zj(k), -0.99 * settings_.accel_bound, 0.99 * settings_.accel_bound);
-      }
-    }
+std::vector<double> HorizonPlanner::WarmStart(const Problem& problem) const {
+  // the previous solution at the new knot times, projected onto the new velocity condition
+  const int nr = static_cast<int>(partition_.redundant.size());
+  const int f = problem.first, nx = problem.K - 1 - f;
+  const double h = (problem.t_h - problem.t_i) / (problem.K - 1);
+  const double bound = kStartMargin * settings_.accel_bound;
+  std::vector<double> z(nr * problem.m, 0.0);
+  for (int j = 0; j < nr; ++j) {
+    Eigen::VectorXd x(nx);
+    for (int k = 0; k < nx; ++k) x(k) = previous_.At(problem.t_i + (f + k) * h)(j);
+    Eigen::VectorXd zj = problem.N.transpose() * (x - problem.x_p.segment(j * nx, nx));
+    for (int k = 0; k < problem.m; ++k) z[j * problem.m + k] = std::clamp(zj(k), -bound, bound);
   }
+  return z;
+}
 
-  // search
-  const bool lm = settings_.algorithm == kLevenbergMarquardt;
-  const bool gradient = settings_.algorithm.rfind("LD_", 0) == 0;
-  int budget = warm ? settings_.max_evals : settings_.first_max_evals;
-  int result = NLOPT_FAILURE;
-  if (n == 0) {  // the profile is determined: nothing to search
+std::vector<double> HorizonPlanner::ColdStart(const Problem& problem) {
+  // the better of rest (z = 0) and the fit of the minimum-norm motion
+  const int n = static_cast<int>(partition_.redundant.size()) * problem.m;
+  std::vector<double> rest(n, 0.0);
+  std::vector<double> fit = MinimumNormStart(problem);
+  return Cost(problem, fit.data()) < Cost(problem, rest.data()) ? fit : rest;
+}
+
+int HorizonPlanner::Search(const Problem& problem, const std::vector<double>& z, bool warm) {
+  // LM or NLopt from z within the call's budget of cost evaluations (the start's included)
+  const int budget = warm ? settings_.max_evals : settings_.first_max_evals;
+  if (z.empty()) {  // the profile is determined: nothing to search
     Cost(problem, z.data());
-    result = NLOPT_SUCCESS;
-  } else if (lm) {
-    std::vector<double> x = z;
-    result = LeastSquares(problem, &x, budget);
-  } else if (std::unique_ptr<nlopt_opt_s, OptDeleter> opt{
-                 nlopt_create(NloptAlgorithms().at(settings_.algorithm), n)}) {
-    std::vector<double> lower(n, -settings_.accel_bound), upper(n, settings_.accel_bound);
-    nlopt_set_lower_bounds(opt.get(), lower.data());
-    nlopt_set_upper_bounds(opt.get(), upper.data());
-    nlopt_set_min_objective(opt.get(), &HorizonPlanner::Objective, this);
-    nlopt_set_maxeval(opt.get(), gradient ? std::max(1, budget / (n + 1)) : budget);
-    nlopt_set_xtol_rel(opt.get(), settings_.xtol_rel);
-    nlopt_set_ftol_rel(opt.get(), settings_.ftol_rel);
-    nlopt_set_initial_step1(opt.get(), warm ? settings_.warm_step : settings_.initial_step);
-    std::vector<double> x = z;
-    double fmin = 0;
-    result = nlopt_optimize(opt.get(), x.data(), &fmin);
+    return optim::kNloptSuccess;
   }
-  if (!std::isfinite(best_cost_)) Cost(problem, z.data());  // nothing evaluated: the start
-  problem_ = nullptr;
-  status_ = static_cast<int>(result);
-  horizon_cost_ = best_g_;
-  total_evals_ += evals_;
-  previous_ = MakeProfile(problem, best_z_.data());
-  have_previous_ = true;
+  if (settings_.algorithm == kLevenbergMarquardt) return LeastSquares(problem, z, budget - evals_);
+  return NloptSearch(problem, z, budget, warm);
+}
 
-  // apply the first step at the simulation tick
-  int ticks = TicksUntil(t_i, setup_.NextStepBoundary(t_i), setup_.sim_dt);
-  plan->Reset(t_i, setup_.sim_dt, setup_.arm->n());
+void HorizonPlanner::Apply(const PlannerState& state, JointPlan* plan) {
+  // the first planner step of the chosen profile at the simulation tick
+  const double t_i = state.time;
+  const double dt = setup_.sim_dt;
+  int ticks = TicksUntil(t_i, setup_.NextStepBoundary(t_i), dt);
+  plan->Reset(t_i, dt, setup_.arm->n());
   Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
   const Profile& profile = previous_;
-  const double dt = setup_.sim_dt;
   rollout_->Run(
       t_i, ticks,
       [&](const RolloutPoint& p) {
@@ -504,6 +390,26 @@ void HorizonPlanner::Plan(const PlannerState& state, JointPlan* plan) {
         return qdd;
       },
       &qpos, &qvel, plan);
+}
+
+void HorizonPlanner::Plan(const PlannerState& state, JointPlan* plan) {
+  const double T = setup_.path->duration();
+  if (state.time >= T - 1e-6 * setup_.StepLength()) return PlanHold(state, plan);
+
+  // the problem, its start (warm from the previous plan, or cold), the search, the best profile
+  const Problem problem = MakeProblem(state);
+  evals_ = 0;
+  best_cost_ = std::numeric_limits<double>::infinity();
+  const bool warm = have_previous_;
+  best_z_.assign(partition_.redundant.size() * problem.m, 0.0);
+  const std::vector<double> z = warm ? WarmStart(problem) : ColdStart(problem);
+  status_ = Search(problem, z, warm);
+  if (!std::isfinite(best_cost_)) Cost(problem, z.data());  // nothing evaluated: the start
+  horizon_cost_ = best_g_;
+  total_evals_ += evals_;
+  previous_ = MakeProfile(problem, best_z_.data());
+  have_previous_ = true;
+  Apply(state, plan);
 }
 
 // ---- reporting ----------------------------------------------------------------------------

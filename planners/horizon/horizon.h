@@ -23,34 +23,34 @@
 // the non-redundant joints are at rest too.
 //
 // Cost. J(z) = integral_{t_i}^{t_h} (G + accel_weight |qdd_r|^2) dt, G = W_F |F|^2 + W_M |M|^2
-// (eq. 4), predicted by a kinematic rollout from the measured state at a coarse tick
-// dt_c ~ step / eval_substeps (but at least 4 ticks per knot interval, so that a short horizon's
-// fine profile is resolved rather than exploited between ticks, and no finer than the simulation
-// tick), with the wrench the sensors would measure (ReactionAt on the rollout's scratch data: the
-// same pipeline as the simulation) at every tick, trapezoid rule. Within a tick the acceleration
-// is the profile's mean over the tick, so any tick reproduces the profile's velocity change
-// exactly. The small effort term tames what pure G invites on the 2-redundant arms: on example 5
-// the G optimum builds 5 rad/s of internal motion and stops it at up to 118 rad/s^2 in the last
-// steps. accel_weight = 0.05 changes the measured integral of G by -0.7% to +5% (examples 1-6,
-// both bases), halves that peak (59 rad/s^2) and cuts the floating-base simulation's RK4
-// momentum drift by 40% (1.2e-8 -> 6.9e-9 of the arm's momentum).
+// (eq. 4): the shared optim::ReactionObjective (src/optim/reaction_objective.h) on a kinematic
+// rollout from the measured state at a coarse tick dt_c ~ step / eval_substeps (but at least 4
+// ticks per knot interval, so that a short horizon's fine profile is resolved rather than
+// exploited between ticks, and no finer than the simulation tick), with the wrench the sensors
+// would measure at every tick, trapezoid rule. Within a tick the acceleration is the profile's
+// mean over the tick, so any tick reproduces the profile's velocity change exactly. The small
+// effort term tames what pure G invites on the 2-redundant arms (on example 5 the G optimum
+// builds internal motion and stops it hard in the last steps): it changes the measured integral
+// of G by a few percent, lowers that peak acceleration and the floating-base simulation's RK4
+// momentum drift (measured: docs/).
 //
 // Search, warm-started from the previous solution resampled at the new knot times (the applied
 // step shifted away) and projected onto the new velocity condition; cold, from the better of
 // rest (z = 0) and the least-squares fit of the minimum-norm motion (the pseudoinverse
 // baseline's law), which keeps a pinned partition whose A_n turns singular at rest usable. The
-// default `algorithm` "LM" is Levenberg-Marquardt on the residuals whose squared norm is J,
-// r_k = sqrt(w_k dt_c) [sqrt(W_F) F_k; sqrt(W_M) M_k; sqrt(accel_weight) qdd_r,k] (w_k the
-// trapezoid weights), with a forward-difference Jacobian (n + 1 rollouts per iteration): J is a
-// sum of squares of quantities nearly affine in z, so Gauss-Newton steps converge in a few
-// iterations. Measured on examples 1-6 it reaches the cost NLopt's LN_BOBYQA reaches with 2.5-6x
-// fewer rollouts (LD_LBFGS and LD_SLSQP with forward differences, LN_COBYLA, LN_SBPLX, ... are
-// no better), so it is the default; every NLopt local algorithm that needs only bounds can be
-// selected by name. Stops after `max_evals` cost evaluations (`first_max_evals` for the cold
-// start), when a step lowers J by less than ftol_rel J, or moves z by less than xtol_rel |z|.
-// Bounds |z_k| <= accel_bound. The outcome, as an NLopt result code for every algorithm, is the
-// diagnostic `nlopt_status`; a failed search still applies the best profile it evaluated, and
-// the objective never throws (NLopt would swallow it).
+// default `algorithm` "LM" is Levenberg-Marquardt (optim::LevenbergMarquardt) on the residuals
+// whose squared norm is J, r_k = sqrt(w_k dt_c) [sqrt(W_F) F_k; sqrt(W_M) M_k;
+// sqrt(accel_weight) qdd_r,k] (w_k the trapezoid weights), with the forward-difference Jacobian
+// (n + 1 rollouts per iteration): J is a sum of squares of quantities nearly affine in z, so
+// Gauss-Newton steps converge in a few iterations. It reaches the cost NLopt's LN_BOBYQA reaches
+// with several times fewer rollouts, and fewer than Eigen's MINPACK Levenberg-Marquardt
+// (bench/least_squares_bench.cc; measured: docs/), so it is the default; every NLopt algorithm of
+// optim/nlopt_solver.h can be selected by name. Stops after `max_evals` cost evaluations
+// (`first_max_evals` for the cold start), when a step lowers J by less than ftol_rel J, or moves
+// z by less than xtol_rel |z|. Bounds |z_k| <= accel_bound. The outcome, as an NLopt result code
+// for every algorithm, is the diagnostic `nlopt_status`; a failed search still applies the best
+// profile it evaluated. Failed candidates cost optim::kFailedEvaluation (the layer's one
+// policy), and the objective never throws.
 //
 // Apply. The first planner step is rolled out at the simulation tick into the JointPlan; the
 // run loop calls again at the next step boundary with the measured state (receding horizon).
@@ -75,6 +75,7 @@
 #include "core/redundancy.h"
 #include "core/rollout.h"
 #include "io/params.h"
+#include "optim/reaction_objective.h"
 
 namespace basereact {
 
@@ -117,6 +118,11 @@ class HorizonPlanner : public Planner {
   long total_evals() const { return total_evals_; }
   double total_eval_s() const { return total_eval_s_; }
 
+  // Which Levenberg-Marquardt runs "LM": ours (the default) or Eigen's MINPACK port; for the
+  // comparison in bench/optim_bench.cc, not a setting.
+  enum class LeastSquaresMethod { kOwn, kEigen };
+  void set_least_squares(LeastSquaresMethod method) { least_squares_ = method; }
+
  private:
   // Piecewise-linear accelerations of the redundant joints: r x K control values, knot k at
   // absolute time t0 + k h, zero outside [t0, t0 + (K - 1) h].
@@ -133,8 +139,8 @@ class HorizonPlanner : public Planner {
 
   // One search: the horizon, the state it starts from and the map z -> profile.
   struct Problem {
-    double t_i = 0, t_h = 0, dt_c = 0;
-    int ticks = 0;  // coarse ticks over the horizon
+    double t_i = 0, t_h = 0;
+    optim::RolloutGrid grid;  // the coarse ticks over the horizon
     const PlannerState* state = nullptr;
     int K = 0;            // knots of this horizon's profile
     int first = 1;        // index of the first free knot: 1 when c_0 is fixed, else 0
@@ -144,22 +150,33 @@ class HorizonPlanner : public Planner {
     Eigen::MatrixXd N;    // (K - 1 - first) x m, shared by all joints
   };
 
+  // The parametrization: the knot profile for the variables z.
   Profile MakeProfile(const Problem& problem, const double* z) const;
   // Arm accelerations with the redundant ones set, the rest solving the path at `point`.
   Eigen::VectorXd Accelerations(const RolloutPoint& point, const Eigen::VectorXd& qdd_r) const;
-  // The objective J(z): the predicted integral of G + accel_weight |qdd_r|^2 over the horizon
-  // (a large finite penalty when the rollout leaves the path or goes non-finite); `residuals`,
-  // when given, receives the vector whose squared norm is J. Keeps the best z evaluated.
-  // Never throws.
+  // The objective J(z) (optim::ReactionObjective with the profile's tick means): the predicted
+  // integral of G + accel_weight |qdd_r|^2 over the horizon; `residuals`, when given, receives
+  // the vector whose squared norm is J. Keeps the best z evaluated. Never throws.
   double Cost(const Problem& problem, const double* z, Eigen::VectorXd* residuals = nullptr);
-  // Levenberg-Marquardt on the cost's residuals from *z within `budget` evaluations; returns
+  // Levenberg-Marquardt on the cost's residuals from z within `budget` evaluations; returns
   // an NLopt result code.
-  int LeastSquares(const Problem& problem, std::vector<double>* z, int budget);
+  int LeastSquares(const Problem& problem, const std::vector<double>& z, int budget);
+  // NLopt from z until `budget` evaluations in this call; returns NLopt's result code.
+  int NloptSearch(const Problem& problem, const std::vector<double>& z, int budget, bool warm);
   // z whose profile best fits (least squares over the coarse ticks) the redundant joints'
   // accelerations of the minimum-norm motion with self-motion damping over the horizon; zero
   // when that rollout fails.
   std::vector<double> MinimumNormStart(const Problem& problem);
-  static double Objective(unsigned n, const double* z, double* grad, void* data);
+  // The horizon, its coarse ticks and the velocity condition from the measured state.
+  Problem MakeProblem(const PlannerState& state) const;
+  // The previous profile resampled at the new knots and projected onto the new condition.
+  std::vector<double> WarmStart(const Problem& problem) const;
+  // The better of rest and the minimum-norm fit (two cost evaluations).
+  std::vector<double> ColdStart(const Problem& problem);
+  // The search from z (LM or NLopt); returns the NLopt result code.
+  int Search(const Problem& problem, const std::vector<double>& z, bool warm);
+  // Rolls the chosen profile (previous_) out over the first step into the plan.
+  void Apply(const PlannerState& state, JointPlan* plan);
   // Plans rest for the redundant joints after the maneuver.
   void PlanHold(const PlannerState& state, JointPlan* plan);
 
@@ -176,7 +193,8 @@ class HorizonPlanner : public Planner {
   Profile previous_;
 
   // the search in progress
-  const Problem* problem_ = nullptr;
+  std::unique_ptr<optim::ReactionObjective> objective_;
+  LeastSquaresMethod least_squares_ = LeastSquaresMethod::kOwn;
   std::vector<double> best_z_;
   double best_cost_ = 0, best_g_ = 0;
   int evals_ = 0, status_ = 0;

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlopt.h>
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -11,37 +10,11 @@
 
 #include "core/dynamics.h"
 #include "core/errors.h"
-#include "core/reaction.h"
 #include "core/reaction_model.h"
+#include "optim/finite_difference.h"
 
 namespace basereact {
 namespace {
-
-constexpr double kFailedCost = 1e30;  // objective value of a candidate that cannot be evaluated
-
-struct Algorithm {
-  const char* name;
-  nlopt_algorithm id;
-};
-constexpr Algorithm kAlgorithms[] = {
-    {"LD_LBFGS", NLOPT_LD_LBFGS},
-    {"LD_SLSQP", NLOPT_LD_SLSQP},
-    {"LN_BOBYQA", NLOPT_LN_BOBYQA},
-    {"LN_NEWUOA_BOUND", NLOPT_LN_NEWUOA_BOUND},
-};
-
-std::string AlgorithmChoices() {
-  std::string out;
-  for (const Algorithm& a : kAlgorithms) out += (out.empty() ? "" : ", ") + std::string(a.name);
-  return out;
-}
-
-nlopt_algorithm AlgorithmId(const std::string& name) {
-  for (const Algorithm& a : kAlgorithms) {
-    if (name == a.name) return a.id;
-  }
-  return NLOPT_NUM_ALGORITHMS;
-}
 
 double Factorial(int k) {
   double f = 1;
@@ -69,17 +42,14 @@ Eigen::VectorXd MeanShapeDerivative(int m, double tau, double d) {
   return (Shape(m, tau + d) - Shape(m, tau)) / d;
 }
 
-double NloptObjective(unsigned /*n*/, const double* x, double* grad, void* data) {
-  return static_cast<LocalPlanner*>(data)->Objective(x, grad);
-}
-
 }  // namespace
 
 LocalSettings LocalSettings::Parse(Params& params) {
   LocalSettings s;
   s.algorithm = params.String("algorithm", s.algorithm);
-  if (AlgorithmId(s.algorithm) == NLOPT_NUM_ALGORITHMS) {
-    params.Fail("algorithm", "unknown '" + s.algorithm + "' (choices: " + AlgorithmChoices() + ")");
+  if (!optim::IsNloptAlgorithm(s.algorithm)) {
+    params.Fail("algorithm",
+                "unknown '" + s.algorithm + "' (choices: " + optim::NloptAlgorithmList() + ")");
   }
   s.shape_functions = static_cast<int>(params.Integer("shape_functions", s.shape_functions));
   if (s.shape_functions < 2 || s.shape_functions > 8)
@@ -119,10 +89,6 @@ LocalSettings LocalSettings::Parse(Params& params) {
   if (!(s.rest_weight >= 0)) params.Fail("rest_weight", "must be >= 0");
   params.Finish();
   return s;
-}
-
-void LocalPlanner::NloptDeleter::operator()(void* opt) const {
-  nlopt_destroy(static_cast<nlopt_opt>(opt));
 }
 
 LocalPlanner::LocalPlanner(LocalSettings settings) : settings_(std::move(settings)) {}
@@ -171,20 +137,17 @@ void LocalPlanner::Reset(const PlannerSetup& setup) {
   }
 
   // one optimizer for the run: the number of variables is fixed
-  opt_.reset();
+  solver_.reset();
   const int nvar = redundancy * (m_ - first_free_);
   if (nvar > 0) {
-    nlopt_opt opt = nlopt_create(AlgorithmId(settings_.algorithm), static_cast<unsigned>(nvar));
-    if (!opt) throw InputError("local: NLopt could not create " + settings_.algorithm);
-    opt_.reset(opt);
-    nlopt_set_min_objective(opt, NloptObjective, this);
-    nlopt_set_lower_bounds1(opt, -settings_.bound);
-    nlopt_set_upper_bounds1(opt, settings_.bound);
-    nlopt_set_xtol_rel(opt, settings_.xtol_rel);
-    nlopt_set_ftol_rel(opt, settings_.ftol_rel);
-    nlopt_set_maxeval(opt, settings_.max_evals);
-    nlopt_set_initial_step1(opt, settings_.initial_step);
+    solver_ = std::make_unique<optim::NloptSolver>(settings_.algorithm, nvar);
+    solver_->SetBounds(-settings_.bound, settings_.bound);
+    solver_->SetXtolRel(settings_.xtol_rel);
+    solver_->SetFtolRel(settings_.ftol_rel);
+    solver_->SetMaxEvals(settings_.max_evals);
+    solver_->SetInitialStep(settings_.initial_step);
   }
+  objective_ = std::make_unique<optim::ReactionObjective>(setup_, rollout_.get(), redundancy, 0.0);
 
   last_qdd_ = Eigen::VectorXd::Zero(arm.n());  // the arm starts at rest
   have_last_ = false;
@@ -244,10 +207,7 @@ Eigen::VectorXd LocalPlanner::InstantCommand(const RolloutPoint& point, double d
 double LocalPlanner::CostAt(const RolloutPoint& point, const Eigen::MatrixXd& R, double tau,
                             const Eigen::VectorXd& xdd) {
   // full acceleration (base coupled) and the wrench the sensors would measure
-  Eigen::VectorXd qdd_a = Accelerations(point, R, ShapeDerivative(m_, tau), xdd);
-  Eigen::VectorXd qacc = FullAcceleration(setup_.model, *setup_.arm, point.coupling, qdd_a);
-  Wrench w = ReactionAt(setup_.model, rollout_->scratch(), *setup_.arm, qacc);
-  return ReactionCost(w, setup_.w_force, setup_.w_moment);
+  return objective_->ReactionCostAt(point, Accelerations(point, R, ShapeDerivative(m_, tau), xdd));
 }
 
 double LocalPlanner::LimitViolation(const double* qpos) const {
@@ -311,37 +271,33 @@ double LocalPlanner::Cost(const Eigen::MatrixXd& R) {
 }
 
 double LocalPlanner::Objective(const double* x, double* grad) {
-  // NLopt swallows exceptions: nothing may escape
+  // J at x, forward differences (backward at the upper bound) when NLopt asks for a gradient;
+  // the best point evaluated is kept. Failed evaluations follow optim's policy.
   const int n = static_cast<int>(best_x_.size());
-  try {
-    auto evaluate = [&](const double* y) {
-      double f = Cost(Coefficients(y));
-      if (!std::isfinite(f)) return kFailedCost;
-      if (f < best_cost_) {
-        best_cost_ = f;
-        best_x_.assign(y, y + n);
-      }
-      return f;
-    };
-    double f0 = evaluate(x);
-    if (grad) {
-      // forward differences (backward at the upper bound)
-      std::vector<double> y(x, x + n);
-      for (int i = 0; i < n; ++i) {
-        double h = settings_.fd_step * std::max(1.0, std::abs(x[i]));
-        if (x[i] + h > settings_.bound) h = -h;
-        y[i] = x[i] + h;
-        double f = evaluate(y.data());
-        grad[i] = (f0 < kFailedCost && f < kFailedCost) ? (f - f0) / h : 0;
-        y[i] = x[i];
-      }
+  optim::ResidualFunction value = [&](const Eigen::VectorXd& y, Eigen::VectorXd* r) {
+    double f = optim::Clamped(Cost(Coefficients(y.data())));
+    if (!optim::Failed(f) && f < best_cost_) {
+      best_cost_ = f;
+      best_x_.assign(y.data(), y.data() + n);
     }
-    return f0;
-  } catch (...) {
-    if (grad) std::fill(grad, grad + n, 0.0);
-    nlopt_force_stop(static_cast<nlopt_opt>(opt_.get()));
-    return kFailedCost;
+    *r = Eigen::VectorXd::Constant(1, f);
+    return f;
+  };
+  Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(x, n), r;
+  const double f0 = value(y, &r);
+  if (grad) {
+    Eigen::Map<Eigen::VectorXd> g(grad, n);
+    optim::FiniteDifference fd;
+    fd.step = settings_.fd_step;
+    fd.upper = settings_.bound;
+    Eigen::MatrixXd J = ForwardDifferenceJacobian(value, y, r, fd);
+    if (optim::Failed(f0)) {
+      g.setZero();
+    } else {
+      g = J.row(0).transpose();
+    }
   }
+  return f0;
 }
 
 void LocalPlanner::Optimize() {
@@ -349,7 +305,7 @@ void LocalPlanner::Optimize() {
   const int nvar = nr * (m_ - first_free_);
   evals_ = 0;
   best_cost_ = std::numeric_limits<double>::infinity();
-  if (nvar == 0 || !opt_) {
+  if (nvar == 0 || !solver_) {
     // nothing to optimize: the redundancy is zero
     status_ = 0;
     opt_cost_ = Cost(R_);
@@ -370,7 +326,8 @@ void LocalPlanner::Optimize() {
 
   // every outcome is a diagnostic; keep the best point seen, else the initial guess
   double minf = 0;
-  status_ = nlopt_optimize(static_cast<nlopt_opt>(opt_.get()), x.data(), &minf);
+  status_ = solver_->Minimize([this](const double* y, double* g) { return Objective(y, g); }, &x,
+                              &minf);
   if (std::isfinite(best_cost_)) {
     R_ = Coefficients(best_x_.data());
     opt_cost_ = best_cost_;

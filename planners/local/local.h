@@ -25,11 +25,13 @@
 //    R (f(tau + d) - f(tau)) / d, so the integrated qd_r equals R f(tau) at every knot, on the
 //    coarse evaluation tick as on the simulation tick.
 //
-// 3. Cost of a candidate R: a KinematicRollout of the step at a coarse tick d = dt / eval_substeps
-//    from the measured state (scratch data only), then at the end state the full acceleration
-//    (FullAcceleration with the end point's base coupling, qdd_r = R f'(dt), qdd_n from the end
-//    point's xdd_cmd, path feedback included as the executed plan's would be) and the wrench the
-//    sensors would measure (ReactionAt), G = W_F |F|^2 + W_M |M|^2 (eq. 4):
+// 3. Cost of a candidate R (its own law, not optim::ReactionObjective's trapezoid of tick means:
+//    eq. 21 evaluates G at the step end with the instantaneous acceleration; the sensors' G at a
+//    point is optim::ReactionObjective::ReactionCostAt): a KinematicRollout of the step at a coarse
+//    tick d = dt / eval_substeps from the measured state (scratch data only), then at the end state
+//    the full acceleration (FullAcceleration with the end point's base coupling, qdd_r = R f'(dt),
+//    qdd_n from the end point's xdd_cmd, path feedback included as the executed plan's would be)
+//    and the wrench the sensors would measure (ReactionAt), G = W_F |F|^2 + W_M |M|^2 (eq. 4):
 //      cost = "end"      : J = G(t_i + dt)                            (eq. 21, the paper's; N^2)
 //      cost = "integral" : J = trapezoid of G at the knots 0..substeps (N^2 s; knots with the
 //                          instantaneous qdd_r = R f'(tau) and path acceleration)
@@ -44,20 +46,23 @@
 //    computed once per step and its tick integrated here, so a candidate costs eval_substeps
 //    point evaluations (3 on the coarse tick + the end) and one ReactionAt.
 //
-// 4. NLopt (C API) minimizes J over the variables: LD_LBFGS (default: the paper's quasi-Newton;
-//    gradient by forward differences of step fd_step max(1, |x|), backward at the upper bound),
-//    LD_SLSQP, LN_BOBYQA or LN_NEWUOA_BOUND (derivative-free, Powell-like; NEWUOA_BOUND spends
-//    ~10x the others' time per evaluation inside NLopt). The variables are the free columns of R
+// 4. NLopt (optim::NloptSolver) minimizes J over the variables: LD_LBFGS (default: the paper's
+//    quasi-Newton; gradient by optim::ForwardDifferenceJacobian, step fd_step max(1, |x|),
+//    backward at the upper bound), or any algorithm of optim/nlopt_solver.h by name (e.g.
+//    LN_BOBYQA, LN_NEWUOA_BOUND: derivative-free, Powell-like; NEWUOA_BOUND spends much more
+//    time per evaluation inside NLopt). The variables are the free columns of R
 //    scaled to their contribution to qdd_r at the step end, y_c = R_c dt^(c-1) / (c-1)! (rad/s^2
 //    each, so they are comparable); bounds +-bound on each; warm start from the previous step's
 //    coefficients (re-scaled; after a partition change zeros, except the acceleration column,
 //    which starts from the previous plan's end acceleration). xtol_rel defaults to 1e-4, not
-//    1e-6: on every example with rest_weight the runs' int G and step-sum G agree to 4 digits
-//    and a step needs 15-25% fewer evaluations. Every NLopt outcome is a diagnostic, never a
-//    crash (NLOPT_FAILURE and ROUNDOFF_LIMITED are common with finite differences): the point
-//    used is the best the objective saw (NLopt's result is one of them), or the initial guess
-//    when no evaluation succeeded. The objective never throws (NLopt would swallow it): an
-//    exception forces NLopt to stop; a non-finite cost counts as 1e30.
+//    1e-6: on every example with rest_weight the runs' int G and step-sum G are unchanged in
+//    their first digits and a step needs fewer evaluations. Every NLopt outcome is a
+//    diagnostic, never a crash (NLOPT_FAILURE and ROUNDOFF_LIMITED are common with finite
+//    differences): the point used is the best the objective saw (NLopt's result is one of them),
+//    or the initial guess when no evaluation succeeded. The objective never throws (NLopt would
+//    swallow it): an exception forces NLopt to stop; a cost that is non-finite or at least
+//    optim::kFailedEvaluation counts as kFailedEvaluation (the layer's one policy) and is never
+//    the best point.
 //
 // 5. The optimal R is rolled out at the simulation tick into the JointPlan.
 //
@@ -65,16 +70,16 @@
 // (generalized Jacobian: the path is followed in the inertial frame while the base moves), and
 // ReactionAt with the coupled base acceleration gives the wrench of the arm on the base.
 //
-// Measured behaviour (tests/local_test.cc). Eq. 21 pins the redundant acceleration at the step
-// end but the end velocity only through the weak velocity terms of the reaction, so the optimizer
-// spends self-motion velocity freely to shave G(t_i + dt) and nothing brings it back: with one
-// redundant DOF (examples 1, 2, 4, 6) the arm follows the path but ends the maneuver moving
-// (up to 1.6 rad/s); with two (3, 5) the self-motion runs away (10-30 rad/s, int G 10^2-10^4 x
-// the baselines'; whether MuJoCo fails is chaotic). Within a step the reaction is large where
-// eq. 21 does not look. rest_weight = 100 brings every example, mounted and floating, to rest
-// (final joint speed <= 1.4e-3 rad/s) on the path; its int G stays 13-40% above the better
-// baseline's, its step-sum G is 40x below theirs on example 3 (the paper's claim, on the paper's
-// metric: the reaction dips at the step ends and peaks in between).
+// Behaviour (tests/local_test.cc; numbers in docs/). Eq. 21 pins the redundant acceleration at
+// the step end but the end velocity only through the weak velocity terms of the reaction, so the
+// optimizer spends self-motion velocity freely to shave G(t_i + dt) and nothing brings it back:
+// with one redundant DOF (examples 1, 2, 4, 6) the arm follows the path but ends the maneuver
+// moving; with two (3, 5) the self-motion runs away (int G orders of magnitude above the
+// baselines'; whether MuJoCo fails is chaotic). Within a step the reaction is large where eq. 21
+// does not look. rest_weight = 100 brings every example, mounted and floating, to rest on the
+// path; its int G stays above the better baseline's, its step-sum G far below theirs on
+// example 3 (the paper's claim, on the paper's metric: the reaction dips at the step ends and
+// peaks in between).
 //
 // Diagnostics per plan (constant over its knots): nlopt_status (NLopt result code; 0 when there
 // is nothing to optimize), evals (cost rollouts of the step, finite-difference ones included),
@@ -94,6 +99,8 @@
 #include "core/redundancy.h"
 #include "core/rollout.h"
 #include "io/params.h"
+#include "optim/nlopt_solver.h"
+#include "optim/reaction_objective.h"
 
 namespace basereact {
 
@@ -131,10 +138,6 @@ class LocalPlanner : public Planner {
   double Objective(const double* x, double* grad);
 
  private:
-  struct NloptDeleter {
-    void operator()(void* opt) const;
-  };
-
   // Keeps or re-chooses the partition for the task matrix A at the measured state.
   void ChoosePartition(const Eigen::MatrixXd& A);
   // Coefficients R (n_r x m) from the fixed columns and the variables x.
@@ -162,7 +165,8 @@ class LocalPlanner : public Planner {
   int m_ = 3, first_free_ = 1;              // shape functions; first variable column of R
   bool pinned_ = false, chosen_ = false, integral_ = false, accel_continuity_ = false;
   Partition partition_;
-  std::unique_ptr<void, NloptDeleter> opt_;  // nlopt_opt
+  std::unique_ptr<optim::NloptSolver> solver_;          // one for the run (fixed dimension)
+  std::unique_ptr<optim::ReactionObjective> objective_;  // the sensors' G at a point
 
   // the step being planned
   double t0_ = 0, length_ = 0;
