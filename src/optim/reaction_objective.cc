@@ -1,6 +1,7 @@
 #include "optim/reaction_objective.h"
 
 #include <cmath>
+#include <utility>
 
 #include "core/reaction.h"
 #include "core/reaction_model.h"
@@ -74,7 +75,7 @@ double ReactionObjective::Evaluate(const RolloutGrid& grid, const Eigen::VectorX
     if (!AddTick(p, k, k == 0 || k == grid.ticks ? 0.5 : 1.0, grid.dt, motion, residuals))
       throw CandidateFailed{};
     ++k;
-    return motion.qdd_a;
+    return std::move(motion.qdd_a);  // the law sets it afresh at every tick
   };
   double cost = kFailedEvaluation, g = 0;
   try {
