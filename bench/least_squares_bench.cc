@@ -5,7 +5,8 @@
 // HorizonLM/<ours|eigen>/exampleK/<base>: one run through basereact::Run. Counters: the measured
 // integral of G (cost_integral, N^2 s), cost evaluations (rollouts) over the run (evals) and per
 // planning call (evals_per_call). The better method reaches the lower integral with fewer
-// rollouts.
+// rollouts. HorizonFirstCallLM/...: the first planning call alone (predicted horizon_cost,
+// evals, nlopt_status).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -38,6 +39,27 @@ void BM_HorizonLM(benchmark::State& state, int example, std::string base, bool e
   state.counters["evals_per_call"] = calls > 0 ? evals / calls : 0;
 }
 
+// The first planning call alone (cold start, horizon = the whole maneuver): its predicted
+// integral of G (horizon_cost) and cost evaluations.
+void BM_HorizonFirstCallLM(benchmark::State& state, int example, std::string base, bool eigen) {
+  auto run = PrepareRun(LoadScenario("example" + std::to_string(example),
+                                     {"planner=horizon", "base=" + base}));
+  auto* planner = dynamic_cast<HorizonPlanner*>(run->planner.get());
+  planner->set_least_squares(eigen ? HorizonPlanner::LeastSquaresMethod::kEigen
+                                   : HorizonPlanner::LeastSquaresMethod::kOwn);
+  PlannerState s;
+  s.qpos = run->setup.planner.qpos0;
+  s.qvel = run->setup.planner.qvel0;
+  JointPlan plan;
+  for (auto _ : state) {
+    planner->Reset(run->setup.planner);
+    planner->Plan(s, &plan);
+  }
+  state.counters["horizon_cost"] = planner->last_horizon_cost();
+  state.counters["evals"] = planner->last_evals();
+  state.counters["nlopt_status"] = planner->last_status();
+}
+
 }  // namespace
 
 // Explicit registration, called by bench_main.cc.
@@ -49,6 +71,10 @@ void RegisterBenchmarks() {
                            std::to_string(example) + "/" + base;
         benchmark::RegisterBenchmark(name.c_str(), BM_HorizonLM, example, std::string(base),
                                      eigen)
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1);
+        benchmark::RegisterBenchmark(("HorizonFirstCallLM/" + name.substr(10)).c_str(),
+                                     BM_HorizonFirstCallLM, example, std::string(base), eigen)
             ->Unit(benchmark::kMillisecond)
             ->Iterations(1);
       }
