@@ -10,6 +10,15 @@ namespace basereact {
 namespace optim {
 namespace {
 
+static_assert(kNloptFailure == NLOPT_FAILURE && kNloptSuccess == NLOPT_SUCCESS &&
+                  kNloptStopvalReached == NLOPT_STOPVAL_REACHED &&
+                  kNloptFtolReached == NLOPT_FTOL_REACHED &&
+                  kNloptXtolReached == NLOPT_XTOL_REACHED &&
+                  kNloptMaxevalReached == NLOPT_MAXEVAL_REACHED &&
+                  kNloptMaxtimeReached == NLOPT_MAXTIME_REACHED &&
+                  kNloptForcedStop == NLOPT_FORCED_STOP,
+              "NloptStatus repeats nlopt.h's nlopt_result");
+
 const std::map<std::string, nlopt_algorithm>& Table() {
   static const std::map<std::string, nlopt_algorithm> table = {
       {"LD_LBFGS", NLOPT_LD_LBFGS},
