@@ -10,13 +10,14 @@ namespace basereact {
 namespace optim {
 namespace {
 
-static_assert(kNloptFailure == NLOPT_FAILURE && kNloptSuccess == NLOPT_SUCCESS &&
-                  kNloptStopvalReached == NLOPT_STOPVAL_REACHED &&
-                  kNloptFtolReached == NLOPT_FTOL_REACHED &&
-                  kNloptXtolReached == NLOPT_XTOL_REACHED &&
-                  kNloptMaxevalReached == NLOPT_MAXEVAL_REACHED &&
-                  kNloptMaxtimeReached == NLOPT_MAXTIME_REACHED &&
-                  kNloptForcedStop == NLOPT_FORCED_STOP,
+constexpr bool Same(int ours, int nlopt) { return ours == nlopt; }
+static_assert(Same(kNloptFailure, NLOPT_FAILURE) && Same(kNloptSuccess, NLOPT_SUCCESS) &&
+                  Same(kNloptStopvalReached, NLOPT_STOPVAL_REACHED) &&
+                  Same(kNloptFtolReached, NLOPT_FTOL_REACHED) &&
+                  Same(kNloptXtolReached, NLOPT_XTOL_REACHED) &&
+                  Same(kNloptMaxevalReached, NLOPT_MAXEVAL_REACHED) &&
+                  Same(kNloptMaxtimeReached, NLOPT_MAXTIME_REACHED) &&
+                  Same(kNloptForcedStop, NLOPT_FORCED_STOP),
               "NloptStatus repeats nlopt.h's nlopt_result");
 
 const std::map<std::string, nlopt_algorithm>& Table() {
