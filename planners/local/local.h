@@ -134,7 +134,8 @@ class LocalPlanner : public Planner {
   void Diagnostics(double t, std::vector<double>* values) const override;
   std::vector<std::pair<std::string, std::string>> Info() const override;
 
-  // Objective J of the current step for the variables x (NLopt's callback); never throws.
+  // Objective J of the current step for the variables x (NLopt's callback; optim::NloptSolver
+  // turns an exception of the rollout into a forced stop, so nothing reaches NLopt).
   double Objective(const double* x, double* grad);
 
  private:
