@@ -39,10 +39,12 @@ if(BASEREACT_SANITIZE)
   add_link_options(-fsanitize=${BASEREACT_SANITIZE})
 endif()
 
-# ---- core library: src/core, src/io, planners --------------------------------
+# ---- core library: src/sys, core, io, planners, assembly (each layer above the last) -------
 file(GLOB BASEREACT_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/sys/*.cc
   ${CMAKE_SOURCE_DIR}/src/core/*.cc
   ${CMAKE_SOURCE_DIR}/src/io/*.cc
+  ${CMAKE_SOURCE_DIR}/src/assembly/*.cc
   ${CMAKE_SOURCE_DIR}/planners/*.cc
   ${CMAKE_SOURCE_DIR}/planners/*/*.cc)
 configure_file(${CMAKE_SOURCE_DIR}/src/core/build_info.cc.in ${CMAKE_BINARY_DIR}/generated/build_info.cc @ONLY)
@@ -67,7 +69,8 @@ target_link_libraries(basereact_render PUBLIC basereact_lib PkgConfig::OSMESA ${
 
 # ---- command-line tool ----------------------------------------------------------
 add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
-  ${CMAKE_SOURCE_DIR}/src/app/visuals.cc ${CMAKE_SOURCE_DIR}/src/app/bench.cc)
+  ${CMAKE_SOURCE_DIR}/src/app/visuals.cc ${CMAKE_SOURCE_DIR}/src/app/bench.cc
+  ${CMAKE_SOURCE_DIR}/src/app/run_matrix.cc)
 target_link_libraries(basereact PRIVATE basereact_render CLI11::CLI11)
 
 # libFuzzer target (clang only; scripts/fuzz.sh): -DBASEREACT_FUZZ=ON with

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/runner.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "planners/horizon/horizon.h"
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/runner.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 
 namespace basereact {

@@ -8,6 +8,7 @@
 
 #include "core/controller.h"
 #include "core/runner.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
 

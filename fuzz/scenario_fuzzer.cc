@@ -22,6 +22,7 @@
 #include "core/errors.h"
 #include "core/model.h"
 #include "io/params.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "render/frames.h"
 

@@ -15,6 +15,7 @@
 #include "core/reaction_model.h"
 #include "core/runner.h"
 #include "io/run_log.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 
@@ -165,8 +166,8 @@ TEST_P(ThrusterTest, HoldTheFloatingBase) {
 INSTANTIATE_TEST_SUITE_P(Examples, ThrusterTest, ::testing::Values(1, 2, 3, 4, 5, 6));
 
 TEST(ThrusterTest, MountedBaseIsRejected) {
-  EXPECT_THROW(LoadScenario("example1", {"planner=base-actuators", "base=mounted",
-                                         "planners.base-actuators.devices=thrusters"}),
+  EXPECT_THROW(PrepareRun(LoadScenario("example1", {"planner=base-actuators", "base=mounted",
+                                                    "planners.base-actuators.devices=thrusters"})),
                InputError);
 }
 

@@ -14,6 +14,7 @@
 #include "core/errors.h"
 #include "core/runner.h"
 #include "io/run_log.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 
@@ -235,7 +236,7 @@ TEST(HorizonSettingsTest, RejectsBadInput) {
         "planners.horizon.fd_step=0", "planners.horizon.algorithm=\"LN_FOO\"",
         "planners.horizon.algorithm=3", "planners.horizon.accel_weight=-0.1",
         "planners.horizon.continuous=1", "planners.horizon.redundant=[1.5]"}) {
-    EXPECT_THROW(LoadScenario("example1", {"planner=horizon", bad}), InputError) << bad;
+    EXPECT_THROW(PrepareRun(LoadScenario("example1", {"planner=horizon", bad})), InputError) << bad;
   }
   // settings that parse but do not fit the model: Reset rejects them (and so does Run)
   for (auto [example, bad] : std::vector<std::pair<const char*, const char*>>{

@@ -18,6 +18,7 @@
 #include "core/errors.h"
 #include "core/runner.h"
 #include "io/run_log.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 

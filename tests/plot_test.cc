@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "io/run_output.h"
+#include "assembly/run_scenario.h"
 #include "io/scenario.h"
 #include "render/image.h"
 #include "tests/fixture.h"

@@ -16,11 +16,11 @@
 #include "core/errors.h"
 #include "core/model.h"
 #include "fixture.h"
-#include "io/run_output.h"
+#include "assembly/run_scenario.h"
 #include "io/scenario.h"
 #include "render/frames.h"
 #include "render/offscreen.h"
-#include "render/process.h"
+#include "sys/process.h"
 #include "render/timelapse.h"
 
 namespace basereact {

@@ -7,6 +7,7 @@
 
 #include "core/runner.h"
 #include "io/run_log.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 

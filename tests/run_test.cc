@@ -13,6 +13,7 @@
 #include "core/rollout.h"
 #include "core/runner.h"
 #include "io/run_log.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
 #include "planners/pseudoinverse/pseudoinverse.h"

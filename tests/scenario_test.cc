@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "core/rotation.h"
+#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 

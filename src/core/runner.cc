@@ -96,237 +96,324 @@ void ToPlannerCoordinates(const mjModel* sim, const ArmIndex& sim_arm, const dou
   }
 }
 
-RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObserver*>& observers) {
-  const mjModel* m = setup.model;
-  const PlannerSetup& ps = setup.planner;
-  const ArmIndex& arm = setup.arm ? *setup.arm : *ps.arm;
-  const ArmIndex& plan_arm = *ps.arm;
-  Compensator* compensator = setup.compensator;
-  const double dt = m->opt.timestep;
-  RunResult result;
-  Clock::time_point run_start = Clock::now();
-  if (plan_arm.n() != arm.n()) throw InputError("the planner's model has a different arm");
-  if (plan_arm.compensated()) throw InputError("the planner's model must be the arm alone");
+namespace {
 
-  // initial state
-  InstallMujocoHandlers();
-  DataPtr data = MakeData(m);
-  mjData* d = data.get();
-  const Eigen::VectorXd& qpos0 = setup.qpos0.size() ? setup.qpos0 : ps.qpos0;
-  const Eigen::VectorXd& qvel0 = setup.qvel0.size() ? setup.qvel0 : ps.qvel0;
-  if (qpos0.size() != m->nq || qvel0.size() != m->nv) throw InputError("initial state has the wrong size");
-  mju_copy(d->qpos, qpos0.data(), m->nq);
-  mju_copy(d->qvel, qvel0.data(), m->nv);
-  MujocoGuarded("mj_forward (initial state)", [&] { mj_forward(m, d); });
-  Eigen::Vector3d base_p0 = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * arm.base_body);
-  Eigen::Matrix3d base_R0 =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * arm.base_body);
-
-  // planner
-  Clock::time_point t0 = Clock::now();
-  planner.Reset(ps);  // InputError propagates: bad settings are bad input
-  result.reset_wall_s = Seconds(Clock::now() - t0);
-
-  if (compensator) {
-    CompensatorSetup cs;
-    cs.model = m;
-    cs.arm = &arm;
-    cs.w_force = ps.w_force;
-    cs.w_moment = ps.w_moment;
-    cs.dt = dt;
-    compensator->Reset(cs);
-  }
-
-  RunInfo info;
-  info.setup = &setup;
-  info.arm = &arm;
-  info.diagnostic_names = planner.DiagnosticNames();
-  info.planner_info = planner.Info();
-  if (compensator) {
-    info.compensator_diagnostic_names = compensator->DiagnosticNames();
-    info.compensator_info = compensator->Info();
-  }
-  for (RunObserver* o : observers) o->OnStart(info);
-
-  // ends of the paper's planner steps, as tick indices
-  std::map<long, int> step_ends;
-  for (int i = 1; i <= ps.plan_steps; ++i) step_ends[ps.StepEndTick(i)] = i;
-  auto step_end_at = [&](long k) {
-    auto it = step_ends.find(k);
-    return it == step_ends.end() ? 0 : it->second;
-  };
-
-  TrackingController controller(m, arm, setup.tracking, compensator);
-  JointPlan plan;
-  ActiveControl active;
-  active.data = d;
-  active.controller = &controller;
-  active.plan = &plan;
-  ControlScope scope(&active);
-
-  const std::vector<int> rows = TaskRows(ps.task);
-  const bool has_orientation = HasOrientation(ps.task);
-  // sensors whose evaluation runs mj_rnePostConstraint (MuJoCo 2.2.2's mj_sensorAcc), so that
-  // body accelerations (cacc) are current after mj_forward
-  bool has_acc_sensor = false;
-  if (!(m->opt.disableflags & mjDSBL_SENSOR)) {
-    for (int i = 0; i < m->nsensor; ++i) {
-      const int type = m->sensor_type[i];
-      has_acc_sensor |= type == mjSENS_ACCELEROMETER || type == mjSENS_FORCE || type == mjSENS_TORQUE ||
-                        type == mjSENS_FRAMELINACC || type == mjSENS_FRAMEANGACC ||
-                        (type == mjSENS_USER && m->sensor_needstage[i] == mjSTAGE_ACC);
+// Sensors whose evaluation runs mj_rnePostConstraint (MuJoCo 2.2.2's mj_sensorAcc), so that
+// body accelerations (cacc) are current after mj_forward.
+bool HasAccelerationSensor(const mjModel* m) {
+  if (m->opt.disableflags & mjDSBL_SENSOR) return false;
+  for (int i = 0; i < m->nsensor; ++i) {
+    const int type = m->sensor_type[i];
+    if (type == mjSENS_ACCELEROMETER || type == mjSENS_FORCE || type == mjSENS_TORQUE ||
+        type == mjSENS_FRAMELINACC || type == mjSENS_FRAMEANGACC ||
+        (type == mjSENS_USER && m->sensor_needstage[i] == mjSTAGE_ACC)) {
+      return true;
     }
   }
-  const long ticks = std::lround(setup.duration / dt);
-  Sample sample;
-  sample.floating = arm.floating;
-  sample.compensated = compensator != nullptr;
-  sample.data = d;
-  PlannerState state;
-  Eigen::VectorXd qd_ref, qdd_ref;
-  std::vector<char> snapshot;
-  std::string stop_reason;
+  return false;
+}
+
+// One run in progress: the simulated data, the plan, the controller and the sample handed to
+// the observers; Run's steps as methods.
+class RunLoop {
+ public:
+  RunLoop(const RunSetup& setup, Planner& planner, const std::vector<RunObserver*>& observers)
+      : setup_(setup),
+        planner_(planner),
+        observers_(observers),
+        m_(setup.model),
+        ps_(setup.planner),
+        arm_(setup.arm ? *setup.arm : *ps_.arm),
+        compensator_(setup.compensator),
+        dt_(m_->opt.timestep),
+        controller_(m_, arm_, setup.tracking, compensator_),
+        rows_(TaskRows(ps_.task)),
+        has_orientation_(HasOrientation(ps_.task)),
+        has_acc_sensor_(HasAccelerationSensor(m_)),
+        ticks_(std::lround(setup.duration / dt_)) {}
+
+  RunResult Execute();
+
+ private:
+  void InitialState();
+  void ResetPlanner();
+  void ResetCompensator();
+  void Start();
+  bool Tick(long k);  // false after the last tick
+  void Replan();
+  void Forward();
+  void Measure(long k);
+  void MeasureTip();
+  void MeasureCompensated();
+  void Integrate();
+
+  const RunSetup& setup_;
+  Planner& planner_;
+  const std::vector<RunObserver*>& observers_;
+  const mjModel* m_;
+  const PlannerSetup& ps_;
+  const ArmIndex& arm_;
+  Compensator* compensator_;
+  const double dt_;
+  TrackingController controller_;
+  const std::vector<int> rows_;
+  const bool has_orientation_;
+  const bool has_acc_sensor_;
+  const long ticks_;
+  RunResult result_;
+  DataPtr data_;
+  mjData* d_ = nullptr;
+  Eigen::Vector3d base_p0_;
+  Eigen::Matrix3d base_R0_;
+  std::map<long, int> step_ends_;  // ends of the paper's planner steps, as tick indices
+  JointPlan plan_;
+  ActiveControl active_;
+  Sample sample_;
+  PlannerState state_;
+  Eigen::VectorXd qd_ref_, qdd_ref_;
+  std::vector<char> snapshot_;
+  std::string stop_reason_;
+};
+
+RunResult RunLoop::Execute() {
+  Clock::time_point run_start = Clock::now();
+  const ArmIndex& plan_arm = *ps_.arm;
+  if (plan_arm.n() != arm_.n()) throw InputError("the planner's model has a different arm");
+  if (plan_arm.compensated()) throw InputError("the planner's model must be the arm alone");
+  InitialState();
+  ResetPlanner();
+  Start();
+  active_.data = d_;
+  active_.controller = &controller_;
+  active_.plan = &plan_;
+  ControlScope scope(&active_);
+  sample_.floating = arm_.floating;
+  sample_.compensated = compensator_ != nullptr;
+  sample_.data = d_;
 
   Clock::time_point loop_start = Clock::now();
   try {
-    for (long k = 0; k <= ticks; ++k) {
-      d->time = k * dt;  // no drift of the clock over long runs
-      if (int signal = StopSignal()) {
-        result.interrupted = signal;
-        throw RunError(fmt::format("interrupted by {} at t = {:.4f} s", SignalName(signal), d->time));
-      }
-
-      // 1. re-plan when the plan runs out
-      if (plan.size() == 0 || d->time >= plan.end_time() - 0.5 * dt) {
-        state.time = d->time;
-        ToPlannerCoordinates(m, arm, d->qpos, d->qvel, ps.model, plan_arm, &state.qpos, &state.qvel);
-        if (setup.check_planner_isolation) {
-          snapshot.assign(static_cast<const char*>(d->buffer),
-                          static_cast<const char*>(d->buffer) + d->nbuffer);
-        }
-        Clock::time_point p0 = Clock::now();
-        planner.Plan(state, &plan);
-        result.plan_wall_s += Seconds(Clock::now() - p0);
-        if (setup.check_planner_isolation &&
-            std::memcmp(snapshot.data(), d->buffer, d->nbuffer) != 0) {
-          throw RunError("the planner changed the simulated mjData at t = " + std::to_string(d->time));
-        }
-        ++result.plan_calls;
-        if (plan.size() == 0 || plan.end_time() <= d->time + 0.5 * dt) {
-          throw RunError("planner returned an empty plan at t = " + std::to_string(d->time));
-        }
-      }
-
-      // 2-3. forward dynamics at t with the controller's torques: the first half of mj_step
-      //      (state checks, forward, acceleration check), done once per tick
-      //      (a MuJoCo error inside becomes a RunError here; the control callback catches its own)
-      MujocoGuarded("mj_forward", [&] {
-        mj_checkPos(m, d);
-        mj_checkVel(m, d);
-        mj_forward(m, d);
-        mj_checkAcc(m, d);
-      });
-      CheckState(m, d, active, "forward");
-
-      // 4. measure
-      sample.t = d->time;
-      sample.q.resize(arm.n());
-      sample.qd.resize(arm.n());
-      sample.qdd.resize(arm.n());
-      for (int i = 0; i < arm.n(); ++i) {
-        sample.q(i) = d->qpos[arm.qpos[i]];
-        sample.qd(i) = d->qvel[arm.dofs[i]];
-        sample.qdd(i) = d->qacc[arm.dofs[i]];
-      }
-      plan.Evaluate(d->time, &sample.q_ref, &qd_ref, &qdd_ref);
-      sample.reaction = MeasuredBaseReaction(m, d, arm);
-      sample.cost = ReactionCost(sample.reaction, ps.w_force, ps.w_moment);
-      if (arm.floating) sample.base = MeasureBaseMotion(d, arm, base_p0, base_R0);
-      PoseSample ref = ps.path->Evaluate(d->time);
-      Eigen::Vector3d p;
-      Eigen::Matrix3d R;
-      EndEffectorPose(d, arm, &p, &R);
-      Vector6d e = PoseError(ref, p, R);
-      sample.ee = p;
-      sample.ee_ref = ref.p;
-      sample.ee_ref_acc = ref.a;
-      // the tip's linear acceleration from MuJoCo's body accelerations (cacc, computed by the
-      // acceleration-stage sensors' mj_rnePostConstraint, or here for a model without them)
-      mjtNum acc[6];
-      MujocoGuarded("tip acceleration", [&] {
-        if (!has_acc_sensor) mj_rnePostConstraint(m, d);
-        mj_objectAcceleration(m, d, mjOBJ_SITE, arm.ee_site, acc, 0);
-      });
-      sample.ee_acc = Eigen::Vector3d(acc[3], acc[4], acc[5]);
-      sample.path_err = e.head<3>().norm();
-      sample.ori_err = 0;
-      if (has_orientation) {
-        double sq = 0;
-        for (int r : rows) {
-          if (r >= 3) sq += e(r) * e(r);
-        }
-        sample.ori_err = std::sqrt(sq);
-      }
-      planner.Diagnostics(d->time, &sample.diagnostics);
-      sample.step_end = step_end_at(k);
-      if (compensator) {
-        // saturation since the last tick (the previous step's stages and this forward)
-        std::string saturation = controller.TakeSaturation();
-        sample.saturated = !saturation.empty();
-        if (sample.saturated) {
-          if (result.saturated_ticks++ == 0) {
-            result.first_saturation_t = d->time;
-            result.first_saturation = saturation;
-          }
-        }
-        if (sample.saturated && setup.stop_on_saturation) {
-          stop_reason = "device saturated at t = " + std::to_string(d->time) + " s: " + saturation;
-        }
-        sample.arm_reaction = MeasuredArmReaction(d, arm);
-        const int na = arm.n_aux(), nt = static_cast<int>(arm.thrusters.size());
-        sample.aux_q.resize(na);
-        sample.aux_qd.resize(na);
-        sample.aux_qdd.resize(na);
-        sample.aux_ctrl.resize(na);
-        for (int i = 0; i < na; ++i) {
-          sample.aux_q(i) = d->qpos[arm.aux_qpos[i]];
-          sample.aux_qd(i) = d->qvel[arm.aux_dofs[i]];
-          sample.aux_qdd(i) = d->qacc[arm.aux_dofs[i]];
-          sample.aux_ctrl(i) = d->ctrl[arm.aux_actuators[i]];
-        }
-        sample.thrust.resize(nt);
-        for (int i = 0; i < nt; ++i) sample.thrust(i) = d->ctrl[arm.thrusters[i]];
-        compensator->Diagnostics(&sample.compensator_diagnostics);
-        compensator->Observe(d->time, sample.reaction, sample.saturated);
-      }
-      for (RunObserver* o : observers) o->OnSample(sample);
-      if (!stop_reason.empty()) throw RunError(stop_reason);  // after logging the instant
-      if (k == ticks) break;
-
-      // 5. integrate to t + dt from that forward pass: mj_step's second half (the implicit
-      //    integrator has no public entry point in MuJoCo 2.2.2: mj_step repeats the pass)
-      MujocoGuarded("integration", [&] {
-        if (m->opt.integrator == mjINT_RK4) {
-          mj_RungeKutta(m, d, 4);
-        } else if (m->opt.integrator == mjINT_EULER) {
-          mj_Euler(m, d);
-        } else {
-          mj_step(m, d);
-        }
-      });
-      ++result.sim_steps;
-      CheckState(m, d, active, "step");
-    }
+    long k = 0;
+    while (Tick(k)) ++k;
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {  // RunError, or anything a planner let escape
-    result.ok = false;
-    result.reason = e.what();
+    result_.ok = false;
+    result_.reason = e.what();
   }
-  result.loop_wall_s = Seconds(Clock::now() - loop_start) - result.plan_wall_s;
-  result.wall_s = Seconds(Clock::now() - run_start);
-  for (RunObserver* o : observers) o->OnFinish(result);
-  return result;
+  result_.loop_wall_s = Seconds(Clock::now() - loop_start) - result_.plan_wall_s;
+  result_.wall_s = Seconds(Clock::now() - run_start);
+  for (RunObserver* o : observers_) o->OnFinish(result_);
+  return result_;
+}
+
+// The initial state at t = 0 (the compensator's auxiliary joints where it wants them), after
+// mj_forward; the base pose it starts from.
+void RunLoop::InitialState() {
+  InstallMujocoHandlers();
+  data_ = MakeData(m_);
+  d_ = data_.get();
+  const Eigen::VectorXd& qpos0 = setup_.qpos0.size() ? setup_.qpos0 : ps_.qpos0;
+  const Eigen::VectorXd& qvel0 = setup_.qvel0.size() ? setup_.qvel0 : ps_.qvel0;
+  if (qpos0.size() != m_->nq || qvel0.size() != m_->nv) {
+    throw InputError("initial state has the wrong size");
+  }
+  mju_copy(d_->qpos, qpos0.data(), m_->nq);
+  mju_copy(d_->qvel, qvel0.data(), m_->nv);
+  ResetCompensator();
+  MujocoGuarded("mj_forward (initial state)", [&] { mj_forward(m_, d_); });
+  base_p0_ = Eigen::Map<const Eigen::Vector3d>(d_->xpos + 3 * arm_.base_body);
+  base_R0_ =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d_->xmat + 9 * arm_.base_body);
+}
+
+// The compensator, reset once per run; its auxiliary joints start at its InitialAux.
+void RunLoop::ResetCompensator() {
+  if (!compensator_) return;
+  CompensatorSetup cs;
+  cs.model = m_;
+  cs.arm = &arm_;
+  cs.w_force = ps_.w_force;
+  cs.w_moment = ps_.w_moment;
+  cs.dt = dt_;
+  compensator_->Reset(cs);
+  Eigen::VectorXd aux = compensator_->InitialAux();
+  for (int i = 0; i < arm_.n_aux(); ++i) d_->qpos[arm_.aux_qpos[i]] = aux(i);
+}
+
+void RunLoop::ResetPlanner() {
+  Clock::time_point t0 = Clock::now();
+  planner_.Reset(ps_);  // InputError propagates: bad settings are bad input
+  result_.reset_wall_s = Seconds(Clock::now() - t0);
+  for (int i = 1; i <= ps_.plan_steps; ++i) step_ends_[ps_.StepEndTick(i)] = i;
+}
+
+// What the observers learn before the first sample.
+void RunLoop::Start() {
+  RunInfo info;
+  info.setup = &setup_;
+  info.arm = &arm_;
+  info.diagnostic_names = planner_.DiagnosticNames();
+  info.planner_info = planner_.Info();
+  if (compensator_) {
+    info.compensator_diagnostic_names = compensator_->DiagnosticNames();
+    info.compensator_info = compensator_->Info();
+  }
+  for (RunObserver* o : observers_) o->OnStart(info);
+}
+
+bool RunLoop::Tick(long k) {
+  d_->time = k * dt_;  // no drift of the clock over long runs
+  if (int signal = StopSignal()) {
+    result_.interrupted = signal;
+    throw RunError(fmt::format("interrupted by {} at t = {:.4f} s", SignalName(signal), d_->time));
+  }
+  if (plan_.size() == 0 || d_->time >= plan_.end_time() - 0.5 * dt_) Replan();
+  Forward();
+  Measure(k);
+  for (RunObserver* o : observers_) o->OnSample(sample_);
+  if (!stop_reason_.empty()) throw RunError(stop_reason_);  // after logging the instant
+  if (k == ticks_) return false;
+  Integrate();
+  return true;
+}
+
+// 1. re-plan when the plan runs out (the planner sees a copy of the state)
+void RunLoop::Replan() {
+  state_.time = d_->time;
+  ToPlannerCoordinates(m_, arm_, d_->qpos, d_->qvel, ps_.model, *ps_.arm, &state_.qpos,
+                       &state_.qvel);
+  if (setup_.check_planner_isolation) {
+    snapshot_.assign(static_cast<const char*>(d_->buffer),
+                     static_cast<const char*>(d_->buffer) + d_->nbuffer);
+  }
+  Clock::time_point p0 = Clock::now();
+  planner_.Plan(state_, &plan_);
+  result_.plan_wall_s += Seconds(Clock::now() - p0);
+  if (setup_.check_planner_isolation &&
+      std::memcmp(snapshot_.data(), d_->buffer, d_->nbuffer) != 0) {
+    throw RunError("the planner changed the simulated mjData at t = " + std::to_string(d_->time));
+  }
+  ++result_.plan_calls;
+  if (plan_.size() == 0 || plan_.end_time() <= d_->time + 0.5 * dt_) {
+    throw RunError("planner returned an empty plan at t = " + std::to_string(d_->time));
+  }
+}
+
+// 2-3. forward dynamics at t with the controller's torques: the first half of mj_step (state
+//      checks, forward, acceleration check), done once per tick (a MuJoCo error inside becomes
+//      a RunError here; the control callback catches its own)
+void RunLoop::Forward() {
+  MujocoGuarded("mj_forward", [&] {
+    mj_checkPos(m_, d_);
+    mj_checkVel(m_, d_);
+    mj_forward(m_, d_);
+    mj_checkAcc(m_, d_);
+  });
+  CheckState(m_, d_, active_, "forward");
+}
+
+// 4. measure the instant into sample_
+void RunLoop::Measure(long k) {
+  sample_.t = d_->time;
+  sample_.q.resize(arm_.n());
+  sample_.qd.resize(arm_.n());
+  sample_.qdd.resize(arm_.n());
+  for (int i = 0; i < arm_.n(); ++i) {
+    sample_.q(i) = d_->qpos[arm_.qpos[i]];
+    sample_.qd(i) = d_->qvel[arm_.dofs[i]];
+    sample_.qdd(i) = d_->qacc[arm_.dofs[i]];
+  }
+  plan_.Evaluate(d_->time, &sample_.q_ref, &qd_ref_, &qdd_ref_);
+  sample_.reaction = MeasuredBaseReaction(m_, d_, arm_);
+  sample_.cost = ReactionCost(sample_.reaction, ps_.w_force, ps_.w_moment);
+  if (arm_.floating) sample_.base = MeasureBaseMotion(d_, arm_, base_p0_, base_R0_);
+  MeasureTip();
+  planner_.Diagnostics(d_->time, &sample_.diagnostics);
+  auto step_end = step_ends_.find(k);
+  sample_.step_end = step_end == step_ends_.end() ? 0 : step_end->second;
+  if (compensator_) MeasureCompensated();
+}
+
+// The tip's pose error and its linear acceleration, from MuJoCo's body accelerations (cacc,
+// computed by the acceleration-stage sensors' mj_rnePostConstraint, or here for a model without
+// them).
+void RunLoop::MeasureTip() {
+  PoseSample ref = ps_.path->Evaluate(d_->time);
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  EndEffectorPose(d_, arm_, &p, &R);
+  Vector6d e = PoseError(ref, p, R);
+  sample_.ee = p;
+  sample_.ee_ref = ref.p;
+  sample_.ee_ref_acc = ref.a;
+  mjtNum acc[6];
+  MujocoGuarded("tip acceleration", [&] {
+    if (!has_acc_sensor_) mj_rnePostConstraint(m_, d_);
+    mj_objectAcceleration(m_, d_, mjOBJ_SITE, arm_.ee_site, acc, 0);
+  });
+  sample_.ee_acc = Eigen::Vector3d(acc[3], acc[4], acc[5]);
+  sample_.path_err = e.head<3>().norm();
+  sample_.ori_err = 0;
+  if (has_orientation_) {
+    double sq = 0;
+    for (int r : rows_) {
+      if (r >= 3) sq += e(r) * e(r);
+    }
+    sample_.ori_err = std::sqrt(sq);
+  }
+}
+
+// Compensated strategies: saturation since the last tick (the previous step's stages and this
+// forward), the arm's own reaction, the devices; then the compensator observes the reaction.
+void RunLoop::MeasureCompensated() {
+  std::string saturation = controller_.TakeSaturation();
+  sample_.saturated = !saturation.empty();
+  if (sample_.saturated && result_.saturated_ticks++ == 0) {
+    result_.first_saturation_t = d_->time;
+    result_.first_saturation = saturation;
+  }
+  if (sample_.saturated && setup_.stop_on_saturation) {
+    stop_reason_ = "device saturated at t = " + std::to_string(d_->time) + " s: " + saturation;
+  }
+  sample_.arm_reaction = MeasuredArmReaction(d_, arm_);
+  const int na = arm_.n_aux(), nt = static_cast<int>(arm_.thrusters.size());
+  sample_.aux_q.resize(na);
+  sample_.aux_qd.resize(na);
+  sample_.aux_qdd.resize(na);
+  sample_.aux_ctrl.resize(na);
+  for (int i = 0; i < na; ++i) {
+    sample_.aux_q(i) = d_->qpos[arm_.aux_qpos[i]];
+    sample_.aux_qd(i) = d_->qvel[arm_.aux_dofs[i]];
+    sample_.aux_qdd(i) = d_->qacc[arm_.aux_dofs[i]];
+    sample_.aux_ctrl(i) = d_->ctrl[arm_.aux_actuators[i]];
+  }
+  sample_.thrust.resize(nt);
+  for (int i = 0; i < nt; ++i) sample_.thrust(i) = d_->ctrl[arm_.thrusters[i]];
+  compensator_->Diagnostics(&sample_.compensator_diagnostics);
+  compensator_->Observe(d_->time, sample_.reaction, sample_.saturated);
+}
+
+// 5. integrate to t + dt from that forward pass: mj_step's second half (the implicit
+//    integrator has no public entry point in MuJoCo 2.2.2: mj_step repeats the pass)
+void RunLoop::Integrate() {
+  MujocoGuarded("integration", [&] {
+    if (m_->opt.integrator == mjINT_RK4) {
+      mj_RungeKutta(m_, d_, 4);
+    } else if (m_->opt.integrator == mjINT_EULER) {
+      mj_Euler(m_, d_);
+    } else {
+      mj_step(m_, d_);
+    }
+  });
+  ++result_.sim_steps;
+  CheckState(m_, d_, active_, "step");
+}
+
+}  // namespace
+
+RunResult Run(const RunSetup& setup, Planner& planner, const std::vector<RunObserver*>& observers) {
+  return RunLoop(setup, planner, observers).Execute();
 }
 
 }  // namespace basereact

@@ -38,7 +38,8 @@ struct RunSetup {
   const ArmIndex* arm = nullptr;   // index of `model`; null: planner.arm (the same model)
   PlannerSetup planner;            // model, arm, path, task, locked, initial state, weights
   Eigen::VectorXd qpos0, qvel0;    // initial state of `model`; empty: planner.qpos0/qvel0
-  Compensator* compensator = nullptr;  // compensated strategies; Reset by Run
+  Compensator* compensator = nullptr;  // compensated strategies; Reset by Run, which then
+                                       // places the auxiliary joints at its InitialAux
   bool stop_on_saturation = false;     // end the run (failed, with the reason) on saturation
   double duration = 0;             // simulated time (s): the maneuver plus any hold after it
   TrackingGains tracking;

@@ -39,7 +39,8 @@ const std::vector<std::string>& ResultColumns() {
       "cost_integral", "cost_step_sum", "max_path_err", "max_ori_err", "final_path_err",
       "final_joint_speed", "maneuver_time", "base_max_displacement", "base_max_rotation",
       "added_mass", "wheel_momentum", "stroke", "thruster_impulse", "arm2_peak_speed",
-      "saturated_ticks", "plan_calls", "sim_steps",
+      "saturated_ticks", "plan_calls", "sim_steps", "path_c", "final_ori_err", "peak_step_cost",
+      "t_peak_cost_first_half", "t_peak_cost_second_half",
       // timings (kTimingColumns)
       "wall_s", "plan_reset_ms", "plan_time_per_step_us", "sim_steps_per_s"};
   return kColumns;
@@ -47,6 +48,12 @@ const std::vector<std::string>& ResultColumns() {
 
 void FillFromSummary(const nlohmann::json& j, ResultRow* row) {
   row->values.assign(ResultColumns().size(), std::nullopt);
+  row->planner_info.clear();
+  if (j.contains("planner_info") && j["planner_info"].is_object()) {
+    for (const auto& [key, value] : j["planner_info"].items()) {
+      if (value.is_string()) row->planner_info[key] = value.get<std::string>();
+    }
+  }
   const bool effort = j.contains("added_mass");
   Effort e = DeviceEffort(j);
   for (size_t i = 0; i < ResultColumns().size(); ++i) {
@@ -72,7 +79,8 @@ std::optional<double> ResultRow::Value(const std::string& column) const {
 nlohmann::json ResultRow::ToJson() const {
   nlohmann::json j = {{"id", id},         {"name", name},     {"scenario", scenario},
                       {"sweep", sweep},   {"point", point},   {"planner", planner},
-                      {"base", base},     {"status", status}, {"reason", reason}};
+                      {"strategy", strategy}, {"base", base}, {"status", status},
+                      {"reason", reason}, {"planner_info", planner_info}};
   nlohmann::json v = nlohmann::json::object();
   for (size_t i = 0; i < values.size(); ++i) {
     if (values[i]) v[ResultColumns()[i]] = *values[i];
@@ -89,7 +97,9 @@ ResultRow ResultRow::FromJson(const nlohmann::json& j) {
   r.sweep = j.at("sweep");
   r.point = j.at("point");
   r.planner = j.at("planner");
+  r.strategy = j.value("strategy", r.planner);
   r.base = j.at("base");
+  r.planner_info = j.value("planner_info", std::map<std::string, std::string>{});
   r.status = j.at("status");
   r.reason = j.at("reason");
   r.values.assign(ResultColumns().size(), std::nullopt);
@@ -132,12 +142,13 @@ std::string Number(std::optional<double> v, const char* format = "{:.4g}") {
 }  // namespace
 
 std::string ResultsCsv(const std::vector<ResultRow>& rows) {
-  std::string out = "id,name,scenario,point,sweep,planner,base,status,reason";
+  std::string out = "id,name,scenario,point,sweep,planner,strategy,base,status,reason";
   for (const std::string& c : ResultColumns()) out += "," + c;
   out += "\n";
   for (const ResultRow& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{}", r.id, CsvText(r.name), CsvText(r.scenario),
-                       r.point, CsvText(r.sweep), r.planner, r.base, r.status, CsvText(r.reason));
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{}", r.id, CsvText(r.name),
+                       CsvText(r.scenario), r.point, CsvText(r.sweep), r.planner,
+                       CsvText(r.strategy), r.base, r.status, CsvText(r.reason));
     for (const std::optional<double>& v : r.values) out += v ? fmt::format(",{}", *v) : ",";
     out += "\n";
   }

@@ -1,10 +1,12 @@
-// Results of runs as table rows, shared by `compare` and `bench`: the headline numbers of a
-// run's summary.json, device effort of compensated strategies, CSV and Markdown formatting.
+// Results of runs as table rows, the one results schema of `bench` (and `compare`, its front)
+// and `reproduce`: the headline numbers of a run's summary.json, device effort of compensated
+// strategies, CSV and Markdown formatting.
 #ifndef BASEREACT_IO_RESULTS_H_
 #define BASEREACT_IO_RESULTS_H_
 
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,11 +27,14 @@ struct ResultRow {
   int id = 0;                 // position in the bench's full run list
   std::string name;           // run directory name under runs/
   std::string scenario, sweep, planner, base;  // sweep: "key=value; ..." of the point, or ""
+  std::string strategy;       // label: the planner, or e.g. "local+rest" (planner and settings)
   int point = 0;              // sweep point (0 without a sweep)
   std::string status;         // ok | failed | error (bad input) | crashed (no summary) | timeout
   std::string reason;
   // ResultColumns() order; nullopt when the summary lacks the field (failed early, crashed)
   std::vector<std::optional<double>> values;
+  // the summary's planner_info (Planner::Info: text values); not a column of results.csv
+  std::map<std::string, std::string> planner_info;
 
   // The value of numeric column `column` (ResultColumns), nullopt when absent or unknown.
   std::optional<double> Value(const std::string& column) const;
@@ -43,11 +48,12 @@ struct ResultRow {
 const std::vector<std::string>& ResultColumns();
 constexpr int kTimingColumns = 4;
 
-// Fills row->values from a run's summary.json.
+// Fills row->values and row->planner_info from a run's summary.json.
 void FillFromSummary(const nlohmann::json& summary, ResultRow* row);
 
-// results.csv: a header, then one line per row (numbers in shortest round-trip form, empty when
-// absent; text fields quoted when they hold a comma or a quote).
+// results.csv: a header (id, name, scenario, point, sweep, planner, strategy, base, status,
+// reason, then ResultColumns), then one line per row (numbers in shortest round-trip form, empty
+// when absent; text fields quoted when they hold a comma or a quote).
 std::string ResultsCsv(const std::vector<ResultRow>& rows);
 
 // results.md: for each scenario and sweep point, and each base, the planners ranked by the cost

@@ -108,9 +108,6 @@ class SummaryStats : public RunObserver {
   std::vector<Channel> aux_q_, aux_qd_, aux_ctrl_, thrust_, diagnostics_;
 };
 
-// Writes `value` to `path` atomically (temporary file, then rename).
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
-
 }  // namespace basereact
 
 #endif  // BASEREACT_IO_RUN_LOG_H_

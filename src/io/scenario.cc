@@ -9,14 +9,11 @@
 #include "core/errors.h"
 #include "core/rotation.h"
 #include "io/params.h"
-#include "planners/planners.h"
 
 namespace basereact {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kDeg = M_PI / 180.0;
 
 fs::path DataDir() { return fs::path(DataDirectory()); }
 
@@ -140,33 +137,6 @@ void ParseFloating(Params& p, Scenario* s) {
   p.Finish();
 }
 
-// Each [planners.<name>] table must name a planner and hold only its settings.
-void CheckPlannerTables(const toml::table* planners, const std::string& file) {
-  if (!planners) return;
-  for (const auto& [name, node] : *planners) {
-    std::string n(name.str());
-    const PlannerEntry& entry = FindPlanner(n);
-    if (!node.is_table()) throw InputError(file + ": [planners." + n + "] must be a table");
-    Params settings(node.as_table(), file + ": [planners." + n + "]");
-    if (entry.compensated()) {
-      entry.make_compensated(settings);
-    } else {
-      entry.make(settings);
-    }
-  }
-}
-
-// Settings table of strategy `name` (may be null).
-const toml::table* StrategyTable(const Scenario& s, const std::string& name) {
-  const toml::table* planners = s.table["planners"].as_table();
-  return planners ? (*planners)[name].as_table() : nullptr;
-}
-
-CompensatedStrategy MakeCompensated(const Scenario& s) {
-  Params params(StrategyTable(s, s.planner), s.file.string() + ": [planners." + s.planner + "]");
-  return FindPlanner(s.planner).make_compensated(params);
-}
-
 // A sweep axis from `key = [values]` (context names the source in messages).
 SweepAxis SweepFromNode(const std::string& key, const toml::node& node, const std::string& context) {
   const toml::array* values = node.as_array();
@@ -235,45 +205,20 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
   std::string model = top.String("model", "");
   std::string plan_model = top.String("plan_model", "");
   if (s.base != "mounted" && s.base != "floating") top.Fail("base", "mounted or floating");
-  const PlannerEntry& strategy = FindPlanner(s.planner);
-  s.compensated = strategy.compensated();
-  s.arm_planner = s.planner;
-  CheckPlannerTables(top.Table("planners"), file);
-  if (s.compensated) {
-    CompensatedStrategy c = MakeCompensated(s);
-    s.arm_planner = c.common.arm_planner;
-    s.variant = c.variant;
-    if (FindPlanner(s.arm_planner).compensated()) {
-      throw InputError(file + ": [planners." + s.planner + "] arm_planner must be an arm planner, not '" +
-                       s.arm_planner + "'");
-    }
-    if (s.variant == "thrusters" && s.base != "floating") {
-      throw InputError(file + ": thrusters are modelled on floating bases only (MuJoCo applies no "
-                       "force from a site actuator on a welded base); use base = \"floating\"");
+  // [planners.*] and the strategy-dependent defaults (compensated, arm_planner, variant, the
+  // default model and plan_model) are the assembly layer's (assembly/strategy.h)
+  if (const toml::table* planners = top.Table("planners")) {
+    for (const auto& [name, node] : *planners) {
+      if (!node.is_table()) throw InputError(file + ": [planners." + std::string(name.str()) + "] must be a table");
     }
   }
+  s.arm_planner = s.planner;
   auto resolve = [&](const std::string& path) {
     return fs::path(path).is_absolute() ? fs::path(path) : s.file.parent_path() / path;
   };
-  if (model.empty()) {
-    if (s.arm.empty()) top.Fail("arm", "give arm (model family) or model (an MJCF path)");
-    std::string suffix = s.compensated ? "_" + s.variant : "";
-    s.model = DataDir() / "models" / (s.arm + "_" + s.base + suffix + ".xml");
-  } else {
-    s.model = resolve(model);
-  }
-  if (s.compensated) {
-    if (!plan_model.empty()) {
-      s.plan_model = resolve(plan_model);
-    } else if (!s.arm.empty()) {
-      s.plan_model = DataDir() / "models" / (s.arm + "_mounted.xml");
-    } else {
-      top.Fail("plan_model", "a compensated strategy with an explicit model needs plan_model "
-                             "(the arm alone) or arm");
-    }
-  } else if (!plan_model.empty()) {
-    top.Fail("plan_model", "only compensated strategies (base-actuators, balancing-arm) use it");
-  }
+  if (!model.empty()) s.model = resolve(model);
+  if (!plan_model.empty()) s.plan_model = resolve(plan_model);
+  if (model.empty() && s.arm.empty()) top.Fail("arm", "give arm (model family) or model (an MJCF path)");
 
   // tables
   auto table = [&](const char* key, void (*parse)(Params&, Scenario*), bool required) {
@@ -307,171 +252,6 @@ SweepAxis ParseSweepAxis(const std::string& text) {
     throw InputError("--sweep '" + text + "': the values must be a TOML array, e.g. [10, 20, 40]");
   }
   return SweepFromNode(text.substr(0, eq), *parsed.get("v"), "--sweep");
-}
-
-std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario) {
-  auto run = std::make_unique<PreparedRun>();
-  run->scenario = scenario;
-  const Scenario& s = run->scenario;
-  const std::string file = s.file.string();
-
-  // the simulated model and its options
-  run->model = LoadModel(s.model);
-  mjModel* m = run->model.get();
-  run->arm = IndexArm(m);
-  const ArmIndex& arm = run->arm;
-  if (arm.floating != (s.base == "floating")) {
-    throw InputError(s.model.string() + ": model base does not match base = '" + s.base + "'");
-  }
-  if (arm.compensated() != s.compensated) {
-    throw InputError(s.model.string() + (s.compensated
-        ? ": strategy '" + s.planner + "' needs a model with its devices or second arm"
-        : ": this model has devices, thrusters or a second arm; run it with base-actuators or "
-          "balancing-arm"));
-  }
-  auto apply_options = [&](mjModel* model, const ArmIndex& index) {
-    model->opt.timestep = s.dt;
-    model->opt.integrator = s.integrator == "RK4" ? mjINT_RK4 : mjINT_EULER;
-    if (index.floating) {
-      if (s.base_mass) model->body_mass[index.base_body] = *s.base_mass;
-      if (s.base_inertia) mju_copy(model->body_inertia + 3 * index.base_body, s.base_inertia->data(), 3);
-    }
-  };
-  apply_options(m, arm);
-
-  // the planner's model: the arm alone (compensated strategies), else the simulated model
-  const mjModel* pm = m;
-  const ArmIndex* plan_arm = &run->arm;
-  if (s.compensated) {
-    run->plan_model = LoadModel(s.plan_model);
-    run->plan_arm = IndexArm(run->plan_model.get());
-    if (run->plan_arm.compensated() || run->plan_arm.names != arm.names) {
-      throw InputError(s.plan_model.string() + ": plan_model must be the arm of " +
-                       s.model.filename().string() + " alone (same joints, no devices)");
-    }
-    apply_options(run->plan_model.get(), run->plan_arm);
-    pm = run->plan_model.get();
-    plan_arm = &run->plan_arm;
-  }
-
-  // initial configuration: given angles, or IK to the task's start pose from a seed
-  const std::vector<double>& angles = s.q_deg.empty() ? s.ik_seed_deg : s.q_deg;
-  if (static_cast<int>(angles.size()) != arm.n()) {
-    throw InputError(fmt::format("{}: [initial] needs {} joint angles for {}, got {}", file,
-                                 arm.n(), s.model.filename().string(), angles.size()));
-  }
-  Eigen::VectorXd qpos = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
-  for (int i = 0; i < arm.n(); ++i) qpos(arm.qpos[i]) = angles[i] * kDeg;
-  DataPtr scratch = MakeData(m);
-  if (!s.ik_seed_deg.empty()) {
-    if (!s.start || !s.start_rpy) {
-      throw InputError(file + ": [initial] ik_seed_deg needs [task] start and start_rpy");
-    }
-    run->ik_error = SolveInverseKinematics(m, scratch.get(), arm, s.space, *s.start,
-                                           RpyToMatrix(*s.start_rpy), &qpos);
-    if (run->ik_error > 1e-9) {
-      throw InputError(fmt::format("{}: inverse kinematics to the start pose did not converge "
-                                   "(error {:.3g}); try another ik_seed_deg", file, run->ik_error));
-    }
-    // same pose, angles in (-180, 180] deg (the hinges are unlimited)
-    for (int i = 0; i < arm.n(); ++i) {
-      if (m->jnt_type[arm.joints[i]] == mjJNT_HINGE) {
-        qpos(arm.qpos[i]) = std::remainder(qpos(arm.qpos[i]), 2 * M_PI);
-      }
-    }
-  }
-  run->q0.resize(arm.n());
-  for (int i = 0; i < arm.n(); ++i) run->q0(i) = qpos(arm.qpos[i]);
-  std::vector<bool> locked(arm.n(), false);  // per arm joint
-  for (int j : s.locked) {
-    if (j < 1 || j > arm.n()) throw InputError(fmt::format("{}: locked joint {} out of range", file, j));
-    locked[j - 1] = true;
-  }
-
-  // path: from the tip at the initial configuration unless a start pose is given
-  mju_copy(scratch->qpos, qpos.data(), m->nq);
-  MujocoGuarded("mj_kinematics", [&] { mj_kinematics(m, scratch.get()); });
-  Eigen::Vector3d tip;
-  Eigen::Matrix3d tip_R;
-  EndEffectorPose(scratch.get(), arm, &tip, &tip_R);
-  Eigen::Vector3d p0 = s.start.value_or(tip);
-  Eigen::Matrix3d R0 = s.start_rpy ? RpyToMatrix(*s.start_rpy) : tip_R;
-  Eigen::Vector3d p1 = s.end ? *s.end : p0 + *s.displacement;
-  Eigen::Matrix3d R1 = s.end_rpy ? RpyToMatrix(*s.end_rpy) : R0;
-  try {
-    run->path = std::make_unique<CartesianPath>(p0, R0, p1, R1, s.limits);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(file + ": [task]: " + e.what());
-  }
-
-  // the path must be within reach and away from singularities, from a regular start
-  {
-    PathKinematics k = CheckPathKinematics(m, scratch.get(), arm, s.space, *run->path, locked, qpos,
-                                           kReachTolerance);
-    run->path_min_sigma = k.min_sigma;
-    if (!(k.start_sigma >= kSingularSigma)) {
-      throw InputError(fmt::format(
-          "{}: the initial configuration is singular for the task (smallest singular value of "
-          "the task Jacobian {:.3g} < {}): choose another initial.q_deg", file, k.start_sigma,
-          kSingularSigma));
-    }
-    if (k.t_first_miss >= 0) {
-      throw InputError(fmt::format(
-          "{}: the path leaves the arm's reach (the target is unreachable): from t = {:.3f} s of "
-          "{:.3f} s the pose is missed by {:.3g} m or rad (inverse kinematics, base held); "
-          "shorten the displacement or move the start",
-          file, k.t_first_miss, run->path->duration(), k.first_miss));
-    }
-    if (!(k.min_sigma >= kSingularSigma)) {
-      throw InputError(fmt::format(
-          "{}: the path passes through a singularity: at t = {:.3f} s the smallest singular "
-          "value of the task Jacobian is {:.3g} (< {})", file, k.t_min_sigma, k.min_sigma,
-          kSingularSigma));
-    }
-  }
-
-  // the arm planner (the strategy itself, or the one a compensated strategy runs)
-  Params params(StrategyTable(s, s.arm_planner), file + ": [planners." + s.arm_planner + "]");
-  run->planner = FindPlanner(s.arm_planner).make(params);
-
-  // compensator: its auxiliary joints start where it wants them
-  if (s.compensated) {
-    CompensatedStrategy c = MakeCompensated(s);
-    run->compensator = std::move(c.compensator);
-    run->setup.compensator = run->compensator.get();
-    run->setup.stop_on_saturation = c.common.stop_on_saturation;
-    CompensatorSetup cs;
-    cs.model = m;
-    cs.arm = &run->arm;
-    cs.w_force = s.w_force;
-    cs.w_moment = s.w_moment;
-    cs.dt = s.dt;
-    run->compensator->Reset(cs);
-    Eigen::VectorXd aux = run->compensator->InitialAux();
-    for (int i = 0; i < arm.n_aux(); ++i) qpos(arm.aux_qpos[i]) = aux(i);
-  }
-
-  // run setup; the planner sees its model's coordinates
-  const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(m->nv);
-  PlannerSetup& ps = run->setup.planner;
-  ToPlannerCoordinates(m, arm, qpos.data(), qvel.data(), pm, *plan_arm, &ps.qpos0, &ps.qvel0);
-  ps.model = pm;
-  ps.arm = plan_arm;
-  ps.path = run->path.get();
-  ps.task = s.space;
-  ps.locked = locked;
-  ps.sim_dt = s.dt;
-  ps.plan_steps = s.plan_steps;
-  ps.w_force = s.w_force;
-  ps.w_moment = s.w_moment;
-  ps.gains = s.path_gains;
-  run->setup.model = m;
-  run->setup.arm = &run->arm;
-  run->setup.qpos0 = qpos;
-  run->setup.qvel0 = qvel;
-  run->setup.duration = run->path->duration() + s.hold;
-  run->setup.tracking = s.tracking;
-  return run;
 }
 
 }  // namespace basereact

@@ -40,8 +40,11 @@ struct Scenario {
   std::string base;             // mounted | floating
   std::filesystem::path model;  // MJCF run (default models/<arm>_<base>[_<variant>].xml)
   std::string planner;          // the strategy: an arm planner or a compensated strategy
-  // compensated strategies (planners.h): the arm planner they run, their model variant, and the
-  // planner's model of the arm (key plan_model, default models/<arm>_mounted.xml)
+  // Compensated strategies (planners.h): the arm planner they run, their model variant, and the
+  // planner's model of the arm (key plan_model, default models/<arm>_mounted.xml).
+  // LoadScenario sets model and plan_model only when the file gives them, and arm_planner =
+  // planner; the assembly layer (ResolveStrategy, assembly/strategy.h) fills in the rest from
+  // the strategy's settings.
   bool compensated = false;
   std::string arm_planner;      // == planner for arm planners
   std::string variant;
@@ -89,40 +92,11 @@ std::vector<std::string> BuiltinScenarios();
 std::filesystem::path ResolveScenario(const std::string& name_or_path);
 
 // Reads, overrides (each "dotted.key=value"; value parsed as TOML, else taken as a string) and
-// validates a scenario, including its planners' settings. Throws InputError naming the file.
+// validates a scenario. The [planners.*] tables are only checked to be tables: their settings,
+// and what depends on the strategy, are checked when the run is assembled (ResolveStrategy,
+// PrepareRun in src/assembly). Throws InputError naming the file.
 Scenario LoadScenario(const std::string& name_or_path,
                       const std::vector<std::string>& overrides = {});
-
-// Everything a run needs, built from a scenario: the model as run, the arm index, the path, the
-// planner and the run setup (which points into this object, so it is not copyable).
-// Kinematic checks of PrepareRun (CheckPathKinematics): a start or path with the task
-// Jacobian's smallest singular value below kSingularSigma (m/rad or rad/rad) is singular; a
-// pose missed by more than kReachTolerance (m or rad) is out of reach.
-inline constexpr double kSingularSigma = 1e-2;
-inline constexpr double kReachTolerance = 1e-6;
-
-struct PreparedRun {
-  Scenario scenario;
-  ModelPtr model;   // the simulated model
-  ArmIndex arm;     // its index
-  ModelPtr plan_model;  // compensated strategies: the arm alone, the planner's model
-  ArmIndex plan_arm;
-  std::unique_ptr<Compensator> compensator;
-  std::unique_ptr<CartesianPath> path;
-  std::unique_ptr<Planner> planner;
-  RunSetup setup;
-  Eigen::VectorXd q0;  // initial arm joint angles (rad)
-  double ik_error = 0; // task error of the initial configuration when solved by IK
-  double path_min_sigma = 0;  // smallest singular value of the task Jacobian along the path
-
-  PreparedRun() = default;
-  PreparedRun(const PreparedRun&) = delete;
-  PreparedRun& operator=(const PreparedRun&) = delete;
-};
-
-// Loads the model, applies the scenario's options to it, solves the initial configuration and
-// builds path and planner. Throws InputError on anything inconsistent.
-std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario);
 
 }  // namespace basereact
 

@@ -7,7 +7,7 @@
 
 #include "core/errors.h"
 #include "render/overlay.h"
-#include "render/process.h"
+#include "sys/process.h"
 
 namespace basereact {
 namespace fs = std::filesystem;

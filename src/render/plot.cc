@@ -22,8 +22,8 @@
 
 #include "core/errors.h"
 #include "io/log_reader.h"
-#include "io/run_log.h"
-#include "render/process.h"
+#include "sys/files.h"
+#include "sys/process.h"
 
 namespace basereact {
 namespace {
@@ -529,7 +529,7 @@ Figure EeAccelFigure(const std::vector<RunData>& runs, const PlotOptions& option
   return {"ee_accel", data.text(), script.Finish()};
 }
 
-// Runs `gnuplot -d -e "outbase = '...'" script` (render/process.h: no shell; -d: ignore the
+// Runs `gnuplot -d -e "outbase = '...'" script` (sys/process.h: no shell; -d: ignore the
 // user's init file). Throws std::runtime_error when gnuplot is missing or fails (with its output).
 void RunGnuplot(const std::string& gnuplot, const fs::path& script, const fs::path& outbase) {
   ProgramResult run = RunProgram({gnuplot, "-d", "-e", "outbase = " + Quote(outbase.string()),

@@ -1,6 +1,7 @@
-// Running an external program (gnuplot, ffmpeg) without a shell.
-#ifndef BASEREACT_RENDER_PROCESS_H_
-#define BASEREACT_RENDER_PROCESS_H_
+// Running an external program (gnuplot, ffmpeg, a `basereact run` child of bench) without a
+// shell. Low layer (src/sys): includes nothing of basereact but core/errors.h.
+#ifndef BASEREACT_SYS_PROCESS_H_
+#define BASEREACT_SYS_PROCESS_H_
 
 #include <functional>
 #include <string>
@@ -32,4 +33,4 @@ inline constexpr double kGraceSeconds = 30;
 
 }  // namespace basereact
 
-#endif  // BASEREACT_RENDER_PROCESS_H_
+#endif  // BASEREACT_SYS_PROCESS_H_

@@ -2,8 +2,8 @@
 // (optimizing planners' iterations, when they report any), DIR/model.xml (the
 // model exactly as run, saved by MuJoCo) and DIR/scenario.toml (the effective scenario), so a
 // run directory is self-contained and can be replayed with `basereact run DIR/scenario.toml`.
-#ifndef BASEREACT_IO_RUN_OUTPUT_H_
-#define BASEREACT_IO_RUN_OUTPUT_H_
+#ifndef BASEREACT_ASSEMBLY_RUN_SCENARIO_H_
+#define BASEREACT_ASSEMBLY_RUN_SCENARIO_H_
 
 #include <filesystem>
 #include <string>
@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "assembly/prepare_run.h"
 #include "core/runner.h"
 #include "io/scenario.h"
 
@@ -30,11 +31,18 @@ struct RunOutcome {
 void WriteConvergence(const std::filesystem::path& file,
                       const std::vector<PlannerIteration>& iterations);
 
-// Prepares, runs and records `scenario` into `out` (created). Extra observers (renderers,
-// tests) see the same samples. Throws InputError on bad input; a failed run returns ok = false.
+// Runs a prepared run and records it into `out` (created). Extra observers (renderers, tests)
+// see the same samples. Besides SummaryStats' keys the summary holds peak_step_cost (the largest
+// G at a planner step end) and t_peak_cost_first_half, t_peak_cost_second_half (s: when G is
+// largest in [0, T/2) and [T/2, T] of the maneuver T). Throws InputError on bad input; a failed
+// run returns ok = false.
+RunOutcome RunPrepared(PreparedRun* run, const std::filesystem::path& out,
+                       const std::vector<RunObserver*>& extra_observers = {});
+
+// PrepareRun, then RunPrepared.
 RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& out,
                        const std::vector<RunObserver*>& extra_observers = {});
 
 }  // namespace basereact
 
-#endif  // BASEREACT_IO_RUN_OUTPUT_H_
+#endif  // BASEREACT_ASSEMBLY_RUN_SCENARIO_H_

@@ -1,4 +1,4 @@
-#include "render/process.h"
+#include "sys/process.h"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -1,0 +1,224 @@
+#include "app/run_matrix.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "assembly/strategy.h"
+#include "core/build_info.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
+#include "io/scenario.h"
+#include "sys/process.h"
+
+namespace basereact {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A row naming run `r`, with no values yet.
+ResultRow RowFor(const RunSpec& r) {
+  ResultRow row;
+  row.id = r.id;
+  row.name = r.name;
+  row.scenario = r.scenario;
+  row.point = r.point;
+  row.sweep = r.sweep;
+  row.planner = r.planner;
+  row.strategy = r.strategy.empty() ? r.planner : r.strategy;
+  row.base = r.base;
+  FillFromSummary(nlohmann::json::object(), &row);
+  return row;
+}
+
+// The row of run `r` from its summary.json: values, status and reason.
+ResultRow RowFromSummary(const RunSpec& r, const nlohmann::json& summary) {
+  ResultRow row = RowFor(r);
+  FillFromSummary(summary, &row);
+  row.status = summary.value("status", "failed");
+  row.reason = summary.value("reason", "");
+  return row;
+}
+
+// The command line of run `r`: `basereact run FILE --planner P --base B --out DIR --quiet
+// --set ...`.
+std::vector<std::string> RunCommandLine(const RunSpec& r, const fs::path& dir) {
+  std::vector<std::string> argv = {fs::read_symlink("/proc/self/exe").string(), "run", r.file,
+                                   "--planner", r.planner, "--base", r.base, "--out", dir.string(),
+                                   "--quiet"};
+  for (const std::string& o : r.overrides) {
+    argv.push_back("--set");
+    argv.push_back(o);
+  }
+  return argv;
+}
+
+// Executes one run as a child process and reads its summary into a row.
+ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
+  ResultRow row = RowFor(r);
+  const fs::path dir = out / "runs" / r.name;
+  fs::remove(dir / "summary.json");
+  ProgramResult child = RunProgram(RunCommandLine(r, dir), timeout, [] { return StopSignal() != 0; });
+  const bool finished = child.exit_code == 0 || child.exit_code == 1 ||
+                        child.exit_code == InterruptedExitStatus(SIGINT) ||
+                        child.exit_code == InterruptedExitStatus(SIGTERM);
+  if (child.timed_out) {
+    row.status = "timeout";
+    row.reason = fmt::format("killed after {} s", timeout);
+  } else if (fs::exists(dir / "summary.json") && finished) {
+    row = RowFromSummary(r, ReadJsonFile(dir / "summary.json"));
+  } else {
+    row.status = child.exit_code == 2 ? "error" : child.cancelled ? "interrupted" : "crashed";
+    row.reason = child.exit_code >= 0
+                     ? fmt::format("exit {}: {}", child.exit_code, LastLine(child.output))
+                     : "killed by a signal: " + LastLine(child.output);
+  }
+  return row;
+}
+
+// The row of a run that an earlier matrix into the same directory finished (status ok or
+// failed) with this build (git sha), for resume; nullopt when it has to run again.
+std::optional<ResultRow> FinishedRow(const RunSpec& r, const fs::path& out) {
+  const fs::path summary_file = out / "runs" / r.name / "summary.json";
+  if (!fs::exists(summary_file)) return std::nullopt;
+  nlohmann::json summary;
+  try {
+    summary = ReadJsonFile(summary_file);
+  } catch (const InputError&) {
+    return std::nullopt;  // unreadable: run it again
+  }
+  const std::string status = summary.value("status", "");
+  if (status != "ok" && status != "failed") return std::nullopt;
+  if (summary.value("git_sha", "") != GitSha()) return std::nullopt;
+  return RowFromSummary(r, summary);
+}
+
+// Run `r`'s row: reused, not started (interrupted), or executed.
+ResultRow RowOf(const RunSpec& r, const fs::path& out, const MatrixOptions& options,
+                bool* resumed) {
+  std::optional<ResultRow> finished = options.resume ? FinishedRow(r, out) : std::nullopt;
+  *resumed = finished.has_value();
+  if (finished) return *finished;
+  ResultRow row = RowFor(r);
+  if (StopSignal()) {  // interrupted: launch nothing more
+    row.status = "interrupted";
+    row.reason = "not started: the bench was interrupted";
+    return row;
+  }
+  try {
+    return Execute(r, out, options.timeout);
+  } catch (const std::exception& e) {  // e.g. an unreadable summary: this run's problem only
+    row.status = "crashed";
+    row.reason = e.what();
+    return row;
+  }
+}
+
+}  // namespace
+
+nlohmann::json RunSpec::ToJson() const {
+  nlohmann::json j = {{"id", id},         {"name", name},   {"scenario", scenario}, {"file", file},
+                      {"point", point},   {"sweep", sweep}, {"planner", planner},   {"base", base},
+                      {"overrides", overrides}, {"digest", digest}};
+  if (!strategy.empty() && strategy != planner) j["strategy"] = strategy;
+  return j;
+}
+
+std::string Fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
+}
+
+void CheckRun(RunSpec* r) {
+  std::vector<std::string> o = r->overrides;
+  o.push_back("planner=" + r->planner);
+  o.push_back("base=" + r->base);
+  try {
+    Scenario s = LoadScenario(r->file, o);
+    CheckStrategy(s);
+    std::ostringstream text;
+    text << s.table;
+    r->digest = Fnv1a(text.str());
+  } catch (const InputError& e) {
+    throw InputError(r->name + ": " + e.what());
+  }
+}
+
+void CheckUniqueNames(const std::vector<RunSpec>& runs) {
+  std::map<std::string, int> names;
+  for (const RunSpec& r : runs) {
+    if (names.count(r.name)) {
+      throw InputError("two runs would share the directory runs/" + r.name +
+                       " (the same scenario twice, or two scenario files with one name)");
+    }
+    names[r.name] = r.id;
+  }
+}
+
+nlohmann::json ReadJsonFile(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string() + ": " + e.what());
+  }
+}
+
+std::string LastLine(const std::string& text) {
+  size_t end = text.find_last_not_of("\n ");
+  if (end == std::string::npos) return "";
+  size_t begin = text.rfind('\n', end);
+  begin = begin == std::string::npos ? 0 : begin + 1;
+  return text.substr(begin, end - begin + 1);
+}
+
+void ParallelFor(int n, int jobs, const std::function<void(int)>& work) {
+  std::atomic<int> next{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::max(1, std::min(jobs, n)); ++t) {
+    threads.emplace_back([&] {
+      for (int i; (i = next++) < n;) work(i);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+}
+
+MatrixResult ExecuteRuns(const std::vector<const RunSpec*>& runs, const fs::path& out,
+                         const MatrixOptions& options) {
+  MatrixResult result;
+  result.rows.resize(runs.size());
+  std::mutex mutex;
+  int done = 0;
+  const int width = static_cast<int>(std::to_string(runs.size()).size());
+  ParallelFor(static_cast<int>(runs.size()), options.jobs, [&](int i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    bool resumed = false;
+    ResultRow row = RowOf(*runs[i], out, options, &resumed);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard<std::mutex> lock(mutex);
+    result.rows[i] = row;
+    if (resumed) ++result.resumed;
+    if (row.status == "interrupted" && row.reason.rfind("not started", 0) == 0) return;
+    const std::optional<double> g = row.Value("cost_integral");
+    std::cout << fmt::format("[{:>{}}/{}] {:<40} {:<8} {} ({})\n", ++done, width, runs.size(),
+                             row.name, row.status, g ? fmt::format("int G {:.4g}", *g) : row.reason,
+                             resumed ? "resumed" : fmt::format("{:.2f} s", wall))
+              << std::flush;
+  });
+  return result;
+}
+
+}  // namespace basereact

@@ -1,0 +1,76 @@
+// The run-matrix driver of `bench` and `reproduce`: a list of runs (RunSpec), each executed as a
+// `basereact run` child process (so a crash of one run cannot take the matrix down, and a run
+// past its timeout is killed), N at a time, into OUT/runs/<name>/, each read back from its
+// summary.json into a ResultRow (io/results.h).
+#ifndef BASEREACT_APP_RUN_MATRIX_H_
+#define BASEREACT_APP_RUN_MATRIX_H_
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "io/results.h"
+
+namespace basereact {
+
+// One run of a matrix.
+struct RunSpec {
+  int id = 0;
+  std::string name;           // OUT/runs/<name>
+  std::string scenario;       // the scenario's name (file stem)
+  std::string file;           // its file, absolute
+  int point = 0;              // sweep point
+  std::string sweep;          // "key=value; ..." of the point
+  std::string planner, base;
+  std::string strategy;       // label of the results (e.g. "local+rest"); empty: the planner
+  std::vector<std::string> overrides;  // --set of every run, then the point's assignments
+  std::string digest;         // FNV-1a of the run's effective scenario (file contents included)
+
+  // The run's identity, for bench.json and its list hash (the strategy only when it is not the
+  // planner, so that bench's list hash stays what it was).
+  nlohmann::json ToJson() const;
+};
+
+// FNV-1a of `text`, 16 hex digits.
+std::string Fnv1a(const std::string& text);
+
+// Loads run `r`'s scenario with its overrides and checks its strategy (assembly/strategy.h), so
+// that bad input stops a matrix before anything runs; sets r->digest. Throws InputError
+// prefixed with the run's name.
+void CheckRun(RunSpec* r);
+
+// Throws InputError when two runs would share a run directory.
+void CheckUniqueNames(const std::vector<RunSpec>& runs);
+
+nlohmann::json ReadJsonFile(const std::filesystem::path& path);
+
+// The last non-empty line of a child's output (its error message).
+std::string LastLine(const std::string& text);
+
+// Runs jobs [0, n) on `jobs` threads; `work(i)` must be thread-safe.
+void ParallelFor(int n, int jobs, const std::function<void(int)>& work);
+
+struct MatrixOptions {
+  int jobs = 1;          // runs at a time
+  double timeout = 600;  // wall seconds per run before it is killed; 0: none
+  bool resume = false;   // reuse the runs an earlier matrix into the same directory finished
+};
+
+struct MatrixResult {
+  std::vector<ResultRow> rows;  // in the order of the runs given
+  int resumed = 0;              // rows reused (MatrixOptions::resume)
+};
+
+// Executes `runs` into OUT/runs/<name>/ in parallel, printing a progress line as each finishes.
+// A stop request (interrupt.h) starts no new run; the running ones are asked to stop, the rows
+// of the others say "interrupted". With `resume`, a run whose summary says ok or failed, from
+// this build (git sha), is reused.
+MatrixResult ExecuteRuns(const std::vector<const RunSpec*>& runs, const std::filesystem::path& out,
+                         const MatrixOptions& options);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_APP_RUN_MATRIX_H_

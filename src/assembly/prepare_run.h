@@ -1,0 +1,56 @@
+// Run assembly: everything a run needs, built from a parsed scenario (io/scenario.h) and its
+// strategy (assembly/strategy.h): the model as run, the planner's model, the initial
+// configuration, the path and the RunSetup of core/runner.h. Layer src/assembly: above io and
+// planners, below the app.
+#ifndef BASEREACT_ASSEMBLY_PREPARE_RUN_H_
+#define BASEREACT_ASSEMBLY_PREPARE_RUN_H_
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "core/arm.h"
+#include "core/compensator.h"
+#include "core/model.h"
+#include "core/planner.h"
+#include "core/runner.h"
+#include "core/trajectory.h"
+#include "io/scenario.h"
+
+namespace basereact {
+
+// Kinematic checks of PrepareRun (CheckPathKinematics): a start or path with the task
+// Jacobian's smallest singular value below kSingularSigma (m/rad or rad/rad) is singular; a
+// pose missed by more than kReachTolerance (m or rad) is out of reach.
+inline constexpr double kSingularSigma = 1e-2;
+inline constexpr double kReachTolerance = 1e-6;
+
+// Everything a run needs: the model as run, the arm index, the path, the strategy and the run
+// setup (which points into this object, so it is not copyable).
+struct PreparedRun {
+  Scenario scenario;    // resolved (ResolveStrategy): model, plan_model, arm_planner, variant
+  ModelPtr model;       // the simulated model
+  ArmIndex arm;         // its index
+  ModelPtr plan_model;  // compensated strategies: the arm alone, the planner's model
+  ArmIndex plan_arm;
+  std::unique_ptr<Compensator> compensator;  // Reset by Run
+  std::unique_ptr<CartesianPath> path;
+  std::unique_ptr<Planner> planner;
+  RunSetup setup;
+  Eigen::VectorXd q0;         // initial arm joint angles (rad)
+  double ik_error = 0;        // task error of the initial configuration when solved by IK
+  double path_min_sigma = 0;  // smallest singular value of the task Jacobian along the path
+
+  PreparedRun() = default;
+  PreparedRun(const PreparedRun&) = delete;
+  PreparedRun& operator=(const PreparedRun&) = delete;
+};
+
+// Resolves and builds the strategy (once), loads the models and applies the scenario's options
+// to them, solves the initial configuration, builds and checks the path (reach, singularities)
+// and fills the run setup. Throws InputError on anything inconsistent.
+// \param[in] scenario as LoadScenario returned it (or already resolved)
+std::unique_ptr<PreparedRun> PrepareRun(const Scenario& scenario);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_ASSEMBLY_PREPARE_RUN_H_

@@ -1,0 +1,191 @@
+#include "assembly/run_scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <sstream>
+
+#include "core/build_info.h"
+#include "core/errors.h"
+#include "core/model.h"
+#include "io/run_log.h"
+#include "sys/files.h"
+
+namespace basereact {
+namespace {
+
+namespace fs = std::filesystem;
+
+// When G peaks: at the planner step ends, and in each half of the maneuver [0, T].
+class CostPeaks : public RunObserver {
+ public:
+  explicit CostPeaks(double maneuver) : maneuver_(maneuver) {}
+  void OnSample(const Sample& s) override {
+    if (s.step_end) peak_step_cost_ = std::max(peak_step_cost_, s.cost);
+    const bool first = s.t < 0.5 * maneuver_;
+    double& best = first ? best_first_ : best_second_;
+    if (s.t <= maneuver_ && s.cost > best) {
+      best = s.cost;
+      (first ? t_first_ : t_second_) = s.t;
+    }
+  }
+  void AddTo(nlohmann::json* j) const {
+    (*j)["peak_step_cost"] = peak_step_cost_;
+    (*j)["t_peak_cost_first_half"] = t_first_;
+    (*j)["t_peak_cost_second_half"] = t_second_;
+  }
+
+ private:
+  double maneuver_;
+  double peak_step_cost_ = 0, best_first_ = -1, best_second_ = -1, t_first_ = 0, t_second_ = 0;
+};
+
+// The run directory, emptied of an earlier run's results: nothing of it may pass for this one's.
+void MakeRunDirectory(const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw InputError(out.string() + ": cannot create directory: " + ec.message());
+  for (const char* stale : {"summary.json", "convergence.csv"}) fs::remove(out / stale, ec);
+}
+
+// The model exactly as run (MuJoCo copies the modified mjModel back) and the scenario.
+void SaveModelAndScenario(const PreparedRun& run, const fs::path& out) {
+  char error[1024] = "";
+  int saved = 0;
+  MujocoGuarded("mj_saveLastXML", [&] {
+    saved = mj_saveLastXML((out / "model.xml").c_str(), run.model.get(), error, sizeof(error));
+  });
+  if (!saved) throw RunError(std::string("saving model.xml: ") + error);
+  std::ostringstream toml_text;
+  toml_text << run.scenario.table << "\n";
+  WriteFileAtomically(out / "scenario.toml", toml_text.str());
+}
+
+// Run, its iterations into convergence.csv; a failure before the tick loop (a MuJoCo error at
+// the initial state, a planner's Reset) is a failed run, bad input (exit 2) propagates.
+RunResult RunRecorded(PreparedRun* run, const std::vector<RunObserver*>& observers,
+                      const fs::path& out) {
+  std::vector<PlannerIteration> iterations;
+  run->setup.planner.on_iteration = [&](const PlannerIteration& it) { iterations.push_back(it); };
+  RunResult result;
+  try {
+    result = Run(run->setup, *run->planner, observers);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    result.ok = false;
+    result.reason = e.what();
+  }
+  run->setup.planner.on_iteration = nullptr;
+  if (!iterations.empty()) WriteConvergence(out / "convergence.csv", iterations);
+  return result;
+}
+
+nlohmann::json InfoJson(const std::vector<std::pair<std::string, std::string>>& info) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [key, value] : info) j[key] = value;
+  return j;
+}
+
+// summary.json: the run's identity and settings, then its statistics.
+nlohmann::json Summary(const PreparedRun& run, const RunResult& result) {
+  const Scenario& s = run.scenario;
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["scenario_file"] = s.file.string();
+  j["model"] = s.model.string();
+  j["planner"] = s.planner;
+  j["base"] = s.base;
+  j["status"] = result.ok ? "ok" : (result.interrupted ? "interrupted" : "failed");
+  if (!result.ok) j["reason"] = result.reason;
+  j["mujoco_version"] = MujocoVersion();
+  j["git_sha"] = GitSha();
+  j["sim_dt"] = s.dt;
+  j["integrator"] = s.integrator;
+  j["plan_steps"] = s.plan_steps;
+  j["w_force"] = s.w_force;
+  j["w_moment"] = s.w_moment;
+  j["maneuver_time"] = run.path->duration();
+  j["path_distance"] = run.path->distance();
+  j["path_angle"] = run.path->angle();
+  j["path_c"] = run.path->profile().c();
+  j["path_min_sigma"] = run.path_min_sigma;
+  j["peak_linear_accel"] = run.path->PeakLinearAccel();
+  j["peak_angular_accel"] = run.path->PeakAngularAccel();
+  std::vector<double> q0_deg;
+  for (int i = 0; i < run.q0.size(); ++i) q0_deg.push_back(run.q0(i) * 180.0 / M_PI);
+  j["q0_deg"] = q0_deg;
+  j["locked"] = s.locked;
+  if (run.arm.floating) {
+    j["base_mass"] = run.model->body_mass[run.arm.base_body];
+    const double* I = run.model->body_inertia + 3 * run.arm.base_body;
+    j["base_inertia"] = {I[0], I[1], I[2]};
+  }
+  j["planner_info"] = InfoJson(run.planner->Info());
+  if (s.compensated) {
+    j["arm_planner"] = s.arm_planner;
+    j["plan_model"] = s.plan_model.string();
+    j["added_mass"] = AddedMass(run.model.get(), run.arm);
+    j["compensator_info"] = InfoJson(run.compensator->Info());
+  }
+  return j;
+}
+
+std::string OneLine(const PreparedRun& run, const RunResult& result, const SummaryStats& stats,
+                    const fs::path& out) {
+  const Scenario& s = run.scenario;
+  return fmt::format(
+      "{} {} {}: {} | T {:.3f} s | peak |F| {:.4g} N, |M| {:.4g} N m | int G {:.4g} | step-sum G "
+      "{:.4g} | max path err {:.3g} m | {}",
+      s.name, s.planner, s.base,
+      result.ok ? "ok" : (result.interrupted ? "INTERRUPTED" : "FAILED"), run.path->duration(),
+      stats.peak_force(), stats.peak_moment(), stats.cost_integral(), stats.cost_step_sum(),
+      stats.max_path_err(), out.string());
+}
+
+}  // namespace
+
+void WriteConvergence(const fs::path& file, const std::vector<PlannerIteration>& iterations) {
+  std::string text = "plan_time,stage,iteration,evals,cost,best_cost,gradient_norm,wall_s\n";
+  for (const PlannerIteration& it : iterations) {
+    text += fmt::format("{},{},{},{},{},{},{},{}\n", it.plan_time, it.stage, it.iteration, it.evals,
+                        it.cost, it.best_cost, it.gradient_norm, it.wall_s);
+  }
+  WriteFileAtomically(file, text);
+}
+
+RunOutcome RunPrepared(PreparedRun* run, const fs::path& out,
+                       const std::vector<RunObserver*>& extra_observers) {
+  MakeRunDirectory(out);
+  SaveModelAndScenario(*run, out);
+  CsvLog log(out / "log.csv", run->scenario.log_every);
+  SummaryStats stats;
+  CostPeaks peaks(run->path->duration());
+  std::vector<RunObserver*> observers = {&log, &stats, &peaks};
+  observers.insert(observers.end(), extra_observers.begin(), extra_observers.end());
+  RunResult result = RunRecorded(run, observers, out);
+  if (result.ok && !log.error().empty()) {
+    result.ok = false;
+    result.reason = log.error();
+  }
+  nlohmann::json j = Summary(*run, result);
+  j.update(stats.ToJson());
+  peaks.AddTo(&j);
+  WriteFileAtomically(out / "summary.json", j.dump(2) + "\n");
+
+  RunOutcome outcome;
+  outcome.ok = result.ok;
+  outcome.interrupted = result.interrupted;
+  outcome.reason = result.reason;
+  outcome.summary = j;
+  outcome.line = OneLine(*run, result, stats, out);
+  return outcome;
+}
+
+RunOutcome RunScenario(const Scenario& scenario, const fs::path& out,
+                       const std::vector<RunObserver*>& extra_observers) {
+  std::unique_ptr<PreparedRun> run = PrepareRun(scenario);
+  return RunPrepared(run.get(), out, extra_observers);
+}
+
+}  // namespace basereact
