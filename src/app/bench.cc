@@ -2,13 +2,13 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -55,8 +55,8 @@ void PlannersAndBases(const BenchArgs& args, std::vector<std::string>* planners,
 std::vector<SweepAxis> SweepAxes(const Scenario& s, const std::vector<SweepAxis>& cli) {
   std::vector<SweepAxis> axes = s.sweep;
   for (const SweepAxis& a : cli) {
-    auto same = std::find_if(axes.begin(), axes.end(),
-                             [&](const SweepAxis& b) { return b.key == a.key; });
+    auto same =
+        std::find_if(axes.begin(), axes.end(), [&](const SweepAxis& b) { return b.key == a.key; });
     if (same != axes.end()) {
       *same = a;
     } else {
@@ -189,8 +189,11 @@ void WriteFigures(const std::vector<ResultRow>& rows, const std::map<int, fs::pa
     }
     if (!best) continue;
     fs::path dir = dirs.at(best->id);
-    commands.push_back({self, "render", dir.string(), "--timelapse", "--timelapse-size", "900x675"});
-    copies.push_back({dir / "timelapse.png", out / "figures" / fmt::format("{}-timelapse-{}-{}.png", g, best->planner, first_base)});
+    commands.push_back(
+        {self, "render", dir.string(), "--timelapse", "--timelapse-size", "900x675"});
+    copies.push_back(
+        {dir / "timelapse.png",
+         out / "figures" / fmt::format("{}-timelapse-{}-{}.png", g, best->planner, first_base)});
   }
   fs::create_directories(out / "figures");
   std::mutex mutex;
@@ -208,14 +211,17 @@ void WriteFigures(const std::vector<ResultRow>& rows, const std::map<int, fs::pa
                            plot_order.size(), copies.size());
 }
 
-void WriteResults(const std::vector<ResultRow>& rows, const nlohmann::json& manifest, const fs::path& out) {
+void WriteResults(const std::vector<ResultRow>& rows, const nlohmann::json& manifest,
+                  const fs::path& out) {
   nlohmann::json json = nlohmann::json::array();
   for (const ResultRow& r : rows) json.push_back(r.ToJson());
   WriteFileAtomically(out / "results.json", json.dump(1) + "\n");
   WriteFileAtomically(out / "results.csv", ResultsCsv(rows));
-  const int ok = static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const ResultRow& r) { return r.status == "ok"; }));
+  const int ok = static_cast<int>(
+      std::count_if(rows.begin(), rows.end(), [](const ResultRow& r) { return r.status == "ok"; }));
   std::string md = fmt::format(
-      "# basereact bench\n\n{} runs ({} ok). Per scenario, sweep point and base, the planners ranked by "
+      "# basereact bench\n\n{} runs ({} ok). Per scenario, sweep point and base, the planners "
+      "ranked by "
       "the measured cost integral ∫G dt; `unoptimized / this` is how many times lower than "
       "unoptimized's it is. Every run's directory is runs/<scenario>-<planner>-<base>/; the "
       "figures are in figures/.\n\n",
@@ -242,7 +248,8 @@ int Merge(const BenchArgs& args) {
     }
     for (const nlohmann::json& j : ReadJsonFile(fs::path(d) / "results.json")) {
       ResultRow r = ResultRow::FromJson(j);
-      if (rows.count(r.id)) throw InputError(fmt::format("{}: run {} ({}) is in two shards", d, r.id, r.name));
+      if (rows.count(r.id))
+        throw InputError(fmt::format("{}: run {} ({}) is in two shards", d, r.id, r.name));
       dirs[r.id] = fs::path(d) / "runs" / r.name;
       rows[r.id] = r;
     }
@@ -252,28 +259,37 @@ int Merge(const BenchArgs& args) {
     if (!rows.count(i)) missing.push_back(runs[i].at("name"));
   }
   if (!missing.empty()) {
-    throw InputError(fmt::format("--merge: {} of {} runs are in no shard given: {}", missing.size(), total,
-                                 fmt::join(missing, ", ")));
+    throw InputError(fmt::format("--merge: {} of {} runs are in no shard given: {}", missing.size(),
+                                 total, fmt::join(missing, ", ")));
   }
   // 2. the table of the whole bench
   std::vector<ResultRow> all;
   for (auto& [id, r] : rows) all.push_back(r);
   fs::create_directories(args.out);
-  nlohmann::json manifest = {{"list_hash", hash}, {"total", total}, {"shard", "merged"}, {"runs", runs},
+  nlohmann::json manifest = {{"list_hash", hash},
+                             {"total", total},
+                             {"shard", "merged"},
+                             {"runs", runs},
                              {"merged_from", args.merge}};
   WriteResults(all, manifest, args.out);
-  if (args.figures) WriteFigures(all, dirs, args.out, args.jobs > 0 ? args.jobs : std::thread::hardware_concurrency());
+  if (args.figures)
+    WriteFigures(all, dirs, args.out,
+                 args.jobs > 0 ? args.jobs : std::thread::hardware_concurrency());
   std::cout << fmt::format("merged {} runs from {} shards: {}\n", all.size(), args.merge.size(),
                            (fs::path(args.out) / "results.md").string());
-  return std::all_of(all.begin(), all.end(), [](const ResultRow& r) { return r.status == "ok"; }) ? 0 : 1;
+  return std::all_of(all.begin(), all.end(), [](const ResultRow& r) { return r.status == "ok"; })
+             ? 0
+             : 1;
 }
 
 // bench.json: the run list, its hash and the shard.
 nlohmann::json Manifest(const std::vector<RunSpec>& all, int shard, int shards) {
   nlohmann::json list = nlohmann::json::array();
   for (const RunSpec& r : all) list.push_back(r.ToJson());
-  return {{"list_hash", ListHash(all)}, {"total", all.size()},
-          {"shard", fmt::format("{}/{}", shard, shards)}, {"runs", list}};
+  return {{"list_hash", ListHash(all)},
+          {"total", all.size()},
+          {"shard", fmt::format("{}/{}", shard, shards)},
+          {"runs", list}};
 }
 
 // --resume: the same bench (list hash and shard) into the same directory.
@@ -282,25 +298,26 @@ void CheckResumable(const fs::path& out, const nlohmann::json& manifest) {
   nlohmann::json previous = ReadJsonFile(out / "bench.json");
   if (previous.value("list_hash", "") != manifest["list_hash"] ||
       previous.value("shard", "") != manifest["shard"]) {
-    throw InputError(out.string() + " holds a different bench (its run list, shard or scenario "
+    throw InputError(out.string() +
+                     " holds a different bench (its run list, shard or scenario "
                      "files differ): run without --resume, or into another --out");
   }
 }
 
 // An interrupted bench: what is left, and the exit status 128 + signal.
 int ReportInterrupted(int signal, const std::vector<ResultRow>& rows) {
-  const long left = std::count_if(rows.begin(), rows.end(), [](const ResultRow& r) {
-    return r.status == "interrupted";
-  });
-  std::cout << fmt::format("bench: interrupted by {}; {} of {} runs not finished; the tables "
-                           "hold the finished ones. Resume: the same command with --resume\n",
-                           SignalName(signal), left, rows.size());
+  const long left = std::count_if(rows.begin(), rows.end(),
+                                  [](const ResultRow& r) { return r.status == "interrupted"; });
+  std::cout << fmt::format(
+      "bench: interrupted by {}; {} of {} runs not finished; the tables "
+      "hold the finished ones. Resume: the same command with --resume\n",
+      SignalName(signal), left, rows.size());
   return InterruptedExitStatus(signal);
 }
 
 int CountNotOk(const std::vector<ResultRow>& rows) {
-  return static_cast<int>(std::count_if(rows.begin(), rows.end(),
-                                        [](const ResultRow& r) { return r.status != "ok"; }));
+  return static_cast<int>(
+      std::count_if(rows.begin(), rows.end(), [](const ResultRow& r) { return r.status != "ok"; }));
 }
 
 }  // namespace

@@ -24,14 +24,14 @@ struct BenchArgs {
   std::string planners;                // comma-separated; empty: every planner
   std::string bases = "mounted,floating";
   std::string out = "runs/bench";
-  int jobs = 0;                        // concurrent runs; 0: the number of cores
-  std::string shard;                   // "I/N", 1 <= I <= N; empty: the whole list
-  std::vector<std::string> sweeps;     // "KEY=[v1, v2]": added to (or replacing) scenario sweeps
-  std::vector<std::string> sets;       // overrides of every run
-  bool figures = true;                 // plots and time-lapses (not for a shard)
-  double timeout = 600;                // wall seconds per run before it is killed; 0: none
-  std::vector<std::string> merge;      // shard directories to merge into `out`
-  bool resume = false;                 // reuse the runs an earlier bench into `out` finished
+  int jobs = 0;                     // concurrent runs; 0: the number of cores
+  std::string shard;                // "I/N", 1 <= I <= N; empty: the whole list
+  std::vector<std::string> sweeps;  // "KEY=[v1, v2]": added to (or replacing) scenario sweeps
+  std::vector<std::string> sets;    // overrides of every run
+  bool figures = true;              // plots and time-lapses (not for a shard)
+  double timeout = 600;             // wall seconds per run before it is killed; 0: none
+  std::vector<std::string> merge;   // shard directories to merge into `out`
+  bool resume = false;              // reuse the runs an earlier bench into `out` finished
 };
 
 // SIGINT / SIGTERM (interrupt.h): no new run starts, the running ones are asked to stop (their

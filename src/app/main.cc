@@ -135,7 +135,8 @@ void AddRunCommand(CLI::App* app, RunArgs* args) {
       ->required();
   run->add_option("--planner", args->planner, "planner name (see `basereact list`)");
   run->add_option("--base", args->base, "mounted | floating");
-  run->add_option("--out", args->out, "output directory (default runs/<scenario>-<planner>-<base>)");
+  run->add_option("--out", args->out,
+                  "output directory (default runs/<scenario>-<planner>-<base>)");
   run->add_option("--set", args->sets,
                   "override a scenario key, e.g. --set plan.steps=40 (repeatable)")
       ->allow_extra_args(false);
@@ -145,7 +146,8 @@ void AddRunCommand(CLI::App* app, RunArgs* args) {
 
 CLI::App* AddRenderCommand(CLI::App* app, RenderArgs* args) {
   CLI::App* render = app->add_subcommand(
-      "render", "draw a finished run from its directory: --timelapse, --frames (and video), --plots");
+      "render",
+      "draw a finished run from its directory: --timelapse, --frames (and video), --plots");
   render->add_option("dir", args->dir, "run directory (model.xml, log.csv, summary.json)")
       ->required();
   AddVisualOptions(render, &args->visuals);
@@ -153,12 +155,14 @@ CLI::App* AddRenderCommand(CLI::App* app, RenderArgs* args) {
 }
 
 CLI::App* AddPlotCommand(CLI::App* app, PlotArgs* args) {
-  CLI::App* plot = app->add_subcommand(
-      "plot", "figures of one or more runs overlaid: cost, base reaction, end-effector acceleration vs time");
+  CLI::App* plot = app->add_subcommand("plot",
+                                       "figures of one or more runs overlaid: cost, base reaction, "
+                                       "end-effector acceleration vs time");
   plot->add_option("runs", args->runs, "run directories")->required();
   plot->add_option("--out", args->out, "output directory (default: FIRST_RUN/plots)");
   plot->add_option("--labels", args->labels, "legend labels, one per run")->delimiter(',');
-  plot->add_option("--formats", args->formats, "png, svg, pdf (comma-separated)")->capture_default_str();
+  plot->add_option("--formats", args->formats, "png, svg, pdf (comma-separated)")
+      ->capture_default_str();
   plot->add_option("--size", args->size, "figure size WxH (pixels)")->capture_default_str();
   plot->add_option("--title", args->title, "title prefix");
   plot->add_flag("--log-cost", args->log_cost, "cost figure on a logarithmic axis");
@@ -169,8 +173,10 @@ CLI::App* AddCompareCommand(CLI::App* app, CompareArgs* args) {
   CLI::App* compare = app->add_subcommand(
       "compare", "bench's matrix under compare's defaults, no figures (a front of `bench`); "
                  "writes OUT/results.{csv,md,json}");
-  compare->add_option("--scenarios", args->scenarios, "comma-separated scenarios")->capture_default_str();
-  compare->add_option("--planners", args->planners, "comma-separated planners")->capture_default_str();
+  compare->add_option("--scenarios", args->scenarios, "comma-separated scenarios")
+      ->capture_default_str();
+  compare->add_option("--planners", args->planners, "comma-separated planners")
+      ->capture_default_str();
   compare->add_option("--bases", args->bases, "comma-separated bases")->capture_default_str();
   compare->add_option("--out", args->out, "output directory")->capture_default_str();
   compare->add_option("--set", args->sets, "override a key in every scenario (repeatable)")
@@ -180,30 +186,37 @@ CLI::App* AddCompareCommand(CLI::App* app, CompareArgs* args) {
 
 CLI::App* AddBenchCommand(CLI::App* app, BenchArgs* args) {
   CLI::App* bench = app->add_subcommand(
-      "bench", "the head-to-head benchmark: scenarios x sweep points x bases x planners in parallel; "
-               "writes OUT/results.{csv,md,json}, OUT/figures/");
+      "bench",
+      "the head-to-head benchmark: scenarios x sweep points x bases x planners in parallel; "
+      "writes OUT/results.{csv,md,json}, OUT/figures/");
   bench->add_option("scenarios", args->scenarios, "scenarios (default: every built-in one)");
   bench->add_option("--planners", args->planners, "comma-separated planners (default: all)");
   bench->add_option("--bases", args->bases, "comma-separated bases")->capture_default_str();
   bench->add_option("--out", args->out, "output directory")->capture_default_str();
   bench->add_option("--jobs,-j", args->jobs, "runs at a time (default: the number of cores)");
   bench->add_option("--shard", args->shard, "run only part I of N of the list (1 <= I <= N)");
-  bench->add_option("--sweep", args->sweeps, "sweep a key: KEY=[v1, v2, ...] (TOML array; repeatable: a grid)")
+  bench
+      ->add_option("--sweep", args->sweeps,
+                   "sweep a key: KEY=[v1, v2, ...] (TOML array; repeatable: a grid)")
       ->allow_extra_args(false);
   bench->add_option("--set", args->sets, "override a key in every run (repeatable)")
       ->allow_extra_args(false);
   bench->add_flag("!--no-figures", args->figures, "skip the plots and time-lapses");
   bench->add_flag("--resume", args->resume,
                   "reuse the runs an earlier, interrupted bench into --out finished");
-  bench->add_option("--timeout", args->timeout, "wall seconds a run may take before it is killed (0: no limit)")
+  bench
+      ->add_option("--timeout", args->timeout,
+                   "wall seconds a run may take before it is killed (0: no limit)")
       ->capture_default_str();
-  bench->add_option("--merge", args->merge, "merge these shard directories into --out")->expected(1, -1);
+  bench->add_option("--merge", args->merge, "merge these shard directories into --out")
+      ->expected(1, -1);
   return bench;
 }
 
 CLI::App* AddReproduceCommand(CLI::App* app, ReproduceOptions* options) {
-  CLI::App* reproduce = app->add_subcommand(
-      "reproduce", "the paper's Section V: every example, base and strategy, claims (a)-(f); writes OUT/report.md");
+  CLI::App* reproduce = app->add_subcommand("reproduce",
+                                            "the paper's Section V: every example, base and "
+                                            "strategy, claims (a)-(f); writes OUT/report.md");
   reproduce->add_option("--out", options->out, "output directory")->capture_default_str();
   reproduce->add_option("--set", options->sets, "override a key in every run (repeatable)")
       ->allow_extra_args(false);

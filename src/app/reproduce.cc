@@ -168,8 +168,10 @@ std::string BaseTables(const Results& results) {
   std::string md;
   for (const std::string& b : kBases) {
     md += "## " + b + " base\n\n";
-    md += "| example | strategy | peak \\|F\\| (N) | peak \\|M\\| (N m) | ∫G dt | step-sum G | "
-          "unoptimized/this (∫G) | pseudoinverse/this (∫G) | final \\|q̇\\| (rad/s) | max path err (m) |\n";
+    md +=
+        "| example | strategy | peak \\|F\\| (N) | peak \\|M\\| (N m) | ∫G dt | step-sum G | "
+        "unoptimized/this (∫G) | pseudoinverse/this (∫G) | final \\|q̇\\| (rad/s) | max path err "
+        "(m) |\n";
     md += "|---|---|---|---|---|---|---|---|---|---|\n";
     for (int k = 1; k <= 6; ++k) {
       const ResultRow& un = results.Get(Example(k), b, "unoptimized");
@@ -307,18 +309,19 @@ std::string ClaimD(const Results& results) {
   std::string md =
       "\n(d) *the benefit depends on the initial configuration* (example 1, mounted, Fig. 4's "
       "configurations):\n\n| q0 (deg) | unoptimized ∫G | local ∫G | local+rest ∫G | rns ∫G | "
-      "horizon ∫G | unoptimized/local+rest | unoptimized/horizon |\n|---|---|---|---|---|---|---|---|\n";
+      "horizon ∫G | unoptimized/local+rest | unoptimized/horizon "
+      "|\n|---|---|---|---|---|---|---|---|\n";
   for (size_t c = 0; c < kConfigs.size(); ++c) {
     auto g = [&](const char* label) -> const ResultRow& {
       return results.Get(fmt::format("example1-config{}", c + 1), "mounted", label);
     };
     auto cell = [&](const char* label) { return Cell(g(label), V(g(label), "cost_integral")); };
     const double un = V(g("unoptimized"), "cost_integral");
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", kConfigs[c],
-                      cell("unoptimized"), cell("local"), cell("local+rest"), cell("rns"),
-                      cell("horizon"),
-                      Cell(g("local+rest"), un / V(g("local+rest"), "cost_integral")),
-                      Cell(g("horizon"), un / V(g("horizon"), "cost_integral")));
+    md +=
+        fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", kConfigs[c], cell("unoptimized"),
+                    cell("local"), cell("local+rest"), cell("rns"), cell("horizon"),
+                    Cell(g("local+rest"), un / V(g("local+rest"), "cost_integral")),
+                    Cell(g("horizon"), un / V(g("horizon"), "cost_integral")));
   }
   return md;
 }
@@ -327,7 +330,8 @@ std::string ClaimD(const Results& results) {
 std::string ClaimE(const Results& results) {
   std::string md =
       "\n(e) *more time steps smooth and slightly reduce the peaks* (mounted):\n\n"
-      "| example | strategy | steps | peak G | peak \\|F\\| | peak \\|M\\| | ∫G dt | mean G at step ends |\n"
+      "| example | strategy | steps | peak G | peak \\|F\\| | peak \\|M\\| | ∫G dt | mean G at "
+      "step ends |\n"
       "|---|---|---|---|---|---|---|---|\n";
   for (const Strategy* st : {&Strategies()[2], &Strategies()[3]}) {  // local, local+rest
     for (int k : {1, 3}) {

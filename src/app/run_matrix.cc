@@ -54,8 +54,15 @@ ResultRow RowFromSummary(const RunSpec& r, const nlohmann::json& summary) {
 // The command line of run `r`: `basereact run FILE --planner P --base B --out DIR --quiet
 // --set ...`.
 std::vector<std::string> RunCommandLine(const RunSpec& r, const fs::path& dir) {
-  std::vector<std::string> argv = {fs::read_symlink("/proc/self/exe").string(), "run", r.file,
-                                   "--planner", r.planner, "--base", r.base, "--out", dir.string(),
+  std::vector<std::string> argv = {fs::read_symlink("/proc/self/exe").string(),
+                                   "run",
+                                   r.file,
+                                   "--planner",
+                                   r.planner,
+                                   "--base",
+                                   r.base,
+                                   "--out",
+                                   dir.string(),
                                    "--quiet"};
   for (const std::string& o : r.overrides) {
     argv.push_back("--set");
@@ -69,7 +76,8 @@ ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
   ResultRow row = RowFor(r);
   const fs::path dir = out / "runs" / r.name;
   fs::remove(dir / "summary.json");
-  ProgramResult child = RunProgram(RunCommandLine(r, dir), timeout, [] { return StopSignal() != 0; });
+  ProgramResult child =
+      RunProgram(RunCommandLine(r, dir), timeout, [] { return StopSignal() != 0; });
   const bool finished = child.exit_code == 0 || child.exit_code == 1 ||
                         child.exit_code == InterruptedExitStatus(SIGINT) ||
                         child.exit_code == InterruptedExitStatus(SIGTERM);
@@ -128,9 +136,10 @@ ResultRow RowOf(const RunSpec& r, const fs::path& out, const MatrixOptions& opti
 }  // namespace
 
 nlohmann::json RunSpec::ToJson() const {
-  nlohmann::json j = {{"id", id},         {"name", name},   {"scenario", scenario}, {"file", file},
-                      {"point", point},   {"sweep", sweep}, {"planner", planner},   {"base", base},
-                      {"overrides", overrides}, {"digest", digest}};
+  nlohmann::json j = {{"id", id},           {"name", name},   {"scenario", scenario},
+                      {"file", file},       {"point", point}, {"sweep", sweep},
+                      {"planner", planner}, {"base", base},   {"overrides", overrides},
+                      {"digest", digest}};
   if (!strategy.empty() && strategy != planner) j["strategy"] = strategy;
   return j;
 }
@@ -207,7 +216,8 @@ MatrixResult ExecuteRuns(const std::vector<const RunSpec*>& runs, const fs::path
     const auto t0 = std::chrono::steady_clock::now();
     bool resumed = false;
     ResultRow row = RowOf(*runs[i], out, options, &resumed);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::lock_guard<std::mutex> lock(mutex);
     result.rows[i] = row;
     if (resumed) ++result.resumed;

@@ -5,10 +5,9 @@
 #ifndef BASEREACT_APP_RUN_MATRIX_H_
 #define BASEREACT_APP_RUN_MATRIX_H_
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -19,15 +18,15 @@ namespace basereact {
 // One run of a matrix.
 struct RunSpec {
   int id = 0;
-  std::string name;           // OUT/runs/<name>
-  std::string scenario;       // the scenario's name (file stem)
-  std::string file;           // its file, absolute
-  int point = 0;              // sweep point
-  std::string sweep;          // "key=value; ..." of the point
+  std::string name;      // OUT/runs/<name>
+  std::string scenario;  // the scenario's name (file stem)
+  std::string file;      // its file, absolute
+  int point = 0;         // sweep point
+  std::string sweep;     // "key=value; ..." of the point
   std::string planner, base;
-  std::string strategy;       // label of the results (e.g. "local+rest"); empty: the planner
+  std::string strategy;  // label of the results (e.g. "local+rest"); empty: the planner
   std::vector<std::string> overrides;  // --set of every run, then the point's assignments
-  std::string digest;         // FNV-1a of the run's effective scenario (file contents included)
+  std::string digest;  // FNV-1a of the run's effective scenario (file contents included)
 
   // The run's identity, for bench.json and its list hash (the strategy only when it is not the
   // planner, so that bench's list hash stays what it was).

@@ -31,15 +31,23 @@ FrameOptions ToFrameOptions(const VisualArgs& args) {
 }  // namespace
 
 void AddVisualOptions(CLI::App* app, VisualArgs* args) {
-  app->add_flag("--frames", args->frames, "write DIR/frames/NNNNNN.png (offscreen, OSMesa), and DIR/video.mp4 if ffmpeg is installed");
+  app->add_flag(
+      "--frames", args->frames,
+      "write DIR/frames/NNNNNN.png (offscreen, OSMesa), and DIR/video.mp4 if ffmpeg is installed");
   app->add_option("--fps", args->fps, "frames per simulated second")->capture_default_str();
   app->add_option("--size", args->size, "frame size WxH (pixels)")->capture_default_str();
-  app->add_option("--camera", args->camera, "a camera of the model, or 'free' (default: the model's first camera)");
-  app->add_option("--video", args->video, "video from the frames: mp4 | gif | none (needs ffmpeg)")->capture_default_str();
-  app->add_flag("--timelapse", args->timelapse, "write DIR/timelapse.png: poses over the maneuver, earlier fainter, the desired path dashed");
+  app->add_option("--camera", args->camera,
+                  "a camera of the model, or 'free' (default: the model's first camera)");
+  app->add_option("--video", args->video, "video from the frames: mp4 | gif | none (needs ffmpeg)")
+      ->capture_default_str();
+  app->add_flag(
+      "--timelapse", args->timelapse,
+      "write DIR/timelapse.png: poses over the maneuver, earlier fainter, the desired path dashed");
   app->add_option("--poses", args->poses, "poses in the time-lapse")->capture_default_str();
-  app->add_option("--timelapse-size", args->timelapse_size, "time-lapse size WxH (pixels)")->capture_default_str();
-  app->add_flag("--plots", args->plots, "write DIR/plots/{cost,reaction,ee_accel}.{png,svg} (gnuplot)");
+  app->add_option("--timelapse-size", args->timelapse_size, "time-lapse size WxH (pixels)")
+      ->capture_default_str();
+  app->add_flag("--plots", args->plots,
+                "write DIR/plots/{cost,reaction,ee_accel}.{png,svg} (gnuplot)");
 }
 
 void ValidateVisualArgs(const VisualArgs& args) {
@@ -90,7 +98,8 @@ void WriteVisuals(const VisualArgs& args, const fs::path& dir, bool frames_rende
     o.poses = args.poses;
     ParseImageSize(args.timelapse_size, &o.width, &o.height);
     o.camera.name = args.camera;
-    WritePng(dir / "timelapse.png", RenderTimelapse(RunReplay::Load(dir), o), PngCompression::kSmall);
+    WritePng(dir / "timelapse.png", RenderTimelapse(RunReplay::Load(dir), o),
+             PngCompression::kSmall);
     out << "time-lapse: " << (dir / "timelapse.png").string() << "\n";
   }
   if (args.plots) {
@@ -104,7 +113,8 @@ void WriteVisuals(const VisualArgs& args, const fs::path& dir, bool frames_rende
 int PlotCommand(const PlotArgs& args) {
   if (args.runs.empty()) throw InputError("plot: give at least one run directory");
   if (!args.labels.empty() && args.labels.size() != args.runs.size()) {
-    throw InputError(fmt::format("plot: {} labels for {} runs", args.labels.size(), args.runs.size()));
+    throw InputError(
+        fmt::format("plot: {} labels for {} runs", args.labels.size(), args.runs.size()));
   }
   std::vector<PlotRun> runs;
   for (size_t i = 0; i < args.runs.size(); ++i) {

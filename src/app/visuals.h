@@ -41,7 +41,8 @@ void CheckCamera(const VisualArgs& args, const std::filesystem::path& model);
 
 // `run --frames`: the observer that records frames during the run into DIR/frames; null when
 // no frames are asked for.
-std::unique_ptr<FrameRecorder> MakeFrameObserver(const VisualArgs& args, const std::filesystem::path& dir);
+std::unique_ptr<FrameRecorder> MakeFrameObserver(const VisualArgs& args,
+                                                 const std::filesystem::path& dir);
 
 // After a run (or for `render`): the video from DIR/frames, the time-lapse and the plots, as
 // asked; prints what was written. `frames_rendered` is false when `render` must still draw the

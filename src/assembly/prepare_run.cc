@@ -1,7 +1,8 @@
 #include "assembly/prepare_run.h"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,10 +38,12 @@ void LoadSimulatedModel(PreparedRun* run) {
     throw InputError(s.model.string() + ": model base does not match base = '" + s.base + "'");
   }
   if (run->arm.compensated() != s.compensated) {
-    throw InputError(s.model.string() + (s.compensated
-        ? ": strategy '" + s.planner + "' needs a model with its devices or second arm"
-        : ": this model has devices, thrusters or a second arm; run it with base-actuators or "
-          "balancing-arm"));
+    throw InputError(
+        s.model.string() +
+        (s.compensated
+             ? ": strategy '" + s.planner + "' needs a model with its devices or second arm"
+             : ": this model has devices, thrusters or a second arm; run it with base-actuators or "
+               "balancing-arm"));
   }
   ApplyOptions(s, run->arm, run->model.get());
 }
@@ -68,11 +71,13 @@ void SolveStartPose(PreparedRun* run, mjData* scratch, Eigen::VectorXd* qpos) {
   if (!s.start || !s.start_rpy) {
     throw InputError(file + ": [initial] ik_seed_deg needs [task] start and start_rpy");
   }
-  run->ik_error = SolveInverseKinematics(m, scratch, arm, s.space, *s.start,
-                                         RpyToMatrix(*s.start_rpy), qpos);
+  run->ik_error =
+      SolveInverseKinematics(m, scratch, arm, s.space, *s.start, RpyToMatrix(*s.start_rpy), qpos);
   if (run->ik_error > 1e-9) {
-    throw InputError(fmt::format("{}: inverse kinematics to the start pose did not converge "
-                                 "(error {:.3g}); try another ik_seed_deg", file, run->ik_error));
+    throw InputError(
+        fmt::format("{}: inverse kinematics to the start pose did not converge "
+                    "(error {:.3g}); try another ik_seed_deg",
+                    file, run->ik_error));
   }
   for (int i = 0; i < arm.n(); ++i) {
     if (m->jnt_type[arm.joints[i]] == mjJNT_HINGE) {
@@ -144,8 +149,8 @@ void CheckPathReach(PreparedRun* run, mjData* scratch, const std::vector<bool>& 
   if (!(k.start_sigma >= kSingularSigma)) {
     throw InputError(fmt::format(
         "{}: the initial configuration is singular for the task (smallest singular value of "
-        "the task Jacobian {:.3g} < {}): choose another initial.q_deg", file, k.start_sigma,
-        kSingularSigma));
+        "the task Jacobian {:.3g} < {}): choose another initial.q_deg",
+        file, k.start_sigma, kSingularSigma));
   }
   if (k.t_first_miss >= 0) {
     throw InputError(fmt::format(
@@ -157,8 +162,8 @@ void CheckPathReach(PreparedRun* run, mjData* scratch, const std::vector<bool>& 
   if (!(k.min_sigma >= kSingularSigma)) {
     throw InputError(fmt::format(
         "{}: the path passes through a singularity: at t = {:.3f} s the smallest singular "
-        "value of the task Jacobian is {:.3g} (< {})", file, k.t_min_sigma, k.min_sigma,
-        kSingularSigma));
+        "value of the task Jacobian is {:.3g} (< {})",
+        file, k.t_min_sigma, k.min_sigma, kSingularSigma));
   }
 }
 
@@ -172,8 +177,7 @@ void FillSetup(PreparedRun* run, const std::vector<bool>& locked, const Eigen::V
   const ArmIndex* plan_arm = s.compensated ? &run->plan_arm : &run->arm;
   const Eigen::VectorXd qvel = Eigen::VectorXd::Zero(m->nv);
   PlannerSetup& ps = run->setup.planner;
-  ToPlannerCoordinates(m, run->arm, qpos.data(), qvel.data(), pm, *plan_arm, &ps.qpos0,
-                       &ps.qvel0);
+  ToPlannerCoordinates(m, run->arm, qpos.data(), qvel.data(), pm, *plan_arm, &ps.qpos0, &ps.qvel0);
   ps.model = pm;
   ps.arm = plan_arm;
   ps.path = run->path.get();

@@ -1,8 +1,9 @@
 #include "assembly/run_scenario.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <sstream>
 
 #include "core/build_info.h"
@@ -137,10 +138,9 @@ std::string OneLine(const PreparedRun& run, const RunResult& result, const Summa
   return fmt::format(
       "{} {} {}: {} | T {:.3f} s | peak |F| {:.4g} N, |M| {:.4g} N m | int G {:.4g} | step-sum G "
       "{:.4g} | max path err {:.3g} m | {}",
-      s.name, s.planner, s.base,
-      result.ok ? "ok" : (result.interrupted ? "INTERRUPTED" : "FAILED"), run.path->duration(),
-      stats.peak_force(), stats.peak_moment(), stats.cost_integral(), stats.cost_step_sum(),
-      stats.max_path_err(), out.string());
+      s.name, s.planner, s.base, result.ok ? "ok" : (result.interrupted ? "INTERRUPTED" : "FAILED"),
+      run.path->duration(), stats.peak_force(), stats.peak_moment(), stats.cost_integral(),
+      stats.cost_step_sum(), stats.max_path_err(), out.string());
 }
 
 }  // namespace

@@ -6,10 +6,9 @@
 #define BASEREACT_ASSEMBLY_RUN_SCENARIO_H_
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "assembly/prepare_run.h"
 #include "core/runner.h"
@@ -19,7 +18,7 @@ namespace basereact {
 
 struct RunOutcome {
   bool ok = false;
-  int interrupted = 0;     // the stop signal that ended the run (interrupt.h), else 0
+  int interrupted = 0;  // the stop signal that ended the run (interrupt.h), else 0
   std::string reason;
   nlohmann::json summary;  // as written to summary.json
   std::string line;        // one-line human summary

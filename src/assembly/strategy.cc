@@ -54,7 +54,8 @@ void BuildCompensated(Scenario* s, Strategy* strategy) {
                      "] arm_planner must be an arm planner, not '" + s->arm_planner + "'");
   }
   if (s->variant == "thrusters" && s->base != "floating") {
-    throw InputError(file + ": thrusters are modelled on floating bases only (MuJoCo applies no "
+    throw InputError(file +
+                     ": thrusters are modelled on floating bases only (MuJoCo applies no "
                      "force from a site actuator on a welded base); use base = \"floating\"");
   }
   strategy->compensator = std::move(c.compensator);
@@ -77,8 +78,9 @@ void ResolveModels(Scenario* s) {
     }
   } else if (s->plan_model.empty()) {
     if (s->arm.empty()) {
-      fail("plan_model", "a compensated strategy with an explicit model needs plan_model "
-                         "(the arm alone) or arm");
+      fail("plan_model",
+           "a compensated strategy with an explicit model needs plan_model "
+           "(the arm alone) or arm");
     }
     s->plan_model = models / (s->arm + "_mounted.xml");
   }

@@ -67,7 +67,8 @@ bool AllFinite(const mjtNum* x, int n) {
 void CheckState(const mjModel* m, const mjData* d, const ActiveControl& active, const char* when) {
   std::string where = std::string(" at t = ") + std::to_string(d->time) + " s (" + when + ")";
   if (active.error) throw RunError("controller failed" + where + ": " + *active.error);
-  if (auto warnings = DescribeWarnings(d)) throw RunError("MuJoCo warning" + where + ": " + *warnings);
+  if (auto warnings = DescribeWarnings(d))
+    throw RunError("MuJoCo warning" + where + ": " + *warnings);
   if (!AllFinite(d->qpos, m->nq) || !AllFinite(d->qvel, m->nv) || !AllFinite(d->qacc, m->nv) ||
       !AllFinite(d->sensordata, m->nsensordata)) {
     throw RunError("non-finite state" + where);

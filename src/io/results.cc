@@ -13,11 +13,13 @@ Effort DeviceEffort(const nlohmann::json& j) {
   if (!j.contains("added_mass")) return e;
   e.added_mass = j["added_mass"];
   for (const auto& [name, v] : j["compensator_diagnostics"].items()) {
-    if (name.rfind("h_rw_", 0) == 0) e.wheel_momentum = std::max(e.wheel_momentum, v["peak_abs"].get<double>());
+    if (name.rfind("h_rw_", 0) == 0)
+      e.wheel_momentum = std::max(e.wheel_momentum, v["peak_abs"].get<double>());
   }
   for (const auto& [name, v] : j["device_joints"].items()) {
     if (name.rfind("pm_", 0) == 0) e.stroke = std::max(e.stroke, v["peak_abs_q"].get<double>());
-    if (name.rfind("arm2_", 0) == 0) e.arm2_speed = std::max(e.arm2_speed, v["peak_abs_qd"].get<double>());
+    if (name.rfind("arm2_", 0) == 0)
+      e.arm2_speed = std::max(e.arm2_speed, v["peak_abs_qd"].get<double>());
   }
   if (j.contains("thruster_impulse")) e.impulse = j["thruster_impulse"];
   e.saturated_ticks = j["saturation"]["ticks"];
@@ -61,9 +63,12 @@ void FillFromSummary(const nlohmann::json& j, ResultRow* row) {
     if (c == "added_mass" || c == "wheel_momentum" || c == "stroke" || c == "thruster_impulse" ||
         c == "arm2_peak_speed" || c == "saturated_ticks") {
       if (!effort) continue;
-      row->values[i] = c == "added_mass" ? e.added_mass : c == "wheel_momentum" ? e.wheel_momentum
-                       : c == "stroke" ? e.stroke : c == "thruster_impulse" ? e.impulse
-                       : c == "arm2_peak_speed" ? e.arm2_speed : static_cast<double>(e.saturated_ticks);
+      row->values[i] = c == "added_mass"         ? e.added_mass
+                       : c == "wheel_momentum"   ? e.wheel_momentum
+                       : c == "stroke"           ? e.stroke
+                       : c == "thruster_impulse" ? e.impulse
+                       : c == "arm2_peak_speed"  ? e.arm2_speed
+                                                 : static_cast<double>(e.saturated_ticks);
     } else if (j.contains(c) && j[c].is_number()) {
       row->values[i] = j[c].get<double>();
     }
@@ -163,7 +168,8 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
     std::string key = fmt::format("{}|{}|{}", r.scenario, r.point, r.base);
     if (!index.count(key)) {
       index[key] = groups.size();
-      std::string title = r.scenario + (r.sweep.empty() ? "" : " (" + r.sweep + ")") + ", " + r.base;
+      std::string title =
+          r.scenario + (r.sweep.empty() ? "" : " (" + r.sweep + ")") + ", " + r.base;
       groups.push_back({title, {}});
     }
     groups[index[key]].second.push_back(&r);
@@ -175,7 +181,8 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
       const bool oa = a->status == "ok", ob = b->status == "ok";
       if (oa != ob) return oa;
       if (!oa) return a->id < b->id;
-      double ga = a->Value("cost_integral").value_or(INFINITY), gb = b->Value("cost_integral").value_or(INFINITY);
+      double ga = a->Value("cost_integral").value_or(INFINITY),
+             gb = b->Value("cost_integral").value_or(INFINITY);
       return ga != gb ? ga < gb : a->planner < b->planner;
     });
     std::optional<double> reference;
@@ -199,10 +206,12 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
           effort += fmt::format(", saturated {:.0f} ticks", *r->Value("saturated_ticks"));
         }
       }
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ok ? std::to_string(++rank) : "-",
-                        r->planner, ok ? "ok" : r->status + (r->reason.empty() ? "" : ": " + MarkdownCell(r->reason)),
-                        Number(g), ratio, Number(r->Value("peak_force")), Number(r->Value("peak_moment")),
-                        Number(r->Value("max_path_err"), "{:.2g}"), effort);
+      md += fmt::format(
+          "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ok ? std::to_string(++rank) : "-",
+          r->planner,
+          ok ? "ok" : r->status + (r->reason.empty() ? "" : ": " + MarkdownCell(r->reason)),
+          Number(g), ratio, Number(r->Value("peak_force")), Number(r->Value("peak_moment")),
+          Number(r->Value("max_path_err"), "{:.2g}"), effort);
     }
     md += "\n";
   }

@@ -10,11 +10,11 @@
 namespace basereact {
 
 struct ProgramResult {
-  bool found = false;   // the executable exists (PATH lookup for a bare name)
-  int exit_code = -1;   // its exit status; -1 when it did not run or died of a signal
+  bool found = false;      // the executable exists (PATH lookup for a bare name)
+  int exit_code = -1;      // its exit status; -1 when it did not run or died of a signal
   bool timed_out = false;  // killed (SIGKILL) after the time limit
   bool cancelled = false;  // asked to stop (SIGTERM) because `cancel` returned true
-  std::string output;   // its stdout and stderr, interleaved (truncated to 64 KiB)
+  std::string output;      // its stdout and stderr, interleaved (truncated to 64 KiB)
   bool ok() const { return found && exit_code == 0; }
 };
 
