@@ -251,6 +251,27 @@ namespace basereact {
 namespace {
 
 // `run --frames --timelapse --plots`, then `render` and `plot` on the run directory.
+// `compare` is a front of `bench`: bench's results.csv (one schema, with the strategy label)
+// and no figures.
+TEST(CliTest, CompareIsAFrontOfBench) {
+  fs::path out = TempDir("compare");
+  CliResult r = RunCli("compare --scenarios example1 --planners unoptimized --bases mounted "
+                       "--out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(out / "results.csv");
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  const std::string columns = "id,name,scenario,point,sweep,planner,strategy,base,status,reason,";
+  const std::string values = "0,example1-unoptimized-mounted,example1,0,,unoptimized,unoptimized,"
+                             "mounted,ok,,";
+  EXPECT_EQ(header.rfind(columns, 0), 0u) << header;
+  EXPECT_EQ(row.rfind(values, 0), 0u) << row;
+  EXPECT_TRUE(fs::exists(out / "results.md"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "example1-unoptimized-mounted" / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "figures"));
+}
+
 TEST(CliVisualsTest, RunRenderAndPlot) {
   fs::path dir = TempDir("visuals");
   fs::path run = dir / "run one";  // a space in the path

@@ -9,11 +9,12 @@
 #include <tuple>
 #include <vector>
 
+#include "core/compensator.h"
 #include "core/reaction.h"
 #include "core/rollout.h"
 #include "core/runner.h"
-#include "io/run_log.h"
 #include "assembly/prepare_run.h"
+#include "io/run_log.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
@@ -254,6 +255,62 @@ class TamperingPlanner : public PseudoinversePlanner {
     PseudoinversePlanner::Plan(state, plan);
   }
 };
+
+// A compensator that counts its Resets and otherwise is the one it wraps.
+class CountingCompensator : public Compensator {
+ public:
+  explicit CountingCompensator(std::unique_ptr<Compensator> inner) : inner_(std::move(inner)) {}
+  void Reset(const CompensatorSetup& setup) override {
+    ++resets;
+    inner_->Reset(setup);
+  }
+  Eigen::VectorXd InitialAux() const override { return inner_->InitialAux(); }
+  void Command(const double* qpos, const double* qvel, const Eigen::VectorXd& qdd_arm,
+               CompensatorCommand* out) override {
+    inner_->Command(qpos, qvel, qdd_arm, out);
+  }
+  void Observe(double t, const Wrench& measured, bool saturated) override {
+    inner_->Observe(t, measured, saturated);
+  }
+  std::vector<std::string> DiagnosticNames() const override { return inner_->DiagnosticNames(); }
+  void Diagnostics(std::vector<double>* values) const override { inner_->Diagnostics(values); }
+  std::vector<std::pair<std::string, std::string>> Info() const override { return inner_->Info(); }
+  int resets = 0;
+
+ private:
+  std::unique_ptr<Compensator> inner_;
+};
+
+// The auxiliary joints at the first sample.
+class FirstAux : public RunObserver {
+ public:
+  void OnSample(const Sample& s) override {
+    if (!seen) aux_q = s.aux_q;
+    seen = true;
+  }
+  bool seen = false;
+  Eigen::VectorXd aux_q;
+};
+
+// Run assembly builds a compensated strategy once and leaves its compensator to Run, which
+// resets it exactly once and starts the auxiliary joints (the counter-arm) at its InitialAux.
+TEST(RunCompensatorTest, ResetOnceByRunAuxiliaryJointsStartAtInitialAux) {
+  auto run = PrepareRun(LoadScenario("example1", {"planner=balancing-arm"}));
+  ASSERT_NE(run->compensator, nullptr);
+  ASSERT_EQ(run->setup.compensator, run->compensator.get());
+  CountingCompensator counting(std::move(run->compensator));
+  run->setup.compensator = &counting;
+  FirstAux first;
+  RunResult r = basereact::Run(run->setup, *run->planner, {&first});
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_EQ(counting.resets, 1);
+  const Eigen::VectorXd home = counting.InitialAux();
+  ASSERT_TRUE(first.seen);
+  ASSERT_GT(home.size(), 0);
+  ASSERT_GT(home.norm(), 0) << "a home pose at the model's qpos0 would not test the placement";
+  ASSERT_EQ(first.aux_q.size(), home.size());
+  EXPECT_EQ(first.aux_q, home);
+}
 
 TEST(PlannerIsolationTest, WritingTheSimulatedDataFailsTheRun) {
   auto run = PrepareRun(LoadScenario("example1"));
