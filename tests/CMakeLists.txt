@@ -21,3 +21,6 @@ endforeach()
 # The compensated model variants are generated: fail when they are out of date.
 add_test(NAME GeneratedModelsUpToDate
   COMMAND python3 ${CMAKE_SOURCE_DIR}/models/generate_variants.py --check)
+
+# The include layers (sys, core, io, planners, assembly, then render and app): nothing runs up.
+add_test(NAME LayeringHolds COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
