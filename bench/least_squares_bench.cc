@@ -11,6 +11,7 @@
 
 #include <string>
 
+#include "assembly/prepare_run.h"
 #include "core/runner.h"
 #include "io/run_log.h"
 #include "io/scenario.h"

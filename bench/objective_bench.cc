@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "assembly/prepare_run.h"
 #include "core/runner.h"
 #include "io/scenario.h"
 #include "planners/global/global.h"

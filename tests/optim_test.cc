@@ -15,6 +15,7 @@
 
 #include "core/redundancy.h"
 #include "core/rollout.h"
+#include "assembly/prepare_run.h"
 #include "core/runner.h"
 #include "io/scenario.h"
 #include "optim/finite_difference.h"

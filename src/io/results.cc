@@ -13,11 +13,13 @@ Effort DeviceEffort(const nlohmann::json& j) {
   if (!j.contains("added_mass")) return e;
   e.added_mass = j["added_mass"];
   for (const auto& [name, v] : j["compensator_diagnostics"].items()) {
-    if (name.rfind("h_rw_", 0) == 0) e.wheel_momentum = std::max(e.wheel_momentum, v["peak_abs"].get<double>());
+    if (name.rfind("h_rw_", 0) == 0)
+      e.wheel_momentum = std::max(e.wheel_momentum, v["peak_abs"].get<double>());
   }
   for (const auto& [name, v] : j["device_joints"].items()) {
     if (name.rfind("pm_", 0) == 0) e.stroke = std::max(e.stroke, v["peak_abs_q"].get<double>());
-    if (name.rfind("arm2_", 0) == 0) e.arm2_speed = std::max(e.arm2_speed, v["peak_abs_qd"].get<double>());
+    if (name.rfind("arm2_", 0) == 0)
+      e.arm2_speed = std::max(e.arm2_speed, v["peak_abs_qd"].get<double>());
   }
   if (j.contains("thruster_impulse")) e.impulse = j["thruster_impulse"];
   e.saturated_ticks = j["saturation"]["ticks"];
@@ -39,7 +41,8 @@ const std::vector<std::string>& ResultColumns() {
       "cost_integral", "cost_step_sum", "max_path_err", "max_ori_err", "final_path_err",
       "final_joint_speed", "maneuver_time", "base_max_displacement", "base_max_rotation",
       "added_mass", "wheel_momentum", "stroke", "thruster_impulse", "arm2_peak_speed",
-      "saturated_ticks", "plan_calls", "sim_steps",
+      "saturated_ticks", "plan_calls", "sim_steps", "path_c", "final_ori_err", "peak_step_cost",
+      "t_peak_cost_first_half", "t_peak_cost_second_half",
       // timings (kTimingColumns)
       "wall_s", "plan_reset_ms", "plan_time_per_step_us", "sim_steps_per_s"};
   return kColumns;
@@ -47,6 +50,12 @@ const std::vector<std::string>& ResultColumns() {
 
 void FillFromSummary(const nlohmann::json& j, ResultRow* row) {
   row->values.assign(ResultColumns().size(), std::nullopt);
+  row->planner_info.clear();
+  if (j.contains("planner_info") && j["planner_info"].is_object()) {
+    for (const auto& [key, value] : j["planner_info"].items()) {
+      if (value.is_string()) row->planner_info[key] = value.get<std::string>();
+    }
+  }
   const bool effort = j.contains("added_mass");
   Effort e = DeviceEffort(j);
   for (size_t i = 0; i < ResultColumns().size(); ++i) {
@@ -54,9 +63,12 @@ void FillFromSummary(const nlohmann::json& j, ResultRow* row) {
     if (c == "added_mass" || c == "wheel_momentum" || c == "stroke" || c == "thruster_impulse" ||
         c == "arm2_peak_speed" || c == "saturated_ticks") {
       if (!effort) continue;
-      row->values[i] = c == "added_mass" ? e.added_mass : c == "wheel_momentum" ? e.wheel_momentum
-                       : c == "stroke" ? e.stroke : c == "thruster_impulse" ? e.impulse
-                       : c == "arm2_peak_speed" ? e.arm2_speed : static_cast<double>(e.saturated_ticks);
+      row->values[i] = c == "added_mass"         ? e.added_mass
+                       : c == "wheel_momentum"   ? e.wheel_momentum
+                       : c == "stroke"           ? e.stroke
+                       : c == "thruster_impulse" ? e.impulse
+                       : c == "arm2_peak_speed"  ? e.arm2_speed
+                                                 : static_cast<double>(e.saturated_ticks);
     } else if (j.contains(c) && j[c].is_number()) {
       row->values[i] = j[c].get<double>();
     }
@@ -72,7 +84,8 @@ std::optional<double> ResultRow::Value(const std::string& column) const {
 nlohmann::json ResultRow::ToJson() const {
   nlohmann::json j = {{"id", id},         {"name", name},     {"scenario", scenario},
                       {"sweep", sweep},   {"point", point},   {"planner", planner},
-                      {"base", base},     {"status", status}, {"reason", reason}};
+                      {"strategy", strategy}, {"base", base}, {"status", status},
+                      {"reason", reason}, {"planner_info", planner_info}};
   nlohmann::json v = nlohmann::json::object();
   for (size_t i = 0; i < values.size(); ++i) {
     if (values[i]) v[ResultColumns()[i]] = *values[i];
@@ -89,7 +102,9 @@ ResultRow ResultRow::FromJson(const nlohmann::json& j) {
   r.sweep = j.at("sweep");
   r.point = j.at("point");
   r.planner = j.at("planner");
+  r.strategy = j.value("strategy", r.planner);
   r.base = j.at("base");
+  r.planner_info = j.value("planner_info", std::map<std::string, std::string>{});
   r.status = j.at("status");
   r.reason = j.at("reason");
   r.values.assign(ResultColumns().size(), std::nullopt);
@@ -132,12 +147,13 @@ std::string Number(std::optional<double> v, const char* format = "{:.4g}") {
 }  // namespace
 
 std::string ResultsCsv(const std::vector<ResultRow>& rows) {
-  std::string out = "id,name,scenario,point,sweep,planner,base,status,reason";
+  std::string out = "id,name,scenario,point,sweep,planner,strategy,base,status,reason";
   for (const std::string& c : ResultColumns()) out += "," + c;
   out += "\n";
   for (const ResultRow& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{}", r.id, CsvText(r.name), CsvText(r.scenario),
-                       r.point, CsvText(r.sweep), r.planner, r.base, r.status, CsvText(r.reason));
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{}", r.id, CsvText(r.name),
+                       CsvText(r.scenario), r.point, CsvText(r.sweep), r.planner,
+                       CsvText(r.strategy), r.base, r.status, CsvText(r.reason));
     for (const std::optional<double>& v : r.values) out += v ? fmt::format(",{}", *v) : ",";
     out += "\n";
   }
@@ -152,7 +168,8 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
     std::string key = fmt::format("{}|{}|{}", r.scenario, r.point, r.base);
     if (!index.count(key)) {
       index[key] = groups.size();
-      std::string title = r.scenario + (r.sweep.empty() ? "" : " (" + r.sweep + ")") + ", " + r.base;
+      std::string title =
+          r.scenario + (r.sweep.empty() ? "" : " (" + r.sweep + ")") + ", " + r.base;
       groups.push_back({title, {}});
     }
     groups[index[key]].second.push_back(&r);
@@ -164,7 +181,8 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
       const bool oa = a->status == "ok", ob = b->status == "ok";
       if (oa != ob) return oa;
       if (!oa) return a->id < b->id;
-      double ga = a->Value("cost_integral").value_or(INFINITY), gb = b->Value("cost_integral").value_or(INFINITY);
+      double ga = a->Value("cost_integral").value_or(INFINITY),
+             gb = b->Value("cost_integral").value_or(INFINITY);
       return ga != gb ? ga < gb : a->planner < b->planner;
     });
     std::optional<double> reference;
@@ -188,10 +206,12 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
           effort += fmt::format(", saturated {:.0f} ticks", *r->Value("saturated_ticks"));
         }
       }
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ok ? std::to_string(++rank) : "-",
-                        r->planner, ok ? "ok" : r->status + (r->reason.empty() ? "" : ": " + MarkdownCell(r->reason)),
-                        Number(g), ratio, Number(r->Value("peak_force")), Number(r->Value("peak_moment")),
-                        Number(r->Value("max_path_err"), "{:.2g}"), effort);
+      md += fmt::format(
+          "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ok ? std::to_string(++rank) : "-",
+          r->planner,
+          ok ? "ok" : r->status + (r->reason.empty() ? "" : ": " + MarkdownCell(r->reason)),
+          Number(g), ratio, Number(r->Value("peak_force")), Number(r->Value("peak_moment")),
+          Number(r->Value("max_path_err"), "{:.2g}"), effort);
     }
     md += "\n";
   }

@@ -1,6 +1,7 @@
-// Running an external program (gnuplot, ffmpeg) without a shell.
-#ifndef BASEREACT_RENDER_PROCESS_H_
-#define BASEREACT_RENDER_PROCESS_H_
+// Running an external program (gnuplot, ffmpeg, a `basereact run` child of bench) without a
+// shell. Low layer (src/sys): includes nothing of basereact but core/errors.h.
+#ifndef BASEREACT_SYS_PROCESS_H_
+#define BASEREACT_SYS_PROCESS_H_
 
 #include <functional>
 #include <string>
@@ -9,11 +10,11 @@
 namespace basereact {
 
 struct ProgramResult {
-  bool found = false;   // the executable exists (PATH lookup for a bare name)
-  int exit_code = -1;   // its exit status; -1 when it did not run or died of a signal
+  bool found = false;      // the executable exists (PATH lookup for a bare name)
+  int exit_code = -1;      // its exit status; -1 when it did not run or died of a signal
   bool timed_out = false;  // killed (SIGKILL) after the time limit
   bool cancelled = false;  // asked to stop (SIGTERM) because `cancel` returned true
-  std::string output;   // its stdout and stderr, interleaved (truncated to 64 KiB)
+  std::string output;      // its stdout and stderr, interleaved (truncated to 64 KiB)
   bool ok() const { return found && exit_code == 0; }
 };
 
@@ -32,4 +33,4 @@ inline constexpr double kGraceSeconds = 30;
 
 }  // namespace basereact
 
-#endif  // BASEREACT_RENDER_PROCESS_H_
+#endif  // BASEREACT_SYS_PROCESS_H_

@@ -2,15 +2,15 @@
 // (optimizing planners' iterations, when they report any), DIR/model.xml (the
 // model exactly as run, saved by MuJoCo) and DIR/scenario.toml (the effective scenario), so a
 // run directory is self-contained and can be replayed with `basereact run DIR/scenario.toml`.
-#ifndef BASEREACT_IO_RUN_OUTPUT_H_
-#define BASEREACT_IO_RUN_OUTPUT_H_
+#ifndef BASEREACT_ASSEMBLY_RUN_SCENARIO_H_
+#define BASEREACT_ASSEMBLY_RUN_SCENARIO_H_
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "assembly/prepare_run.h"
 #include "core/runner.h"
 #include "io/scenario.h"
 
@@ -18,7 +18,7 @@ namespace basereact {
 
 struct RunOutcome {
   bool ok = false;
-  int interrupted = 0;     // the stop signal that ended the run (interrupt.h), else 0
+  int interrupted = 0;  // the stop signal that ended the run (interrupt.h), else 0
   std::string reason;
   nlohmann::json summary;  // as written to summary.json
   std::string line;        // one-line human summary
@@ -30,11 +30,18 @@ struct RunOutcome {
 void WriteConvergence(const std::filesystem::path& file,
                       const std::vector<PlannerIteration>& iterations);
 
-// Prepares, runs and records `scenario` into `out` (created). Extra observers (renderers,
-// tests) see the same samples. Throws InputError on bad input; a failed run returns ok = false.
+// Runs a prepared run and records it into `out` (created). Extra observers (renderers, tests)
+// see the same samples. Besides SummaryStats' keys the summary holds peak_step_cost (the largest
+// G at a planner step end) and t_peak_cost_first_half, t_peak_cost_second_half (s: when G is
+// largest in [0, T/2) and [T/2, T] of the maneuver T). Throws InputError on bad input; a failed
+// run returns ok = false.
+RunOutcome RunPrepared(PreparedRun* run, const std::filesystem::path& out,
+                       const std::vector<RunObserver*>& extra_observers = {});
+
+// PrepareRun, then RunPrepared.
 RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& out,
                        const std::vector<RunObserver*>& extra_observers = {});
 
 }  // namespace basereact
 
-#endif  // BASEREACT_IO_RUN_OUTPUT_H_
+#endif  // BASEREACT_ASSEMBLY_RUN_SCENARIO_H_
