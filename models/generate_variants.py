@@ -9,7 +9,7 @@ For every models/<arm>_<base>.xml it writes, beside it:
 The arm itself is copied unchanged (same bodies, joints, motors, `mount` site and sensors), so
 the plain model is the planner's model of the arm in every variant. Device and counter-arm
 parameters are the constants below and are documented in the header of each generated file and
-in the README ("Compensated models").
+in docs/models.md ("Compensated models").
 
   python3 models/generate_variants.py          # (re)write the variants
   python3 models/generate_variants.py --check  # exit 1 if any variant is out of date (a ctest)

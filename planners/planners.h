@@ -1,7 +1,7 @@
 // The explicit list of strategies, selected by name: arm planners, and compensated strategies
 // (an arm planner plus a compensator on a model variant; compensated.h). To add one: a folder
 // planners/<name>/ with its settings struct (Parse from Params, unknown keys rejected) and its
-// Planner or Compensator subclass, and one entry in planners.cc. README, "Adding a planner".
+// Planner or Compensator subclass, and one entry in planners.cc. docs/planners.md, "Adding a planner".
 #ifndef BASEREACT_PLANNERS_PLANNERS_H_
 #define BASEREACT_PLANNERS_PLANNERS_H_
 

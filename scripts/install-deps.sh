@@ -13,6 +13,7 @@ packages=(
   libosmesa6-dev liblodepng-dev zlib1g-dev       # offscreen rendering, PNG (src/render)
   gnuplot-nox fonts-dejavu-core                  # plots (pngcairo, svg); one fixed font
   python3                                        # tests: the generated models are up to date
+  clang-format-14 clang-tidy-14                  # style checks (scripts/check-format.sh, check-tidy.sh)
 )
 
 missing=()

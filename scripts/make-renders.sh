@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates renders/, the reference figures shown in the README, with the tool itself:
+# Regenerates renders/ (the figures of the README and docs/pictures.md) with the tool itself:
 #   time-lapse of examples 2 and 3 under the paper's method (planner local), and example 3 under
 #   local+rest; cost vs time for examples 2 vs 3 and 4 vs 5 under both (log scale).
 # Usage: bash scripts/make-renders.sh   (after scripts/test.sh or a build into build/)

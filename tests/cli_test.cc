@@ -48,7 +48,7 @@ nlohmann::json ReadJson(const fs::path& path) {
   return nlohmann::json::parse(in);
 }
 
-// The documented schema (README, "log.csv") for a 3-joint arm.
+// The documented schema (docs/outputs.md, log.csv) for a 3-joint arm.
 std::vector<std::string> DocumentedColumns(bool floating) {
   std::vector<std::string> c = {"t",      "q_j1",   "q_j2",   "q_j3",   "qd_j1", "qd_j2",
                                 "qd_j3",  "qdd_j1", "qdd_j2", "qdd_j3", "fx",    "fy",

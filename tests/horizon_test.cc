@@ -198,7 +198,7 @@ TEST_F(HorizonTest, ContinuousAcceleration) {
   ASSERT_TRUE(b.result.ok) << b.result.reason;
   EXPECT_LE(b.max_path_err, 1e-3);
   EXPECT_LT(b.final_joint_speed, 0.05);
-  EXPECT_LT(b.cost_integral, 119.2);  // still below both baselines (README table)
+  EXPECT_LT(b.cost_integral, 119.2);  // still below both baselines (docs/results.md)
   EXPECT_LT(continuous.max_jump, 0.5 * free_start.max_jump)
       << "continuous " << continuous.max_jump << ", free " << free_start.max_jump << " rad/s^2";
 }
@@ -221,7 +221,7 @@ TEST_F(HorizonTest, PinnedRedundantJoint) {
   EXPECT_EQ(p->partition().nonredundant, (std::vector<int>{0, 1}));
   EXPECT_LE(stats.max_path_err(), 1e-3);
   EXPECT_LT(stats.final_joint_speed(), 0.05);
-  EXPECT_LT(stats.cost_integral(), 119.2);  // still below both baselines (README table)
+  EXPECT_LT(stats.cost_integral(), 119.2);  // still below both baselines (docs/results.md)
 }
 
 // Unknown keys and bad values are input errors, at load (settings) or at Reset (model fit).

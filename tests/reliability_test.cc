@@ -1,4 +1,4 @@
-// Reliability (README, "Bad input and faults"): every row of the bad-input table gives exit 2
+// Reliability (docs/cli.md, "Bad input and faults"): every row of the bad-input table gives exit 2
 // and names its cause; faults in the middle of a run (instability, a MuJoCo error, a full disk, a
 // stop request) leave complete CSV rows and a summary that says why; SIGINT / SIGTERM end `run`
 // and `bench` cleanly and a bench resumes without redoing finished runs; MuJoCo never writes

@@ -165,7 +165,7 @@ TEST(UnoptimizedTest, Example1HoldsJoint2) {
 }
 
 // A planner written outside planners/ plugs into the run loop through the Planner interface
-// (README, "Adding a planner"): damped least squares, planning 10 ticks at a time.
+// (docs/planners.md, "Adding a planner"): damped least squares, planning 10 ticks at a time.
 class DampedLeastSquaresPlanner : public Planner {
  public:
   void Reset(const PlannerSetup& setup) override {

@@ -1,4 +1,4 @@
-// Scenario files: the paper's examples as decided in the README, strict keys, overrides.
+// Scenario files: the paper's examples as decided in docs/scenarios.md, strict keys, overrides.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,7 +67,7 @@ TEST(ScenarioTest, Example4KeepsOrientation) {
 TEST(ScenarioTest, Example6InverseKinematicsAndLimits) {
   auto run = PrepareRun(LoadScenario("example6"));
   EXPECT_LT(run->ik_error, 1e-10);
-  const double documented[7] = {56.14, -118.65, 5.76, 122.99, 26.30, -15.52, -14.89};  // README
+  const double documented[7] = {56.14, -118.65, 5.76, 122.99, 26.30, -15.52, -14.89};  // docs/scenarios.md
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(run->q0(i) * 180 / M_PI, documented[i], 0.01) << i;
   const mjModel* m = run->model.get();
   DataPtr d = MakeData(m);

@@ -16,7 +16,7 @@
 // step from 0 to 1, and k(t) >= rest_rate / (T - t), the rate that stops the self-motion at the
 // end T: the redundant motion is brought to rest by the end. damping = 0 is the pure instantaneous
 // optimum, which is short-sighted: it holds G near zero early by building up self-motion that
-// it must pay for later (README, "rns: the trap and the fix").
+// it must pay for later (docs/reproduction.md, "What the measurements say": `rns`).
 //
 // Closed loop at every tick: each plan is one simulation tick from the measured state. On a
 // floating base A and B include the base's reaction through momentum (dynamics.h), so the path

@@ -1,6 +1,6 @@
 // `basereact reproduce`: the reproduction of the paper's Section V — every example on both
 // bases under every strategy, and the paper's claims (a)-(f) checked against measured numbers.
-// Writes OUT/report.md (the tables and claims the README quotes), OUT/results.csv and one run
+// Writes OUT/report.md (the tables and claims docs/reproduction.md quotes), OUT/results.csv and one run
 // directory per run under OUT/runs/.
 #ifndef BASEREACT_APP_REPRODUCE_H_
 #define BASEREACT_APP_REPRODUCE_H_

@@ -39,6 +39,110 @@ int JointMotor(const mjModel* m, int j, const std::string& name) {
   return a;
 }
 
+// The named bodies, sites and mount sensors every model has.
+void IndexNamedObjects(const mjModel* m, ArmIndex* arm) {
+  arm->base_body = Require(m, mjOBJ_BODY, "base", "body");
+  arm->link1_body = Require(m, mjOBJ_BODY, "link1", "body");
+  arm->ee_site = Require(m, mjOBJ_SITE, "ee", "site");
+  arm->mount_site = Require(m, mjOBJ_SITE, "mount", "site");
+  arm->force_adr = SensorAddress(m, "mount_force", mjSENS_FORCE, arm->mount_site);
+  arm->torque_adr = SensorAddress(m, "mount_torque", mjSENS_TORQUE, arm->mount_site);
+}
+
+// Joints: one optional free joint on the base, the arm's hinges/slides (link1 subtree), and
+// any auxiliary joints elsewhere on the base.
+void IndexJoints(const mjModel* m, ArmIndex* arm) {
+  for (int j = 0; j < m->njnt; ++j) {
+    int type = m->jnt_type[j];
+    std::string name = ObjectName(m, mjOBJ_JOINT, j);
+    if (type == mjJNT_FREE) {
+      if (m->jnt_bodyid[j] != arm->base_body || arm->floating) {
+        throw InputError("only the body 'base' may have a free joint");
+      }
+      arm->floating = true;
+      arm->free_qpos = m->jnt_qposadr[j];
+      arm->free_dof = m->jnt_dofadr[j];
+    } else if (type == mjJNT_HINGE || type == mjJNT_SLIDE) {
+      if (!InSubtree(m, m->jnt_bodyid[j], arm->base_body)) {
+        throw InputError("joint '" + name + "' is not on the robot (the 'base' subtree)");
+      }
+      bool on_arm = InSubtree(m, m->jnt_bodyid[j], arm->link1_body);
+      (on_arm ? arm->joints : arm->aux_joints).push_back(j);
+      (on_arm ? arm->qpos : arm->aux_qpos).push_back(m->jnt_qposadr[j]);
+      (on_arm ? arm->dofs : arm->aux_dofs).push_back(m->jnt_dofadr[j]);
+      (on_arm ? arm->names : arm->aux_names).push_back(name);
+    } else {
+      throw InputError("ball joints are not supported (use three hinges)");
+    }
+  }
+  if (arm->joints.empty()) throw InputError("model has no hinge or slide joints on 'link1'");
+  if (m->nv != arm->n() + arm->n_aux() + (arm->floating ? 6 : 0)) {
+    throw InputError("unexpected number of DOFs");
+  }
+}
+
+// Actuators: one motor per arm and auxiliary joint; site actuators on the base are thrusters.
+void IndexActuators(const mjModel* m, ArmIndex* arm) {
+  for (int i = 0; i < arm->n(); ++i) {
+    arm->actuators.push_back(JointMotor(m, arm->joints[i], arm->names[i]));
+  }
+  for (int i = 0; i < arm->n_aux(); ++i) {
+    arm->aux_actuators.push_back(JointMotor(m, arm->aux_joints[i], arm->aux_names[i]));
+  }
+  for (int a = 0; a < m->nu; ++a) {
+    if (m->actuator_trntype[a] == mjTRN_JOINT) continue;
+    std::string name = ObjectName(m, mjOBJ_ACTUATOR, a);
+    if (m->actuator_trntype[a] != mjTRN_SITE || m->actuator_trnid[2 * a + 1] >= 0 ||
+        m->site_bodyid[m->actuator_trnid[2 * a]] != arm->base_body ||
+        m->actuator_gaintype[a] != mjGAIN_FIXED || m->actuator_gainprm[mjNGAIN * a] != 1 ||
+        m->actuator_biastype[a] != mjBIAS_NONE || m->actuator_dyntype[a] != mjDYN_NONE) {
+      throw InputError("actuator '" + name + "': only joint motors and thrusters (site "
+                       "actuators on 'base', gain 1, no bias, no refsite) are supported");
+    }
+    arm->thrusters.push_back(a);
+  }
+}
+
+// The arm's own reaction sensors (site `arm_mount` on link1, mounted compensated models).
+void IndexArmMount(const mjModel* m, ArmIndex* arm) {
+  arm->arm_site = mj_name2id(m, mjOBJ_SITE, "arm_mount");
+  if (arm->arm_site < 0) return;
+  if (m->site_bodyid[arm->arm_site] != arm->link1_body) {
+    throw InputError("site 'arm_mount' must be on body 'link1'");
+  }
+  arm->arm_force_adr = SensorAddress(m, "arm_force", mjSENS_FORCE, arm->arm_site);
+  arm->arm_torque_adr = SensorAddress(m, "arm_torque", mjSENS_TORQUE, arm->arm_site);
+}
+
+// The address of IMU sensor `name` of `type` on site `base_com` (`imu_site`).
+int ImuSensorAddress(const mjModel* m, int imu_site, const char* name, mjtSensor type) {
+  int id = Require(m, mjOBJ_SENSOR, name, "sensor");
+  if (m->sensor_type[id] != type || m->sensor_objtype[id] != mjOBJ_SITE ||
+      m->sensor_objid[id] != imu_site) {
+    throw InputError(std::string("sensor '") + name + "' must be of its kind on site 'base_com'");
+  }
+  return m->sensor_adr[id];
+}
+
+// The base IMU (site `base_com` at the base's centre of mass, floating compensated models).
+void IndexBaseImu(const mjModel* m, ArmIndex* arm) {
+  arm->imu_site = mj_name2id(m, mjOBJ_SITE, "base_com");
+  if (arm->imu_site >= 0) {
+    if (m->site_bodyid[arm->imu_site] != arm->base_body ||
+        (Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm->imu_site) -
+         Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3 * arm->base_body)).norm() > 1e-9) {
+      throw InputError("site 'base_com' must be on body 'base' at its centre of mass");
+    }
+    arm->imu_linacc_adr = ImuSensorAddress(m, arm->imu_site, "base_linacc", mjSENS_FRAMELINACC);
+    arm->imu_angacc_adr = ImuSensorAddress(m, arm->imu_site, "base_angacc", mjSENS_FRAMEANGACC);
+    arm->imu_angvel_adr = ImuSensorAddress(m, arm->imu_site, "base_angvel", mjSENS_FRAMEANGVEL);
+  }
+  if (arm->floating && arm->compensated() && arm->imu_site < 0) {
+    throw InputError("a floating base with devices, thrusters or a second arm needs the base IMU "
+                     "(site 'base_com', sensors base_linacc, base_angacc, base_angvel)");
+  }
+}
+
 }  // namespace
 
 bool InSubtree(const mjModel* m, int body, int root) {
@@ -48,93 +152,11 @@ bool InSubtree(const mjModel* m, int body, int root) {
 
 ArmIndex IndexArm(const mjModel* m) {
   ArmIndex arm;
-  arm.base_body = Require(m, mjOBJ_BODY, "base", "body");
-  arm.link1_body = Require(m, mjOBJ_BODY, "link1", "body");
-  arm.ee_site = Require(m, mjOBJ_SITE, "ee", "site");
-  arm.mount_site = Require(m, mjOBJ_SITE, "mount", "site");
-  arm.force_adr = SensorAddress(m, "mount_force", mjSENS_FORCE, arm.mount_site);
-  arm.torque_adr = SensorAddress(m, "mount_torque", mjSENS_TORQUE, arm.mount_site);
-
-  // joints: one optional free joint on the base, the arm's hinges/slides (link1 subtree), and
-  // any auxiliary joints elsewhere on the base
-  for (int j = 0; j < m->njnt; ++j) {
-    int type = m->jnt_type[j];
-    std::string name = ObjectName(m, mjOBJ_JOINT, j);
-    if (type == mjJNT_FREE) {
-      if (m->jnt_bodyid[j] != arm.base_body || arm.floating) {
-        throw InputError("only the body 'base' may have a free joint");
-      }
-      arm.floating = true;
-      arm.free_qpos = m->jnt_qposadr[j];
-      arm.free_dof = m->jnt_dofadr[j];
-    } else if (type == mjJNT_HINGE || type == mjJNT_SLIDE) {
-      if (!InSubtree(m, m->jnt_bodyid[j], arm.base_body)) {
-        throw InputError("joint '" + name + "' is not on the robot (the 'base' subtree)");
-      }
-      bool on_arm = InSubtree(m, m->jnt_bodyid[j], arm.link1_body);
-      (on_arm ? arm.joints : arm.aux_joints).push_back(j);
-      (on_arm ? arm.qpos : arm.aux_qpos).push_back(m->jnt_qposadr[j]);
-      (on_arm ? arm.dofs : arm.aux_dofs).push_back(m->jnt_dofadr[j]);
-      (on_arm ? arm.names : arm.aux_names).push_back(name);
-    } else {
-      throw InputError("ball joints are not supported (use three hinges)");
-    }
-  }
-  if (arm.joints.empty()) throw InputError("model has no hinge or slide joints on 'link1'");
-  if (m->nv != arm.n() + arm.n_aux() + (arm.floating ? 6 : 0)) {
-    throw InputError("unexpected number of DOFs");
-  }
-
-  // actuators: one motor per arm and auxiliary joint; site actuators on the base are thrusters
-  for (int i = 0; i < arm.n(); ++i) arm.actuators.push_back(JointMotor(m, arm.joints[i], arm.names[i]));
-  for (int i = 0; i < arm.n_aux(); ++i) {
-    arm.aux_actuators.push_back(JointMotor(m, arm.aux_joints[i], arm.aux_names[i]));
-  }
-  for (int a = 0; a < m->nu; ++a) {
-    if (m->actuator_trntype[a] == mjTRN_JOINT) continue;
-    std::string name = ObjectName(m, mjOBJ_ACTUATOR, a);
-    if (m->actuator_trntype[a] != mjTRN_SITE || m->actuator_trnid[2 * a + 1] >= 0 ||
-        m->site_bodyid[m->actuator_trnid[2 * a]] != arm.base_body ||
-        m->actuator_gaintype[a] != mjGAIN_FIXED || m->actuator_gainprm[mjNGAIN * a] != 1 ||
-        m->actuator_biastype[a] != mjBIAS_NONE || m->actuator_dyntype[a] != mjDYN_NONE) {
-      throw InputError("actuator '" + name + "': only joint motors and thrusters (site "
-                       "actuators on 'base', gain 1, no bias, no refsite) are supported");
-    }
-    arm.thrusters.push_back(a);
-  }
-
-  // the arm's own reaction (mounted compensated models) and the base IMU (floating ones)
-  arm.arm_site = mj_name2id(m, mjOBJ_SITE, "arm_mount");
-  if (arm.arm_site >= 0) {
-    if (m->site_bodyid[arm.arm_site] != arm.link1_body) {
-      throw InputError("site 'arm_mount' must be on body 'link1'");
-    }
-    arm.arm_force_adr = SensorAddress(m, "arm_force", mjSENS_FORCE, arm.arm_site);
-    arm.arm_torque_adr = SensorAddress(m, "arm_torque", mjSENS_TORQUE, arm.arm_site);
-  }
-  arm.imu_site = mj_name2id(m, mjOBJ_SITE, "base_com");
-  if (arm.imu_site >= 0) {
-    if (m->site_bodyid[arm.imu_site] != arm.base_body ||
-        (Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.imu_site) -
-         Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3 * arm.base_body)).norm() > 1e-9) {
-      throw InputError("site 'base_com' must be on body 'base' at its centre of mass");
-    }
-    auto imu = [&](const char* name, mjtSensor type) {
-      int id = Require(m, mjOBJ_SENSOR, name, "sensor");
-      if (m->sensor_type[id] != type || m->sensor_objtype[id] != mjOBJ_SITE ||
-          m->sensor_objid[id] != arm.imu_site) {
-        throw InputError(std::string("sensor '") + name + "' must be of its kind on site 'base_com'");
-      }
-      return m->sensor_adr[id];
-    };
-    arm.imu_linacc_adr = imu("base_linacc", mjSENS_FRAMELINACC);
-    arm.imu_angacc_adr = imu("base_angacc", mjSENS_FRAMEANGACC);
-    arm.imu_angvel_adr = imu("base_angvel", mjSENS_FRAMEANGVEL);
-  }
-  if (arm.floating && arm.compensated() && arm.imu_site < 0) {
-    throw InputError("a floating base with devices, thrusters or a second arm needs the base IMU "
-                     "(site 'base_com', sensors base_linacc, base_angacc, base_angvel)");
-  }
+  IndexNamedObjects(m, &arm);
+  IndexJoints(m, &arm);
+  IndexActuators(m, &arm);
+  IndexArmMount(m, &arm);
+  IndexBaseImu(m, &arm);
   return arm;
 }
 

@@ -1,12 +1,12 @@
 // Where the parts of a basereact arm model live in mjModel: joints, DOFs, sites, sensors.
 //
-// Model conventions (models/README section of the top-level README): bodies `base`, `link1`..;
+// Model conventions (docs/models.md): bodies `base`, `link1`..;
 // hinge joints `j1`..`jN` in chain order; an optional free joint on `base` (floating base);
 // site `ee` at the tip, site `mount` at joint 1's origin carrying sensors `mount_force` and
 // `mount_torque`; one motor per hinge.
 //
 // The arm is the `link1` subtree. Compensated models (models/*_devices, *_thrusters,
-// *_balancing; README "Compensated models") add, on the base: auxiliary joints outside that
+// *_balancing; docs/models.md) add, on the base: auxiliary joints outside that
 // subtree (reaction wheels, proof masses, a counter-arm), each with a motor; site actuators on
 // the base (thrusters); sensors `arm_force`/`arm_torque` at site `arm_mount` on link1 (the arm's
 // own reaction, mounted bases); and a base IMU (floating bases: `base_linacc`, `base_angacc`,

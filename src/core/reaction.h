@@ -1,6 +1,6 @@
 // Base reactions: what the arm does to what it is mounted on.
 //
-// Convention (README, "Conventions"): the wrench the robot exerts ON the station (mounted base)
+// Convention (docs/concepts.md, "Conventions"): the wrench the robot exerts ON the station (mounted base)
 // or the arm exerts ON the base body (floating base), in the world frame, moment about the mount
 // point: joint 1's origin, site `mount`. N and N m.
 #ifndef BASEREACT_CORE_REACTION_H_

@@ -1,5 +1,5 @@
 // Run outputs, as observers of the run loop: DIR/log.csv (a row per logged instant) and
-// DIR/summary.json (written atomically at the end). Formats: README, "Run directory".
+// DIR/summary.json (written atomically at the end). Formats: docs/outputs.md.
 #ifndef BASEREACT_IO_RUN_LOG_H_
 #define BASEREACT_IO_RUN_LOG_H_
 
@@ -18,7 +18,7 @@
 
 namespace basereact {
 
-// Column names of log.csv for a model, in order (README, "log.csv"). `m` names the actuators of
+// Column names of log.csv for a model, in order (docs/outputs.md, log.csv). `m` names the actuators of
 // compensated models (may be null otherwise).
 std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics,
                                     const mjModel* m = nullptr,
@@ -71,7 +71,7 @@ class SummaryStats : public RunObserver {
   void OnSample(const Sample& sample) override;
   void OnFinish(const RunResult& result) override { result_ = result; }
 
-  // Summary fields (README, "summary.json") that the samples determine.
+  // Summary fields (docs/outputs.md, summary.json) that the samples determine.
   nlohmann::json ToJson() const;
   const RunResult& result() const { return result_; }
   double peak_force() const { return peak_force_; }
@@ -96,7 +96,7 @@ class SummaryStats : public RunObserver {
   bool floating_ = false;
   RunResult result_;
 
-  // compensated strategies: devices' effort and state (README, "summary.json")
+  // compensated strategies: devices' effort and state (docs/outputs.md, summary.json)
   struct Channel {
     std::string name;
     double peak_abs = 0, abs_integral = 0, last = 0, min = 0, max = 0;  // last: the final value

@@ -1,5 +1,5 @@
 // Scenarios: model + base + task + initial configuration + planner + options, one TOML file
-// each (scenarios/exampleK.toml). Every key is documented in the README ("Scenario files");
+// each (scenarios/exampleK.toml). Every key is documented in docs/scenarios.md ("Scenario files");
 // unknown keys are errors; any key can be overridden with KEY=VALUE (dotted keys).
 #ifndef BASEREACT_IO_SCENARIO_H_
 #define BASEREACT_IO_SCENARIO_H_

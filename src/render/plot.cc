@@ -394,6 +394,121 @@ Figure CostFigure(const std::vector<RunData>& runs, const PlotOptions& options,
   return {"cost", data.text(), script.Finish()};
 }
 
+// The reaction figure's two panels (force, moment): y labels and plot elements.
+struct ReactionPanels {
+  std::array<std::string, 2> ylabels = {"base force (N)", "base moment (N m)"};
+  std::array<std::vector<std::string>, 2> elements;
+};
+
+// One run: its force (panel 0) and moment (panel 1) components. A planar arm's out-of-plane
+// components, zero throughout, are named in the key with the zero line's style instead of drawn
+// over it.
+ReactionPanels SingleRunReactionPanels(const RunData& r, DataFile* data) {
+  ReactionPanels panels;
+  const char* axes = "xyz";
+  for (int panel = 0; panel < 2; ++panel) {
+    const auto& components = panel == 0 ? r.force : r.moment;
+    const char symbol = panel == 0 ? 'F' : 'M';
+    const char* name = panel == 0 ? "f" : "m";
+    std::array<bool, 3> zero;
+    for (int i = 0; i < 3; ++i) {
+      zero[i] = std::all_of(components[i].begin(), components[i].end(),
+                            [](double v) { return v == 0; });
+    }
+    const bool all_zero = zero[0] && zero[1] && zero[2];
+    for (int i = 0; i < 3; ++i) {
+      int index = data->Add(fmt::format("{}, {}{}", r.label, name, axes[i]), r.t, components[i]);
+      if (zero[i] && !all_zero) {
+        panels.elements[panel].push_back(fmt::format(
+            "keyentry with lines lc rgb '#999999' lw 1 dt solid title '{}_{} ≡ 0'", symbol,
+            axes[i]));
+        continue;
+      }
+      panels.elements[panel].push_back(
+          Element(index, i + 1, fmt::format("{}_{}", symbol, axes[i]), /*enhanced=*/true));
+    }
+  }
+  return panels;
+}
+
+// Several runs: |F| (panel 0) and |M| (panel 1) of each; the key is the bottom panel's.
+ReactionPanels MultiRunReactionPanels(const std::vector<RunData>& runs, DataFile* data) {
+  ReactionPanels panels;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const RunData& r = runs[k];
+    int f = data->Add(r.label + ", |F|", r.t, r.force_norm);
+    int m = data->Add(r.label + ", |M|", r.t, r.moment_norm);
+    panels.elements[0].push_back(Element(f, RunStyle(k), std::nullopt));
+    panels.elements[1].push_back(Element(m, RunStyle(k), r.label));
+  }
+  panels.ylabels = {"base force |F| (N)", "base moment |M| (N m)"};
+  return panels;
+}
+
+// Where the reaction figure's panels and keys go (screen fractions, from the bottom).
+struct ReactionLayout {
+  double line = 0;                    // a line of text
+  int key_cols = 1;                   // columns of the key, several runs
+  double height = 0;                  // of each panel
+  std::array<double, 2> panel_top{};  // top panel, bottom panel
+};
+
+// Explicit geometry, so that keys never overlap a panel, an axis label or each other: the title,
+// then for a single run each panel with its key above it; for several runs one key (by run) under
+// the bottom panel.
+ReactionLayout LayOutReactionFigure(const std::vector<RunData>& runs, const PlotOptions& options,
+                                    int font) {
+  const bool single = runs.size() == 1;
+  ReactionLayout layout;
+  const double line = 1.25 * font / options.height;
+  layout.line = line;
+  auto key_height = [line](int rows) { return rows * 1.6 * line + 0.8 * line; };
+  int key_rows = 1;
+  if (!single) {
+    size_t longest = 0;
+    for (const auto& r : runs) longest = std::max(longest, r.label.size());
+    const double char_px = 0.62 * font;  // generous DejaVu Sans average
+    const double entry = (static_cast<double>(longest) + 6) * char_px;
+    layout.key_cols = std::clamp(static_cast<int>(0.9 * options.width / entry), 1,
+                                 static_cast<int>(runs.size()));
+    key_rows = static_cast<int>((runs.size() + layout.key_cols - 1) / layout.key_cols);
+  }
+  const double title_h = 2.0 * line + 0.01, axis_h = 4.6 * line, gap = (single ? 1.0 : 1.8) * line;
+  const double top = 1 - title_h - (single ? key_height(1) : 0);
+  const double bottom = axis_h + (single ? 0 : key_height(key_rows));
+  layout.height = (top - bottom - gap - (single ? key_height(1) : 0)) / 2;
+  layout.panel_top = {top, bottom + layout.height};
+  return layout;
+}
+
+// The script of both panels, each with its margins, labels, key and plot command.
+void AddReactionPanels(const ReactionPanels& panels, const ReactionLayout& layout, bool single,
+                       ScriptWriter* script) {
+  for (int panel = 0; panel < 2; ++panel) {
+    const bool upper = panel == 0;
+    script->Add(fmt::format(
+        "  # {} panel\n"
+        "  set tmargin at screen {:.4f}\n"
+        "  set bmargin at screen {:.4f}\n"
+        "  set ylabel {}\n"
+        "  set xlabel {}\n"
+        "  set format x {}\n",
+        upper ? "top" : "bottom", layout.panel_top[panel], layout.panel_top[panel] - layout.height,
+        Quote(panels.ylabels[panel]), Quote(upper ? "" : "time t (s)"),
+        Quote(upper ? "" : "% h")));
+    if (single) {
+      script->Add(fmt::format("  set key at screen 0.5, screen {:.4f} center bottom maxcols 3\n",
+                              layout.panel_top[panel] + 0.2 * layout.line));
+    } else if (upper) {
+      script->Add("  unset key\n");
+    } else {
+      script->Add(fmt::format("  set key at screen 0.5, screen {:.4f} center bottom maxcols {}\n",
+                              0.3 * layout.line, layout.key_cols));
+    }
+    script->Add(PlotCommand(panels.elements[panel]));
+  }
+}
+
 Figure ReactionFigure(const std::vector<RunData>& runs, const PlotOptions& options,
                       const fs::path& out) {
   const bool single = runs.size() == 1;
@@ -414,89 +529,9 @@ Figure ReactionFigure(const std::vector<RunData>& runs, const PlotOptions& optio
       "  set yrange [{}:*]\n"
       "  unset title\n",
       Quote(FigureTitle(options, title)), script.title_font(), single ? "*" : "0"));
-
-  // The panels' y labels and plot elements.
-  std::array<std::string, 2> ylabels = {"base force (N)", "base moment (N m)"};
-  std::array<std::vector<std::string>, 2> elements;
-  if (single) {
-    const RunData& r = runs[0];
-    const char* axes = "xyz";
-    for (int panel = 0; panel < 2; ++panel) {
-      const auto& components = panel == 0 ? r.force : r.moment;
-      const char symbol = panel == 0 ? 'F' : 'M';
-      const char* name = panel == 0 ? "f" : "m";
-      std::array<bool, 3> zero;
-      for (int i = 0; i < 3; ++i) {
-        zero[i] = std::all_of(components[i].begin(), components[i].end(),
-                              [](double v) { return v == 0; });
-      }
-      const bool all_zero = zero[0] && zero[1] && zero[2];
-      for (int i = 0; i < 3; ++i) {
-        int index = data.Add(fmt::format("{}, {}{}", r.label, name, axes[i]), r.t, components[i]);
-        if (zero[i] && !all_zero) {
-          // a planar arm's out-of-plane components, zero throughout: named in the key with the
-          // zero line's style instead of drawn over it
-          elements[panel].push_back(fmt::format(
-              "keyentry with lines lc rgb '#999999' lw 1 dt solid title '{}_{} ≡ 0'", symbol,
-              axes[i]));
-          continue;
-        }
-        elements[panel].push_back(
-            Element(index, i + 1, fmt::format("{}_{}", symbol, axes[i]), /*enhanced=*/true));
-      }
-    }
-  } else {
-    for (size_t k = 0; k < runs.size(); ++k) {
-      const RunData& r = runs[k];
-      int f = data.Add(r.label + ", |F|", r.t, r.force_norm);
-      int m = data.Add(r.label + ", |M|", r.t, r.moment_norm);
-      elements[0].push_back(Element(f, RunStyle(k), std::nullopt));
-      elements[1].push_back(Element(m, RunStyle(k), r.label));  // the key is the bottom panel's
-    }
-    ylabels = {"base force |F| (N)", "base moment |M| (N m)"};
-  }
-  // Explicit geometry (screen fractions, from the bottom), so that keys never overlap a panel,
-  // an axis label or each other: the title, then for a single run each panel with its key above
-  // it; for several runs one key (by run) under the bottom panel.
-  const double line = 1.25 * script.font() / options.height;  // a line of text
-  auto key_height = [line](int rows) { return rows * 1.6 * line + 0.8 * line; };
-  int key_cols = 1, key_rows = 1;
-  if (!single) {
-    size_t longest = 0;
-    for (const auto& r : runs) longest = std::max(longest, r.label.size());
-    const double char_px = 0.62 * script.font();  // generous DejaVu Sans average
-    const double entry = (static_cast<double>(longest) + 6) * char_px;
-    key_cols = std::clamp(static_cast<int>(0.9 * options.width / entry), 1,
-                          static_cast<int>(runs.size()));
-    key_rows = static_cast<int>((runs.size() + key_cols - 1) / key_cols);
-  }
-  const double title_h = 2.0 * line + 0.01, axis_h = 4.6 * line, gap = (single ? 1.0 : 1.8) * line;
-  const double top = 1 - title_h - (single ? key_height(1) : 0);
-  const double bottom = axis_h + (single ? 0 : key_height(key_rows));
-  const double height = (top - bottom - gap - (single ? key_height(1) : 0)) / 2;
-  const std::array<double, 2> panel_top = {top, bottom + height};
-  for (int panel = 0; panel < 2; ++panel) {
-    const bool upper = panel == 0;
-    script.Add(fmt::format(
-        "  # {} panel\n"
-        "  set tmargin at screen {:.4f}\n"
-        "  set bmargin at screen {:.4f}\n"
-        "  set ylabel {}\n"
-        "  set xlabel {}\n"
-        "  set format x {}\n",
-        upper ? "top" : "bottom", panel_top[panel], panel_top[panel] - height,
-        Quote(ylabels[panel]), Quote(upper ? "" : "time t (s)"), Quote(upper ? "" : "% h")));
-    if (single) {
-      script.Add(fmt::format("  set key at screen 0.5, screen {:.4f} center bottom maxcols 3\n",
-                             panel_top[panel] + 0.2 * line));
-    } else if (upper) {
-      script.Add("  unset key\n");
-    } else {
-      script.Add(fmt::format("  set key at screen 0.5, screen {:.4f} center bottom maxcols {}\n",
-                             0.3 * line, key_cols));
-    }
-    script.Add(PlotCommand(elements[panel]));
-  }
+  const ReactionPanels panels =
+      single ? SingleRunReactionPanels(runs[0], &data) : MultiRunReactionPanels(runs, &data);
+  AddReactionPanels(panels, LayOutReactionFigure(runs, options, script.font()), single, &script);
   script.Add("  unset multiplot\n");
   return {"reaction", data.text(), script.Finish()};
 }
