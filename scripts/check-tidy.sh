@@ -26,19 +26,19 @@ trap 'rm -f "$log"' EXIT
 # GCC's flags that clang does not know must not turn into errors
 printf '%s\0' "${files[@]}" | xargs -0 -n 4 -P "${JOBS:-2}" "$clang_tidy" -p "$build" --quiet \
   --extra-arg=-Wno-unknown-warning-option >"$log" 2>/dev/null || true
-# one finding per function (a header's function is reported once however many files include it)
-mapfile -t findings < <(grep -E 'warning: function .* exceeds recommended size' "$log" | sort -u)
+# one finding per function, with its length (a header's function is reported once however many
+# files include it)
+mapfile -t findings < <(awk '
+  /warning: function .* exceeds recommended size/ { w = $0; sub(/ \[readability-function-size\]/, "", w) }
+  /note: [0-9]+ lines including/ && w != "" {
+    n = $0; sub(/^.*note: /, "", n); print w ": " n; w = "" }' "$log" | sort -u)
 if grep -qE 'error: ' "$log"; then
   grep -E 'error: ' "$log" | sort -u >&2
   echo "check-tidy: clang-tidy could not analyse every file (errors above)" >&2
   exit 2
 fi
 if [ ${#findings[@]} -gt 0 ]; then
-  for f in "${findings[@]}"; do
-    echo "$f"
-    # the line count clang-tidy reports under each finding
-    grep -A1 -F "$f" "$log" | grep -m1 -E 'note: [0-9]+ lines' | sed 's/^.*note: /    /' || true
-  done
+  printf '%s\n' "${findings[@]}"
   echo "check-tidy: ${#findings[@]} functions over 80 lines in src/ and planners/" >&2
   exit 1
 fi

@@ -125,8 +125,8 @@ TEST(DocsTest, EveryRelativeLinkResolves) {
   for (const Link& link : links) {
     const size_t hash = link.target.find('#');
     const std::string file = link.target.substr(0, hash);
-    const fs::path target = file.empty() ? kRoot / link.page
-                                         : (kRoot / link.page).parent_path() / file;
+    const fs::path target =
+        file.empty() ? kRoot / link.page : (kRoot / link.page).parent_path() / file;
     SCOPED_TRACE(link.page.string() + ":" + std::to_string(link.line) + ": " + link.target);
     ASSERT_TRUE(fs::exists(target)) << "no file " << target;
     if (hash != std::string::npos) {

@@ -96,7 +96,8 @@ void IndexActuators(const mjModel* m, ArmIndex* arm) {
         m->site_bodyid[m->actuator_trnid[2 * a]] != arm->base_body ||
         m->actuator_gaintype[a] != mjGAIN_FIXED || m->actuator_gainprm[mjNGAIN * a] != 1 ||
         m->actuator_biastype[a] != mjBIAS_NONE || m->actuator_dyntype[a] != mjDYN_NONE) {
-      throw InputError("actuator '" + name + "': only joint motors and thrusters (site "
+      throw InputError("actuator '" + name +
+                       "': only joint motors and thrusters (site "
                        "actuators on 'base', gain 1, no bias, no refsite) are supported");
     }
     arm->thrusters.push_back(a);
@@ -128,9 +129,9 @@ int ImuSensorAddress(const mjModel* m, int imu_site, const char* name, mjtSensor
 void IndexBaseImu(const mjModel* m, ArmIndex* arm) {
   arm->imu_site = mj_name2id(m, mjOBJ_SITE, "base_com");
   if (arm->imu_site >= 0) {
-    if (m->site_bodyid[arm->imu_site] != arm->base_body ||
-        (Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm->imu_site) -
-         Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3 * arm->base_body)).norm() > 1e-9) {
+    const Eigen::Map<const Eigen::Vector3d> site_pos(m->site_pos + 3 * arm->imu_site);
+    const Eigen::Map<const Eigen::Vector3d> base_com(m->body_ipos + 3 * arm->base_body);
+    if (m->site_bodyid[arm->imu_site] != arm->base_body || (site_pos - base_com).norm() > 1e-9) {
       throw InputError("site 'base_com' must be on body 'base' at its centre of mass");
     }
     arm->imu_linacc_adr = ImuSensorAddress(m, arm->imu_site, "base_linacc", mjSENS_FRAMELINACC);
@@ -138,8 +139,9 @@ void IndexBaseImu(const mjModel* m, ArmIndex* arm) {
     arm->imu_angvel_adr = ImuSensorAddress(m, arm->imu_site, "base_angvel", mjSENS_FRAMEANGVEL);
   }
   if (arm->floating && arm->compensated() && arm->imu_site < 0) {
-    throw InputError("a floating base with devices, thrusters or a second arm needs the base IMU "
-                     "(site 'base_com', sensors base_linacc, base_angacc, base_angvel)");
+    throw InputError(
+        "a floating base with devices, thrusters or a second arm needs the base IMU "
+        "(site 'base_com', sensors base_linacc, base_angacc, base_angvel)");
   }
 }
 

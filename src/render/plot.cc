@@ -412,16 +412,16 @@ ReactionPanels SingleRunReactionPanels(const RunData& r, DataFile* data) {
     const char* name = panel == 0 ? "f" : "m";
     std::array<bool, 3> zero;
     for (int i = 0; i < 3; ++i) {
-      zero[i] = std::all_of(components[i].begin(), components[i].end(),
-                            [](double v) { return v == 0; });
+      zero[i] =
+          std::all_of(components[i].begin(), components[i].end(), [](double v) { return v == 0; });
     }
     const bool all_zero = zero[0] && zero[1] && zero[2];
     for (int i = 0; i < 3; ++i) {
       int index = data->Add(fmt::format("{}, {}{}", r.label, name, axes[i]), r.t, components[i]);
       if (zero[i] && !all_zero) {
-        panels.elements[panel].push_back(fmt::format(
-            "keyentry with lines lc rgb '#999999' lw 1 dt solid title '{}_{} ≡ 0'", symbol,
-            axes[i]));
+        panels.elements[panel].push_back(
+            fmt::format("keyentry with lines lc rgb '#999999' lw 1 dt solid title '{}_{} ≡ 0'",
+                        symbol, axes[i]));
         continue;
       }
       panels.elements[panel].push_back(
@@ -469,8 +469,8 @@ ReactionLayout LayOutReactionFigure(const std::vector<RunData>& runs, const Plot
     for (const auto& r : runs) longest = std::max(longest, r.label.size());
     const double char_px = 0.62 * font;  // generous DejaVu Sans average
     const double entry = (static_cast<double>(longest) + 6) * char_px;
-    layout.key_cols = std::clamp(static_cast<int>(0.9 * options.width / entry), 1,
-                                 static_cast<int>(runs.size()));
+    layout.key_cols =
+        std::clamp(static_cast<int>(0.9 * options.width / entry), 1, static_cast<int>(runs.size()));
     key_rows = static_cast<int>((runs.size() + layout.key_cols - 1) / layout.key_cols);
   }
   const double title_h = 2.0 * line + 0.01, axis_h = 4.6 * line, gap = (single ? 1.0 : 1.8) * line;
@@ -494,8 +494,7 @@ void AddReactionPanels(const ReactionPanels& panels, const ReactionLayout& layou
         "  set xlabel {}\n"
         "  set format x {}\n",
         upper ? "top" : "bottom", layout.panel_top[panel], layout.panel_top[panel] - layout.height,
-        Quote(panels.ylabels[panel]), Quote(upper ? "" : "time t (s)"),
-        Quote(upper ? "" : "% h")));
+        Quote(panels.ylabels[panel]), Quote(upper ? "" : "time t (s)"), Quote(upper ? "" : "% h")));
     if (single) {
       script->Add(fmt::format("  set key at screen 0.5, screen {:.4f} center bottom maxcols 3\n",
                               layout.panel_top[panel] + 0.2 * layout.line));
@@ -520,15 +519,15 @@ Figure ReactionFigure(const std::vector<RunData>& runs, const PlotOptions& optio
   ScriptWriter script("reaction", what, runs, options, out);
   std::string title = "Base reaction";
   if (single) title += " — " + runs[0].label;
-  script.Add(fmt::format(
-      "  set multiplot title {} noenhanced font ',{}'\n"
-      "  # the same left and right margins in both panels, so the time axes line up\n"
-      "  set lmargin 11\n"
-      "  set rmargin 4\n"
-      "  set xzeroaxis lt 1 lc rgb '#999999' lw 1\n"
-      "  set yrange [{}:*]\n"
-      "  unset title\n",
-      Quote(FigureTitle(options, title)), script.title_font(), single ? "*" : "0"));
+  script.Add(
+      fmt::format("  set multiplot title {} noenhanced font ',{}'\n"
+                  "  # the same left and right margins in both panels, so the time axes line up\n"
+                  "  set lmargin 11\n"
+                  "  set rmargin 4\n"
+                  "  set xzeroaxis lt 1 lc rgb '#999999' lw 1\n"
+                  "  set yrange [{}:*]\n"
+                  "  unset title\n",
+                  Quote(FigureTitle(options, title)), script.title_font(), single ? "*" : "0"));
   const ReactionPanels panels =
       single ? SingleRunReactionPanels(runs[0], &data) : MultiRunReactionPanels(runs, &data);
   AddReactionPanels(panels, LayOutReactionFigure(runs, options, script.font()), single, &script);

@@ -171,14 +171,15 @@ void AddBackdrop(const ViewFrame& view, double aspect, mjvScene* scene) {
 
 }  // namespace
 
-Image RenderTimelapse(const RunReplay& run, const TimelapseOptions& options, std::vector<double>* times) {
+Image RenderTimelapse(const RunReplay& run, const TimelapseOptions& options,
+                      std::vector<double>* times) {
   SceneRenderer renderer(run.model(), options.width, options.height, options.camera);
   ComposeTimelapse(run, options, &renderer, times);
   return renderer.RenderScene();
 }
 
-void ComposeTimelapse(const RunReplay& run, const TimelapseOptions& options, SceneRenderer* renderer_ptr,
-                      std::vector<double>* times) {
+void ComposeTimelapse(const RunReplay& run, const TimelapseOptions& options,
+                      SceneRenderer* renderer_ptr, std::vector<double>* times) {
   SceneRenderer& renderer = *renderer_ptr;
   CheckTimelapseOptions(options);
   DataPtr state = MakeData(run.model());
