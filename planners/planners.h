@@ -2,7 +2,7 @@
 // (an arm planner plus a compensator on a model variant; compensated.h). To add one: a folder
 // planners/<name>/ with its settings struct and its declaration (core/settings.h), its Planner
 // or Compensator subclass, and one entry in planners.cc (docs/settings.md is generated from the
-// declarations: `basereact list --settings --markdown`).
+// declarations: `basereact list --settings --markdown`). docs/planners.md, "Adding a planner".
 #ifndef BASEREACT_PLANNERS_PLANNERS_H_
 #define BASEREACT_PLANNERS_PLANNERS_H_
 

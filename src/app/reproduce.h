@@ -1,8 +1,8 @@
 // `basereact reproduce`: the reproduction of the paper's Section V — every example on both
 // bases under every strategy, and the paper's claims (a)-(f) checked against measured numbers.
-// Writes OUT/report.md (the tables and claims the README quotes), OUT/results.csv (the rows of
-// io/results.h, as bench writes them, with the strategy label) and one run directory per run
-// under OUT/runs/. The runs are bench's (app/run_matrix.h): child processes, --jobs at a time.
+// Writes OUT/report.md (the tables and claims docs/reproduction.md quotes), OUT/results.csv (the
+// rows of io/results.h, as bench writes them, with the strategy label) and one run directory per
+// run under OUT/runs/. The runs are bench's (app/run_matrix.h): child processes, --jobs at a time.
 #ifndef BASEREACT_APP_REPRODUCE_H_
 #define BASEREACT_APP_REPRODUCE_H_
 

@@ -1,6 +1,6 @@
 // Scenarios: model + base + task + initial configuration + planner + options, one TOML file
-// each (scenarios/exampleK.toml). Every key is documented in docs/ (the planners' settings in
-// docs/settings.md, generated from their declarations);
+// each (scenarios/exampleK.toml). Every key is documented in docs/scenarios.md ("Scenario files";
+// the planners' settings in docs/settings.md, generated from their declarations);
 // unknown keys are errors; any key can be overridden with KEY=VALUE (dotted keys).
 #ifndef BASEREACT_IO_SCENARIO_H_
 #define BASEREACT_IO_SCENARIO_H_
