@@ -12,8 +12,8 @@
 
 #include <string>
 
-#include "core/runner.h"
 #include "assembly/prepare_run.h"
+#include "core/runner.h"
 #include "io/scenario.h"
 #include "planners/global/global.h"
 
@@ -21,9 +21,9 @@ namespace basereact {
 namespace {
 
 void BM_GlobalSearch(benchmark::State& state, int example, std::string base, std::string mode) {
-  auto run = PrepareRun(LoadScenario("example" + std::to_string(example),
-                                     {"planner=global", "base=" + base,
-                                      "planners.global.mode=\"" + mode + "\""}));
+  auto run = PrepareRun(
+      LoadScenario("example" + std::to_string(example),
+                   {"planner=global", "base=" + base, "planners.global.mode=\"" + mode + "\""}));
   auto* planner = dynamic_cast<GlobalPlanner*>(run->planner.get());
   PlannerState s;
   s.qpos = run->setup.planner.qpos0;
@@ -59,8 +59,8 @@ void RegisterBenchmarks() {
   for (const char* mode : {"path", "free_path"}) {
     for (int example = 1; example <= 6; ++example) {
       for (const char* base : {"mounted", "floating"}) {
-        std::string name = std::string("GlobalSearch/") + mode + "/example" +
-                           std::to_string(example) + "/" + base;
+        std::string name =
+            std::string("GlobalSearch/") + mode + "/example" + std::to_string(example) + "/" + base;
         benchmark::RegisterBenchmark(name.c_str(), BM_GlobalSearch, example, std::string(base),
                                      std::string(mode))
             ->Unit(benchmark::kMillisecond)

@@ -10,8 +10,8 @@
 
 #include <string>
 
-#include "core/runner.h"
 #include "assembly/prepare_run.h"
+#include "core/runner.h"
 #include "io/scenario.h"
 #include "planners/horizon/horizon.h"
 

@@ -21,8 +21,8 @@ namespace basereact {
 namespace {
 
 void BM_HorizonLM(benchmark::State& state, int example, std::string base, bool eigen) {
-  auto run = PrepareRun(LoadScenario("example" + std::to_string(example),
-                                     {"planner=horizon", "base=" + base}));
+  auto run = PrepareRun(
+      LoadScenario("example" + std::to_string(example), {"planner=horizon", "base=" + base}));
   auto* planner = dynamic_cast<HorizonPlanner*>(run->planner.get());
   planner->set_least_squares(eigen ? HorizonPlanner::LeastSquaresMethod::kEigen
                                    : HorizonPlanner::LeastSquaresMethod::kOwn);
@@ -43,8 +43,8 @@ void BM_HorizonLM(benchmark::State& state, int example, std::string base, bool e
 // The first planning call alone (cold start, horizon = the whole maneuver): its predicted
 // integral of G (horizon_cost) and cost evaluations.
 void BM_HorizonFirstCallLM(benchmark::State& state, int example, std::string base, bool eigen) {
-  auto run = PrepareRun(LoadScenario("example" + std::to_string(example),
-                                     {"planner=horizon", "base=" + base}));
+  auto run = PrepareRun(
+      LoadScenario("example" + std::to_string(example), {"planner=horizon", "base=" + base}));
   auto* planner = dynamic_cast<HorizonPlanner*>(run->planner.get());
   planner->set_least_squares(eigen ? HorizonPlanner::LeastSquaresMethod::kEigen
                                    : HorizonPlanner::LeastSquaresMethod::kOwn);
@@ -70,8 +70,7 @@ void RegisterBenchmarks() {
       for (bool eigen : {false, true}) {
         std::string name = std::string("HorizonLM/") + (eigen ? "eigen" : "ours") + "/example" +
                            std::to_string(example) + "/" + base;
-        benchmark::RegisterBenchmark(name.c_str(), BM_HorizonLM, example, std::string(base),
-                                     eigen)
+        benchmark::RegisterBenchmark(name.c_str(), BM_HorizonLM, example, std::string(base), eigen)
             ->Unit(benchmark::kMillisecond)
             ->Iterations(1);
         benchmark::RegisterBenchmark(("HorizonFirstCallLM/" + name.substr(10)).c_str(),

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/runner.h"
 #include "assembly/prepare_run.h"
+#include "core/runner.h"
 #include "io/scenario.h"
 
 namespace basereact {

@@ -32,8 +32,7 @@ namespace {
 constexpr int kSteps = 200;  // RK4 steps timed per iteration
 
 double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // One RK4 mj_step of the run's model, from its initial state, timed over kSteps steps (s).
@@ -80,8 +79,8 @@ void Finish(benchmark::State& state, double eval_s, long evals, double step_s, l
 }
 
 void BM_Local(benchmark::State& state, int example, std::string base) {
-  auto run = PrepareRun(LoadScenario("example" + std::to_string(example),
-                                     {"planner=local", "base=" + base}));
+  auto run = PrepareRun(
+      LoadScenario("example" + std::to_string(example), {"planner=local", "base=" + base}));
   auto* planner = dynamic_cast<LocalPlanner*>(run->planner.get());
   Rk4Stepper stepper(run->setup.planner);
   planner->Reset(run->setup.planner);
@@ -102,8 +101,8 @@ void BM_Local(benchmark::State& state, int example, std::string base) {
 }
 
 void BM_Horizon(benchmark::State& state, int example, std::string base) {
-  auto run = PrepareRun(LoadScenario("example" + std::to_string(example),
-                                     {"planner=horizon", "base=" + base}));
+  auto run = PrepareRun(
+      LoadScenario("example" + std::to_string(example), {"planner=horizon", "base=" + base}));
   auto* planner = dynamic_cast<HorizonPlanner*>(run->planner.get());
   Rk4Stepper stepper(run->setup.planner);
   const PlannerState s = InitialState(*run);
@@ -123,11 +122,11 @@ void BM_Horizon(benchmark::State& state, int example, std::string base) {
 
 void BM_Global(benchmark::State& state, int example, std::string base) {
   // a short search (loose tolerances, no warm start) sets up the objective; then y near 0
-  auto run = PrepareRun(LoadScenario(
-      "example" + std::to_string(example),
-      {"planner=global", "base=" + base, "planners.global.warm_start=\"none\"",
-       "planners.global.ftol_rel=0.1", "planners.global.xtol_rel=0.1",
-       "planners.global.max_evals=100000000"}));
+  auto run = PrepareRun(
+      LoadScenario("example" + std::to_string(example),
+                   {"planner=global", "base=" + base, "planners.global.warm_start=\"none\"",
+                    "planners.global.ftol_rel=0.1", "planners.global.xtol_rel=0.1",
+                    "planners.global.max_evals=100000000"}));
   auto* planner = dynamic_cast<GlobalPlanner*>(run->planner.get());
   Rk4Stepper stepper(run->setup.planner);
   planner->Reset(run->setup.planner);

@@ -122,9 +122,15 @@ void BM_Recorder(benchmark::State& state, std::string name) {
 
 void RegisterBenchmarks() {
   for (const char* name : {"planar4_mounted", "spatial7_mounted_devices"}) {
-    benchmark::RegisterBenchmark(("Bare/" + std::string(name)).c_str(), BM_Bare, name)->Unit(benchmark::kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark(("Renderer/" + std::string(name)).c_str(), BM_Renderer, name)->Unit(benchmark::kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark(("Recorder/" + std::string(name)).c_str(), BM_Recorder, name)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("Bare/" + std::string(name)).c_str(), BM_Bare, name)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("Renderer/" + std::string(name)).c_str(), BM_Renderer, name)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("Recorder/" + std::string(name)).c_str(), BM_Recorder, name)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
   }
 }
 

@@ -6,18 +6,19 @@
 
 #include <string>
 
+#include "assembly/prepare_run.h"
 #include "core/controller.h"
 #include "core/runner.h"
-#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
 
 namespace basereact {
 namespace {
 
-std::unique_ptr<PreparedRun> Prepare(int example, const std::string& planner, const std::string& base) {
-  return PrepareRun(LoadScenario("example" + std::to_string(example),
-                                 {"planner=" + planner, "base=" + base}));
+std::unique_ptr<PreparedRun> Prepare(int example, const std::string& planner,
+                                     const std::string& base) {
+  return PrepareRun(
+      LoadScenario("example" + std::to_string(example), {"planner=" + planner, "base=" + base}));
 }
 
 // One planning call from the initial state: one paper planner step of reference (one tick for

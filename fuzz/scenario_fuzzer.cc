@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "assembly/prepare_run.h"
 #include "core/arm.h"
 #include "core/errors.h"
 #include "core/model.h"
 #include "io/params.h"
-#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "render/frames.h"
 
@@ -32,8 +32,8 @@ using namespace basereact;
 
 std::filesystem::path WorkDir() {
   static const std::filesystem::path dir = [] {
-    std::filesystem::path d = std::filesystem::temp_directory_path() /
-                              ("basereact_fuzz_" + std::to_string(getpid()));
+    std::filesystem::path d =
+        std::filesystem::temp_directory_path() / ("basereact_fuzz_" + std::to_string(getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
@@ -77,8 +77,8 @@ void Options(const std::string& text) {
     });
     SplitList(line);
   }
-  static const std::string example = (std::filesystem::path(BASEREACT_DATA_DIR) / "scenarios" /
-                                      "example1.toml").string();
+  static const std::string example =
+      (std::filesystem::path(BASEREACT_DATA_DIR) / "scenarios" / "example1.toml").string();
   Expect("--set", [&] { PrepareRun(LoadScenario(example, lines)); });
 }
 
@@ -102,9 +102,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1 || size > 64 * 1024) return 0;
   const std::string rest(reinterpret_cast<const char*>(data) + 1, size - 1);
   switch (data[0] % 3) {
-    case 0: ScenarioFile(rest); break;
-    case 1: Options(rest); break;
-    default: Mjcf(rest); break;
+    case 0:
+      ScenarioFile(rest);
+      break;
+    case 1:
+      Options(rest);
+      break;
+    default:
+      Mjcf(rest);
+      break;
   }
   TakeMujocoWarningText();
   return 0;

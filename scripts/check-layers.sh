@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The include layers of the library, lowest first: src/sys (only core/errors.h of ours), src/core,
-# src/io, planners, src/assembly, then render and app. Fails listing every include that runs
+# src/io, src/optim, planners, src/assembly, then render and app. Fails listing every include that runs
 # upward (ctest: LayeringHolds).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,11 +14,12 @@ check() {  # check DIR FORBIDDEN-REGEX: no file under DIR includes a matching "p
     status=1
   fi
 }
-check src/sys 'io|planners|assembly|render|app'
+check src/sys 'io|optim|planners|assembly|render|app'
 hits=$(grep -rnE '^#include "core/' src/sys | grep -v '"core/errors.h"' || true)
 if [ -n "$hits" ]; then echo "src/sys may include only core/errors.h of core:"; echo "$hits"; status=1; fi
-check src/core 'io|planners|assembly|render|app'
-check src/io 'planners|assembly|render|app'
+check src/core 'io|optim|planners|assembly|render|app'
+check src/io 'optim|planners|assembly|render|app'
+check src/optim 'io|planners|assembly|render|app'
 check planners 'assembly|render|app'
 check src/assembly 'render|app'
 check src/render 'assembly|app'

@@ -39,14 +39,17 @@ std::string WithoutTimings(const std::string& csv) {
   return out;
 }
 
-const char* kSmall = "example1 example2 --planners unoptimized,pseudoinverse --bases mounted,floating --no-figures";
+const char* kSmall =
+    "example1 example2 --planners unoptimized,pseudoinverse --bases mounted,floating --no-figures";
 
 // --jobs 1, --jobs 2, and two shards merged: byte-identical results (timings aside).
 TEST(BenchTest, SameResultsWhateverJobsOrShards) {
   fs::path dir = TempDir("same");
-  CliResult one = RunCli(std::string("bench ") + kSmall + " --jobs 1 --out " + (dir / "one").string());
+  CliResult one =
+      RunCli(std::string("bench ") + kSmall + " --jobs 1 --out " + (dir / "one").string());
   ASSERT_EQ(one.status, 0) << one.output;
-  CliResult two = RunCli(std::string("bench ") + kSmall + " --jobs 2 --out " + (dir / "two").string());
+  CliResult two =
+      RunCli(std::string("bench ") + kSmall + " --jobs 2 --out " + (dir / "two").string());
   ASSERT_EQ(two.status, 0) << two.output;
   for (const char* shard : {"1/3", "2/3", "3/3"}) {
     std::string name = std::string("shard") + shard[0];
@@ -54,8 +57,9 @@ TEST(BenchTest, SameResultsWhateverJobsOrShards) {
                          (dir / name).string());
     ASSERT_EQ(s.status, 0) << s.output;
   }
-  CliResult merged = RunCli("bench --merge " + (dir / "shard3").string() + " " + (dir / "shard1").string() +
-                            " " + (dir / "shard2").string() + " --no-figures --out " + (dir / "merged").string());
+  CliResult merged =
+      RunCli("bench --merge " + (dir / "shard3").string() + " " + (dir / "shard1").string() + " " +
+             (dir / "shard2").string() + " --no-figures --out " + (dir / "merged").string());
   ASSERT_EQ(merged.status, 0) << merged.output;
 
   const std::string reference = ReadFile(dir / "one" / "results.csv");
@@ -73,20 +77,23 @@ TEST(BenchTest, SameResultsWhateverJobsOrShards) {
   EXPECT_NE(md.find("| unoptimized | ok |"), std::string::npos) << md;
 
   // a merge missing a shard says which runs are missing
-  CliResult partial = RunCli("bench --merge " + (dir / "shard1").string() + " --out " + (dir / "partial").string());
+  CliResult partial =
+      RunCli("bench --merge " + (dir / "shard1").string() + " --out " + (dir / "partial").string());
   EXPECT_EQ(partial.status, 2) << partial.output;
   EXPECT_NE(partial.output.find("in no shard"), std::string::npos) << partial.output;
   // shards of another bench are refused
-  CliResult other = RunCli("bench --merge " + (dir / "shard1").string() + " " + (dir / "one").string() +
-                           " --out " + (dir / "other").string());
+  CliResult other = RunCli("bench --merge " + (dir / "shard1").string() + " " +
+                           (dir / "one").string() + " --out " + (dir / "other").string());
   EXPECT_EQ(other.status, 2) << other.output;
 }
 
 // A run that fails is reported in the table (status and reason) and the others still run.
 TEST(BenchTest, FailedRunIsReportedAndTheBenchGoesOn) {
   fs::path dir = TempDir("failing");
-  CliResult r = RunCli("bench example1 --planners unoptimized,pseudoinverse --bases mounted --no-figures "
-                       "--set control.kp=0 --sweep 'control.kd=[40, 3000]' --out " + dir.string());
+  CliResult r = RunCli(
+      "bench example1 --planners unoptimized,pseudoinverse --bases mounted --no-figures "
+      "--set control.kp=0 --sweep 'control.kd=[40, 3000]' --out " +
+      dir.string());
   EXPECT_EQ(r.status, 1) << r.output;
   nlohmann::json rows = nlohmann::json::parse(ReadFile(dir / "results.json"));
   ASSERT_EQ(rows.size(), 4u);
@@ -117,8 +124,10 @@ TEST(BenchTest, ScenarioSweepGridAndFigures) {
     std::ofstream out(dir / "swept.toml");
     out << text << "\n[sweep]\n\"plan.steps\" = [10, 20]\n";
   }
-  CliResult r = RunCli("bench " + (dir / "swept.toml").string() + " --planners unoptimized,pseudoinverse "
-                       "--bases mounted --sweep 'task.linear_accel=[5.0, 7.0]' --out " + (dir / "out").string());
+  CliResult r = RunCli("bench " + (dir / "swept.toml").string() +
+                       " --planners unoptimized,pseudoinverse "
+                       "--bases mounted --sweep 'task.linear_accel=[5.0, 7.0]' --out " +
+                       (dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   nlohmann::json rows = nlohmann::json::parse(ReadFile(dir / "out" / "results.json"));
   ASSERT_EQ(rows.size(), 8u);  // 2 x 2 points x 2 planners
@@ -131,7 +140,8 @@ TEST(BenchTest, ScenarioSweepGridAndFigures) {
   EXPECT_GT(*slow.Value("maneuver_time"), *fast.Value("maneuver_time"));
   // figures: one plot set per point and base, a time-lapse per point
   EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "swept-p1-mounted" / "cost.png")) << r.output;
-  EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "swept-p4-mounted" / "reaction.svg")) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "swept-p4-mounted" / "reaction.svg"))
+      << r.output;
   int lapses = 0;
   for (const auto& e : fs::directory_iterator(dir / "out" / "figures")) {
     lapses += e.path().filename().string().find("-timelapse-") != std::string::npos;
@@ -142,8 +152,10 @@ TEST(BenchTest, ScenarioSweepGridAndFigures) {
 // Options before the scenario: each --sweep / --set takes one value, the scenario stays one.
 TEST(BenchTest, OptionsBeforeTheScenario) {
   fs::path dir = TempDir("order");
-  CliResult r = RunCli("bench --sweep 'plan.steps=[10, 20]' --set control.kd=80 example1 --planners unoptimized "
-                       "--bases mounted --no-figures --out " + dir.string());
+  CliResult r = RunCli(
+      "bench --sweep 'plan.steps=[10, 20]' --set control.kd=80 example1 --planners unoptimized "
+      "--bases mounted --no-figures --out " +
+      dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
   nlohmann::json rows = nlohmann::json::parse(ReadFile(dir / "results.json"));
   ASSERT_EQ(rows.size(), 2u);
@@ -153,8 +165,10 @@ TEST(BenchTest, OptionsBeforeTheScenario) {
 // A run past --timeout is killed and reported; the others run.
 TEST(BenchTest, TimeoutKillsTheRunNotTheBench) {
   fs::path dir = TempDir("timeout");
-  CliResult r = RunCli("bench example6 --planners horizon,unoptimized --bases mounted --no-figures "
-                       "--set sim.hold=30 --timeout 1 --out " + dir.string());
+  CliResult r = RunCli(
+      "bench example6 --planners horizon,unoptimized --bases mounted --no-figures "
+      "--set sim.hold=30 --timeout 1 --out " +
+      dir.string());
   EXPECT_EQ(r.status, 1) << r.output;
   nlohmann::json rows = nlohmann::json::parse(ReadFile(dir / "results.json"));
   ASSERT_EQ(rows.size(), 2u);

@@ -50,17 +50,17 @@ nlohmann::json ReadJson(const fs::path& path) {
 
 // The documented schema (docs/outputs.md, log.csv) for a 3-joint arm.
 std::vector<std::string> DocumentedColumns(bool floating) {
-  std::vector<std::string> c = {"t",      "q_j1",   "q_j2",   "q_j3",   "qd_j1", "qd_j2",
-                                "qd_j3",  "qdd_j1", "qdd_j2", "qdd_j3", "fx",    "fy",
-                                "fz",     "mx",     "my",     "mz"};
+  std::vector<std::string> c = {"t",     "q_j1",   "q_j2",   "q_j3",   "qd_j1", "qd_j2",
+                                "qd_j3", "qdd_j1", "qdd_j2", "qdd_j3", "fx",    "fy",
+                                "fz",    "mx",     "my",     "mz"};
   if (floating) {
     for (const char* n : {"base_x", "base_y", "base_z", "base_rx", "base_ry", "base_rz", "base_ax",
                           "base_ay", "base_az", "base_alx", "base_aly", "base_alz"}) {
       c.push_back(n);
     }
   }
-  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "ee_ax", "ee_ay",
-                        "ee_az", "ee_ref_ax", "ee_ref_ay", "ee_ref_az", "path_err",
+  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "ee_ax",
+                        "ee_ay", "ee_az", "ee_ref_ax", "ee_ref_ay", "ee_ref_az", "path_err",
                         "ori_err", "cost", "qref_j1", "qref_j2", "qref_j3", "step_end"}) {
     c.push_back(n);
   }
@@ -80,17 +80,33 @@ TEST(CliTest, RunWritesDocumentedFiles) {
     ASSERT_GT(rows.size(), 700u);
     std::vector<std::string> expected = DocumentedColumns(std::string(base) == "floating");
     ASSERT_GE(rows[0].size(), expected.size());
-    EXPECT_EQ(std::vector<std::string>(rows[0].begin(), rows[0].begin() + expected.size()), expected);
+    EXPECT_EQ(std::vector<std::string>(rows[0].begin(), rows[0].begin() + expected.size()),
+              expected);
     EXPECT_EQ(rows[0].back(), "sigma_min");
     for (const auto& row : rows) ASSERT_EQ(row.size(), rows[0].size());
 
     // summary.json
     nlohmann::json s = ReadJson(out / "summary.json");
-    for (const char* key : {"scenario", "model", "planner", "base", "status", "mujoco_version",
-                            "git_sha", "sim_dt", "plan_steps", "duration_s", "peak_force",
-                            "peak_moment", "rms_force", "rms_moment", "cost_integral",
-                            "cost_step_sum", "max_path_err", "max_ori_err",
-                            "plan_time_per_step_us", "sim_steps_per_s"}) {
+    for (const char* key : {"scenario",
+                            "model",
+                            "planner",
+                            "base",
+                            "status",
+                            "mujoco_version",
+                            "git_sha",
+                            "sim_dt",
+                            "plan_steps",
+                            "duration_s",
+                            "peak_force",
+                            "peak_moment",
+                            "rms_force",
+                            "rms_moment",
+                            "cost_integral",
+                            "cost_step_sum",
+                            "max_path_err",
+                            "max_ori_err",
+                            "plan_time_per_step_us",
+                            "sim_steps_per_s"}) {
       EXPECT_TRUE(s.contains(key)) << key;
     }
     EXPECT_EQ(s["status"], "ok");
@@ -122,7 +138,8 @@ TEST(CliTest, GlobalWritesItsConvergence) {
   ASSERT_GE(log.rows.size(), 3u);
   nlohmann::json summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   const nlohmann::json& info = summary["planner_info"];
-  const int evals = log.Require("evals"), cost = log.Require("cost"), best = log.Require("best_cost");
+  const int evals = log.Require("evals"), cost = log.Require("cost"),
+            best = log.Require("best_cost");
   EXPECT_EQ(log.rows.size(), std::stoul(info["iterations"].get<std::string>()) + 2);
   EXPECT_EQ(log.rows.back()[evals], std::stod(info["evals"].get<std::string>()));
   EXPECT_NEAR(log.rows.back()[cost], std::stod(info["predicted_cost"].get<std::string>()),
@@ -138,7 +155,9 @@ TEST(CliTest, LoggedTipAccelerationIsTheTipsMotion) {
   for (const char* base : {"mounted", "floating"}) {
     fs::path out = TempDir(std::string("tip_acc_") + base);
     ASSERT_EQ(RunCli(std::string("run example1 --planner pseudoinverse --base ") + base +
-                     " --out " + out.string()).status, 0);
+                     " --out " + out.string())
+                  .status,
+              0);
     RunLog log = ReadRunLog(out / "log.csv");
     const int t = log.Require("t"), p = log.Require("ee_x"), a = log.Require("ee_ax"),
               ref = log.Require("ee_ref_ax");
@@ -179,7 +198,8 @@ TEST(CliTest, LoggedReactionMatchesLoggedMotion) {
   for (size_t r = 1; r < rows.size(); r += 7) {
     std::vector<double> v;
     for (const std::string& cell : rows[r]) v.push_back(std::stod(cell));
-    std::vector<double> q(v.begin() + 1, v.begin() + 1 + n), qd(v.begin() + 1 + n, v.begin() + 1 + 2 * n),
+    std::vector<double> q(v.begin() + 1, v.begin() + 1 + n),
+        qd(v.begin() + 1 + n, v.begin() + 1 + 2 * n),
         qdd(v.begin() + 1 + 2 * n, v.begin() + 1 + 3 * n);
     Wrench w = ReactionFromMomentum(m.get(), scratch.get(), arm, q.data(), qd.data(), qdd.data());
     Eigen::Vector3d f(v[1 + 3 * n], v[2 + 3 * n], v[3 + 3 * n]);
@@ -194,7 +214,8 @@ TEST(CliTest, LoggedReactionMatchesLoggedMotion) {
 TEST(CliTest, ListAndHelp) {
   CliResult list = RunCli("list");
   EXPECT_EQ(list.status, 0);
-  for (const char* word : {"example1", "example6", "unoptimized", "pseudoinverse", "mounted", "floating"}) {
+  for (const char* word :
+       {"example1", "example6", "unoptimized", "pseudoinverse", "mounted", "floating"}) {
     EXPECT_NE(list.output.find(word), std::string::npos) << word;
   }
   EXPECT_EQ(RunCli("--help").status, 0);
@@ -233,7 +254,8 @@ TEST(CliTest, BadInputExitsWithTwo) {
 // tracking feedback is made unstable for the 1 ms step (kd dt = 3 > 2).
 TEST(CliTest, FailedRunExitsWithOne) {
   fs::path out = TempDir("failed");
-  CliResult r = RunCli("run example1 --set control.kd=3000 --set control.kp=0 --out " + out.string());
+  CliResult r =
+      RunCli("run example1 --set control.kd=3000 --set control.kp=0 --out " + out.string());
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("run failed"), std::string::npos) << r.output;
   nlohmann::json s = ReadJson(out / "summary.json");
@@ -255,16 +277,19 @@ namespace {
 // and no figures.
 TEST(CliTest, CompareIsAFrontOfBench) {
   fs::path out = TempDir("compare");
-  CliResult r = RunCli("compare --scenarios example1 --planners unoptimized --bases mounted "
-                       "--out " + out.string());
+  CliResult r = RunCli(
+      "compare --scenarios example1 --planners unoptimized --bases mounted "
+      "--out " +
+      out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(out / "results.csv");
   std::string header, row;
   std::getline(in, header);
   std::getline(in, row);
   const std::string columns = "id,name,scenario,point,sweep,planner,strategy,base,status,reason,";
-  const std::string values = "0,example1-unoptimized-mounted,example1,0,,unoptimized,unoptimized,"
-                             "mounted,ok,,";
+  const std::string values =
+      "0,example1-unoptimized-mounted,example1,0,,unoptimized,unoptimized,"
+      "mounted,ok,,";
   EXPECT_EQ(header.rfind(columns, 0), 0u) << header;
   EXPECT_EQ(row.rfind(values, 0), 0u) << row;
   EXPECT_TRUE(fs::exists(out / "results.md"));
@@ -296,7 +321,9 @@ TEST(CliVisualsTest, RunRenderAndPlot) {
 
   // plot two runs overlaid
   fs::path second = dir / "second";
-  ASSERT_EQ(RunCli("run example1 --planner pseudoinverse --quiet --out '" + second.string() + "'").status, 0);
+  ASSERT_EQ(
+      RunCli("run example1 --planner pseudoinverse --quiet --out '" + second.string() + "'").status,
+      0);
   r = RunCli("plot '" + run.string() + "' '" + second.string() + "' --labels first,second --out '" +
              (dir / "overlay").string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
@@ -356,7 +383,9 @@ TEST(LogReaderTest, CutLastLineSubnormalsAndBadRows) {
     ReadRunLog(dir / "bad.csv");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("line 3, column x: not a number 'oops'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 3, column x: not a number 'oops'"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(ReadRunLog(dir / "missing.csv"), InputError);
 }

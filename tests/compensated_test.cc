@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "assembly/prepare_run.h"
 #include "core/dynamics.h"
 #include "core/errors.h"
 #include "core/reaction.h"
 #include "core/reaction_model.h"
 #include "core/runner.h"
 #include "io/run_log.h"
-#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 
@@ -59,7 +59,8 @@ double UnoptimizedCost(const std::string& example, const std::string& base) {
   return cache[key];
 }
 
-class CompensatedModelTest : public MujocoTest, public ::testing::WithParamInterface<std::string> {};
+class CompensatedModelTest : public MujocoTest,
+                             public ::testing::WithParamInterface<std::string> {};
 
 // On a mounted base the base-wrench model, w = B_arm qdd_arm + B_aux qdd_aux + w0, is what the
 // mount sensors measure, at random states and torques of every compensated model.
@@ -78,7 +79,8 @@ TEST_P(CompensatedModelTest, BaseWrenchModelMatchesSensors) {
     for (int i = 0; i < m->nu; ++i) d->ctrl[i] = 5 * u(rng);
     // keep limited joints inside their ranges (no constraint forces)
     for (int j = 0; j < m->njnt; ++j) {
-      if (m->jnt_limited[j]) d->qpos[m->jnt_qposadr[j]] = 0.5 * (m->jnt_range[2 * j] + m->jnt_range[2 * j + 1]);
+      if (m->jnt_limited[j])
+        d->qpos[m->jnt_qposadr[j]] = 0.5 * (m->jnt_range[2 * j] + m->jnt_range[2 * j + 1]);
     }
     mj_forward(m, d);
     Wrench measured = MeasuredBaseReaction(m, d, arm);
@@ -92,15 +94,17 @@ TEST_P(CompensatedModelTest, BaseWrenchModelMatchesSensors) {
     for (int i = 0; i < arm.n_aux(); ++i) qx(i) = d->qacc[arm.aux_dofs[i]];
     Eigen::Matrix<double, 6, 1> w = wm.B_arm * qa + wm.B_aux * qx + wm.w0, got;
     got << measured.force, measured.moment;
-    EXPECT_LT((w - got).norm(), 1e-8 * (1 + got.norm())) << GetParam() << "\n" << w.transpose()
-                                                          << "\n" << got.transpose();
+    EXPECT_LT((w - got).norm(), 1e-8 * (1 + got.norm())) << GetParam() << "\n"
+                                                         << w.transpose() << "\n"
+                                                         << got.transpose();
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, CompensatedModelTest,
                          ::testing::Values("planar3_mounted_devices", "planar5_mounted_devices",
                                            "spatial7_mounted_devices", "planar3_mounted_balancing",
-                                           "planar4_mounted_balancing", "spatial7_mounted_balancing"));
+                                           "planar4_mounted_balancing",
+                                           "spatial7_mounted_balancing"));
 
 using Case = std::tuple<std::string, std::string, std::string>;  // example, strategy, base
 
@@ -176,8 +180,8 @@ TEST(ThrusterTest, MountedBaseIsRejected) {
 // reason.
 TEST(SaturationTest, WheelSpeedLimitIsDetectedLoggedAndOptionallyStops) {
   Outcome nominal = RunIt("example1", {"planner=base-actuators"});
-  Outcome limited = RunIt("example1", {"planner=base-actuators",
-                                       "planners.base-actuators.wheel_max_speed=5"});
+  Outcome limited =
+      RunIt("example1", {"planner=base-actuators", "planners.base-actuators.wheel_max_speed=5"});
   ASSERT_TRUE(limited.result.ok) << limited.result.reason;
   EXPECT_GT(limited.result.saturated_ticks, 10);
   EXPECT_NE(limited.result.first_saturation.find("rw_z at its speed limit"), std::string::npos)
@@ -187,19 +191,23 @@ TEST(SaturationTest, WheelSpeedLimitIsDetectedLoggedAndOptionallyStops) {
   for (double f : limited.saturated) logged += f;
   EXPECT_EQ(logged, limited.result.saturated_ticks);
   EXPECT_LE(double(limited.summary["device_joints"]["rw_z"]["peak_abs_qd"]), 5.5);
-  EXPECT_GT(double(limited.summary["cost_integral"]), 1e3 * double(nominal.summary["cost_integral"]) + 1e-6);
+  EXPECT_GT(double(limited.summary["cost_integral"]),
+            1e3 * double(nominal.summary["cost_integral"]) + 1e-6);
 
-  Outcome stopped = RunIt("example1", {"planner=base-actuators", "planners.base-actuators.wheel_max_speed=5",
-                                       "planners.base-actuators.on_saturation=stop"});
+  Outcome stopped =
+      RunIt("example1", {"planner=base-actuators", "planners.base-actuators.wheel_max_speed=5",
+                         "planners.base-actuators.on_saturation=stop"});
   EXPECT_FALSE(stopped.result.ok);
-  EXPECT_NE(stopped.result.reason.find("device saturated"), std::string::npos) << stopped.result.reason;
+  EXPECT_NE(stopped.result.reason.find("device saturated"), std::string::npos)
+      << stopped.result.reason;
   EXPECT_NEAR(stopped.summary["duration_s"].get<double>(), limited.result.first_saturation_t, 1e-9);
 }
 
 // Proof masses brake before their hard stops: with most of the stroke reserved as margin the
 // masses saturate, but never reach the joint limit (no constraint force, no crash).
 TEST(SaturationTest, ProofMassesBrakeBeforeTheirStops) {
-  Outcome o = RunIt("example1", {"planner=base-actuators", "planners.base-actuators.stroke_margin=0.25"});
+  Outcome o =
+      RunIt("example1", {"planner=base-actuators", "planners.base-actuators.stroke_margin=0.25"});
   ASSERT_TRUE(o.result.ok) << o.result.reason;
   EXPECT_GT(o.result.saturated_ticks, 0);
   EXPECT_NE(o.result.first_saturation.find("end of its stroke"), std::string::npos)
@@ -233,7 +241,8 @@ TEST(MismatchTest, FeedbackCorrectsAWrongArmModel) {
 TEST(CompensatedLogTest, DeviceJointsAreLogged) {
   auto run = PrepareRun(LoadScenario("example1", {"planner=base-actuators"}));
   std::vector<std::string> columns = LogColumns(run->arm, {}, run->model.get(), {"h_rw_x"});
-  for (const char* c : {"q_rw_x", "qd_pm_z", "qdd_rw_z", "arm_fx", "u_rw_z_motor", "saturated", "h_rw_x"}) {
+  for (const char* c :
+       {"q_rw_x", "qd_pm_z", "qdd_rw_z", "arm_fx", "u_rw_z_motor", "saturated", "h_rw_x"}) {
     EXPECT_NE(std::find(columns.begin(), columns.end(), c), columns.end()) << c;
   }
 }

@@ -114,8 +114,8 @@ TEST_P(DynamicsTest, TaskModelMatchesFiniteDifference) {
       return Eigen::VectorXd(jac * qd);
     };
     Eigen::VectorXd fd = (velocity(eps) - velocity(-eps)) / (2 * eps);
-    EXPECT_LT((fd - predicted).norm(), 1e-6 * (1 + fd.norm())) << "fd " << fd.transpose()
-                                                               << "\nmodel " << predicted.transpose();
+    EXPECT_LT((fd - predicted).norm(), 1e-6 * (1 + fd.norm()))
+        << "fd " << fd.transpose() << "\nmodel " << predicted.transpose();
   }
 }
 
@@ -130,8 +130,8 @@ TEST_P(DynamicsTest, SensorReactionEqualsMomentumBalance) {
     for (int i = 0; i < arm_.n(); ++i) data_->ctrl[arm_.actuators[i]] = tau(i);
     mj_forward(m, data_.get());
     Wrench measured = MeasuredReaction(data_.get(), arm_);
-    Wrench independent = ReactionFromMomentum(m, scratch_.get(), arm_, data_->qpos, data_->qvel,
-                                              data_->qacc);
+    Wrench independent =
+        ReactionFromMomentum(m, scratch_.get(), arm_, data_->qpos, data_->qvel, data_->qacc);
     double scale = measured.force.norm() + measured.moment.norm();
     ASSERT_GT(scale, 1e-2);
     EXPECT_LT((measured.force - independent.force).norm(), 1e-6 * scale)

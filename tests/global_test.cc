@@ -13,11 +13,11 @@
 #include <tuple>
 #include <vector>
 
+#include "assembly/prepare_run.h"
 #include "core/bspline.h"
 #include "core/errors.h"
 #include "core/runner.h"
 #include "io/run_log.h"
-#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
 #include "tests/fixture.h"
@@ -45,7 +45,8 @@ Outcome RunExample(const std::string& example, const std::vector<std::string>& o
   out.max_path_err = stats.max_path_err();
   out.final_path_err = stats.ToJson()["final_path_err"];
   out.final_joint_speed = stats.final_joint_speed();
-  if (auto* global = dynamic_cast<GlobalPlanner*>(run->planner.get())) out.search = global->result();
+  if (auto* global = dynamic_cast<GlobalPlanner*>(run->planner.get()))
+    out.search = global->result();
   return out;
 }
 
@@ -78,12 +79,13 @@ TEST_P(GlobalAgainstLocalTest, NoLargerIntegralThanLocalPlanners) {
   EXPECT_NEAR(global.search.cost, global.cost_integral, 0.05 * global.cost_integral);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Examples, GlobalAgainstLocalTest,
-    ::testing::Combine(::testing::Range(1, 7), ::testing::Values("mounted", "floating")),
-    [](const auto& info) {
-      return "example" + std::to_string(std::get<0>(info.param)) + "_" + std::get<1>(info.param);
-    });
+INSTANTIATE_TEST_SUITE_P(Examples, GlobalAgainstLocalTest,
+                         ::testing::Combine(::testing::Range(1, 7),
+                                            ::testing::Values("mounted", "floating")),
+                         [](const auto& info) {
+                           return "example" + std::to_string(std::get<0>(info.param)) + "_" +
+                                  std::get<1>(info.param);
+                         });
 
 // ---- the small case in detail ------------------------------------------------------------------
 
@@ -127,7 +129,8 @@ TEST_F(GlobalTest, GradientMatchesTheObjective) {
     std::vector<double> yp = y, ym = y;
     yp[i] += h;
     ym[i] -= h;
-    double fd = (global->Objective(yp.data(), nullptr) - global->Objective(ym.data(), nullptr)) / (2 * h);
+    double fd =
+        (global->Objective(yp.data(), nullptr) - global->Objective(ym.data(), nullptr)) / (2 * h);
     worst = std::max(worst, std::abs(fd - grad[i]));
     scale = std::max(scale, std::abs(fd));
   }
@@ -163,8 +166,8 @@ TEST_F(GlobalTest, FreePathReachesTheEndPoseAtRest) {
   for (const std::string base : {"mounted", "floating"}) {
     // no hold: the last sample is the last tick of the maneuver, before any settling
     Outcome path = RunExample("example1", {"planner=global", "base=" + base});
-    Outcome free = RunExample("example1", {"planner=global", "base=" + base,
-                                           "planners.global.mode=\"free_path\""});
+    Outcome free = RunExample(
+        "example1", {"planner=global", "base=" + base, "planners.global.mode=\"free_path\""});
     ASSERT_TRUE(free.result.ok) << free.result.reason;
     ASSERT_TRUE(path.result.ok) << path.result.reason;
     // the path really left the straight line, and came back to its end
@@ -204,9 +207,9 @@ TEST_F(GlobalTest, AlgorithmsAgree) {
   ASSERT_TRUE(lbfgs.result.ok) << lbfgs.result.reason;
   for (const char* algorithm : {"LD_SLSQP", "LD_MMA", "LD_TNEWTON_PRECOND_RESTART", "LN_BOBYQA",
                                 "LN_NEWUOA_BOUND", "LN_SBPLX"}) {
-    Outcome other = RunExample("example1", {"planner=global", "planners.global.max_evals=20000",
-                                            std::string("planners.global.algorithm=\"") +
-                                                algorithm + "\""});
+    Outcome other =
+        RunExample("example1", {"planner=global", "planners.global.max_evals=20000",
+                                std::string("planners.global.algorithm=\"") + algorithm + "\""});
     ASSERT_TRUE(other.result.ok) << other.result.reason;
     EXPECT_NEAR(other.search.cost, lbfgs.search.cost, 2e-3 * lbfgs.search.cost) << algorithm;
   }
@@ -257,7 +260,8 @@ TEST_F(GlobalTest, SettingsAreStrict) {
   }
 }
 
-// ---- building blocks -----------------------------------------------------------------------------
+// ---- building blocks
+// -----------------------------------------------------------------------------
 
 TEST(UniformBSplineTest, PartitionOfUnityDerivativesAndEnds) {
   const double T = 1.7;

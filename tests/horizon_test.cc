@@ -11,10 +11,10 @@
 #include <tuple>
 #include <vector>
 
+#include "assembly/prepare_run.h"
 #include "core/errors.h"
 #include "core/runner.h"
 #include "io/run_log.h"
-#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 

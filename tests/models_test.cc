@@ -56,9 +56,8 @@ ArmSpec SpecFor(Arm arm) {
   ArmSpec spec;
   if (arm == Arm::kSpatial7) {
     spec.links = {kStandardLink, kStandardLink, kHandLink};
-    spec.hinges = {{"j1", 1, kZ, 0.0},  {"j2", 1, kY, 0.0}, {"j3", 1, kX, 0.01},
-                   {"j4", 2, kY, 0.0},  {"j5", 3, kY, 0.0}, {"j6", 3, kZ, 0.0},
-                   {"j7", 3, kX, 0.01}};
+    spec.hinges = {{"j1", 1, kZ, 0.0}, {"j2", 1, kY, 0.0}, {"j3", 1, kX, 0.01}, {"j4", 2, kY, 0.0},
+                   {"j5", 3, kY, 0.0}, {"j6", 3, kZ, 0.0}, {"j7", 3, kX, 0.01}};
     spec.planar = false;
     spec.joint1 = {0, 0, 0};
     return spec;
@@ -328,8 +327,8 @@ TEST_P(ModelTest, InertialParametersMatchPaperTable) {
   mj_forward(m, data_.get());
   double reach = 0;
   for (const LinkSpec& link : spec_.links) reach += link.length;
-  ExpectVec3(data_->site_xpos + 3 * ee,
-             {spec_.joint1[0] + reach, spec_.joint1[1], spec_.joint1[2]}, "ee world pos");
+  ExpectVec3(data_->site_xpos + 3 * ee, {spec_.joint1[0] + reach, spec_.joint1[1], spec_.joint1[2]},
+             "ee world pos");
 }
 
 TEST_P(ModelTest, MountSensorsSitAtJointOne) {
@@ -421,8 +420,7 @@ TEST_P(SpatialModelTest, MountReadingsDependOnIxx) {
 
 INSTANTIATE_TEST_SUITE_P(Models, ModelTest, ::testing::ValuesIn(AllCases()), CaseName);
 INSTANTIATE_TEST_SUITE_P(Models, PlanarModelTest, ::testing::ValuesIn(kPlanarCases), CaseName);
-INSTANTIATE_TEST_SUITE_P(Models, SpatialModelTest, ::testing::ValuesIn(kSpatialCases),
-                         CaseName);
+INSTANTIATE_TEST_SUITE_P(Models, SpatialModelTest, ::testing::ValuesIn(kSpatialCases), CaseName);
 
 }  // namespace
 }  // namespace basereact

@@ -13,9 +13,9 @@
 #include <tuple>
 #include <vector>
 
+#include "assembly/prepare_run.h"
 #include "core/redundancy.h"
 #include "core/rollout.h"
-#include "assembly/prepare_run.h"
 #include "core/runner.h"
 #include "io/scenario.h"
 #include "optim/finite_difference.h"
@@ -261,8 +261,8 @@ class ReactionObjectiveTest : public MujocoTest,
   void SetUp() override {
     MujocoTest::SetUp();
     auto [example, base] = GetParam();
-    run_ = PrepareRun(LoadScenario("example" + std::to_string(example),
-                                   {"planner=horizon", "base=" + base}));
+    run_ = PrepareRun(
+        LoadScenario("example" + std::to_string(example), {"planner=horizon", "base=" + base}));
     setup_ = run_->setup.planner;
     rollout_ = std::make_unique<KinematicRollout>(setup_);
     const RolloutPoint& p0 = rollout_->Evaluate(0, setup_.qpos0, setup_.qvel0);
@@ -335,8 +335,8 @@ TEST_P(ReactionObjectiveTest, JacobianMatchesItsNumericalTwin) {
   }
   EXPECT_LT((J - central).norm(), 1e-4 * central.norm()) << (J - central).norm();
   Eigen::VectorXd g = 2 * J.transpose() * r;
-  EXPECT_LT((g - gradient).norm(), 1e-4 * gradient.norm() + 1e-9) << g.transpose() << " vs "
-                                                                   << gradient.transpose();
+  EXPECT_LT((g - gradient).norm(), 1e-4 * gradient.norm() + 1e-9)
+      << g.transpose() << " vs " << gradient.transpose();
   EXPECT_GT(J.norm(), 0);  // the reaction depends on the redundant motion
 }
 

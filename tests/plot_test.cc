@@ -3,8 +3,8 @@
 #include "render/plot.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.h"
 #include "assembly/run_scenario.h"
+#include "core/errors.h"
 #include "io/scenario.h"
 #include "render/image.h"
 #include "tests/fixture.h"
@@ -32,7 +32,8 @@ namespace fs = std::filesystem;
 // A fresh directory under the temporary directory; its name has spaces, as user paths may.
 // Per process: ctest runs tests in parallel processes, each with its own tree.
 fs::path TempDir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / ("basereact plot test " + std::to_string(getpid())) / name;
+  fs::path dir =
+      fs::temp_directory_path() / ("basereact plot test " + std::to_string(getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -231,8 +232,7 @@ TEST_F(PlotTest, DecimatesLongLogsKeepingPeaks) {
   options.formats = {"png"};
   auto start = std::chrono::steady_clock::now();
   WritePlots({{dir, "long"}, {Example1Run("unoptimized"), ""}}, options);
-  double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(seconds, 20.0);
   ExpectFigurePng(options.out / "cost.png", options.width, options.height);
 
@@ -326,7 +326,8 @@ TEST_F(PlotTest, CutShortLastLineIsDroppedBadRowIsInputError) {
     WritePlots({{bad, "bad"}}, options);
     ADD_FAILURE() << "no InputError for a bad row";
   } catch (const InputError& e) {
-    const std::string expected = (bad / "log.csv").string() + ": line 4 has 37 cells, the header 36";
+    const std::string expected =
+        (bad / "log.csv").string() + ": line 4 has 37 cells, the header 36";
     EXPECT_TRUE(Contains(e.what(), expected)) << e.what();
   }
 }
@@ -371,8 +372,8 @@ TEST_F(PlotTest, GnuplotFailureCarriesItsStderr) {
     EXPECT_TRUE(Contains(e.what(), "gnuplot failed")) << e.what();
     EXPECT_TRUE(Contains(e.what(), "exit status 3")) << e.what();
     // the script path reached it as one argument, spaces and all
-    EXPECT_TRUE(Contains(e.what(), "\"" + (options.out / "cost.gp").string() +
-                                       "\" line 3: no such terminal"))
+    EXPECT_TRUE(Contains(e.what(),
+                         "\"" + (options.out / "cost.gp").string() + "\" line 3: no such terminal"))
         << e.what();
   }
 }

@@ -20,13 +20,13 @@
 #include <thread>
 #include <vector>
 
+#include "assembly/prepare_run.h"
+#include "assembly/run_scenario.h"
 #include "core/errors.h"
 #include "core/interrupt.h"
 #include "core/model.h"
 #include "io/log_reader.h"
 #include "io/run_log.h"
-#include "assembly/run_scenario.h"
-#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
 #include "tests/cli_util.h"
@@ -84,14 +84,18 @@ TEST(BadInputTest, EveryRowExitsWithTwoAndNamesTheCause) {
     return s.replace(at, from.size(), to);
   };
   // the models a user might bring
-  const fs::path malformed = ScenarioWithModel(
-      dir, "malformed", edited("<body name=\"link2\" pos=\"1 0 0\">", "<body name=\"link2\" pos=\"1 0 0\" mass=\"x\">"));
+  const fs::path malformed =
+      ScenarioWithModel(dir, "malformed",
+                        edited("<body name=\"link2\" pos=\"1 0 0\">",
+                               "<body name=\"link2\" pos=\"1 0 0\" mass=\"x\">"));
   const fs::path no_sensor = ScenarioWithModel(
-      dir, "no_sensor", std::regex_replace(model, std::regex("<force name=\"mount_force\"[^>]*>"), ""));
+      dir, "no_sensor",
+      std::regex_replace(model, std::regex("<force name=\"mount_force\"[^>]*>"), ""));
   const fs::path no_site = ScenarioWithModel(
       dir, "no_site", std::regex_replace(model, std::regex("<site name=\"ee\"[^>]*>"), ""));
   const fs::path no_actuator = ScenarioWithModel(
-      dir, "no_actuator", std::regex_replace(model, std::regex("<actuator>[\\s\\S]*</actuator>"), ""));
+      dir, "no_actuator",
+      std::regex_replace(model, std::regex("<actuator>[\\s\\S]*</actuator>"), ""));
   const fs::path small_stack = ScenarioWithModel(
       dir, "small_stack", edited("<worldbody>", "<size nstack=\"100\"/><worldbody>"));
   std::ofstream(dir / "broken.toml") << "arm = [\n";
@@ -127,7 +131,8 @@ TEST(BadInputTest, EveryRowExitsWithTwoAndNamesTheCause) {
       // kinematics
       {"run example1 --set 'task.displacement=[2.0, 2.0, 0.0]'", "unreachable"},
       {"run example1 --set 'initial.q_deg=[0.0, 0.0, 0.0]'", "initial configuration is singular"},
-      {"run example1 --set 'task.displacement=[0.622, 0.6215, 0.0]'", "passes through a singularity"},
+      {"run example1 --set 'task.displacement=[0.622, 0.6215, 0.0]'",
+       "passes through a singularity"},
       // not-a-numbers
       {"run example1 --set task.linear_accel=nan", "must be a finite number, not nan"},
       {"run example1 --set task.linear_accel=inf", "must be a finite number, not inf"},
@@ -160,9 +165,7 @@ class FaultTest : public MujocoTest {
 // A MuJoCo error inside a guard returns there as a RunError; MuJoCo stays usable.
 TEST_F(FaultTest, MujocoErrorsReturnToTheGuard) {
   try {
-    MujocoGuarded("outer", [] {
-      MujocoGuarded("inner", [] { mju_error("inner failure"); });
-    });
+    MujocoGuarded("outer", [] { MujocoGuarded("inner", [] { mju_error("inner failure"); }); });
     ADD_FAILURE() << "no error";
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("MuJoCo error in inner: inner failure"), std::string::npos)
@@ -222,7 +225,8 @@ TEST_F(FaultTest, InstabilityFailsWithAReason) {
   EXPECT_EQ(o.interrupted, 0);
   nlohmann::json s = ReadJson(out / "summary.json");
   EXPECT_EQ(s["status"], "failed");
-  EXPECT_NE(s["reason"].get<std::string>().find("MuJoCo warning"), std::string::npos) << s["reason"];
+  EXPECT_NE(s["reason"].get<std::string>().find("MuJoCo warning"), std::string::npos)
+      << s["reason"];
   ExpectCompleteRows(out / "log.csv");
 }
 
@@ -233,7 +237,8 @@ TEST_F(FaultTest, OptimizerFailureFailsWithItsMessage) {
    public:
     GivingUp() : PseudoinversePlanner(PseudoinverseSettings{}) {}
     void Plan(const PlannerState& state, JointPlan* plan) override {
-      if (state.time >= 0.2) throw RunError("optimizer: NLopt failed (NLOPT_FAILURE) at every start");
+      if (state.time >= 0.2)
+        throw RunError("optimizer: NLopt failed (NLOPT_FAILURE) at every start");
       PseudoinversePlanner::Plan(state, plan);
     }
   } planner;
@@ -255,14 +260,16 @@ TEST_F(FaultTest, OptimizerFailureFailsWithItsMessage) {
 // A device that saturates ends the run when asked to (stop_on_saturation), with the reason.
 TEST_F(FaultTest, SaturationStopsWhenAsked) {
   const fs::path out = TempDir("saturation");
-  RunOutcome o = RunScenario(
-      LoadScenario("example1", {"planner=base-actuators", "planners.base-actuators.wheel_max_speed=5",
-                                "planners.base-actuators.on_saturation=\"stop\""}),
-      out);
+  RunOutcome o =
+      RunScenario(LoadScenario("example1", {"planner=base-actuators",
+                                            "planners.base-actuators.wheel_max_speed=5",
+                                            "planners.base-actuators.on_saturation=\"stop\""}),
+                  out);
   EXPECT_FALSE(o.ok);
   nlohmann::json s = ReadJson(out / "summary.json");
   EXPECT_EQ(s["status"], "failed");
-  EXPECT_NE(s["reason"].get<std::string>().find("device saturated"), std::string::npos) << s["reason"];
+  EXPECT_NE(s["reason"].get<std::string>().find("device saturated"), std::string::npos)
+      << s["reason"];
   ExpectCompleteRows(out / "log.csv");
 }
 
@@ -283,9 +290,11 @@ TEST_F(FaultTest, FullDiskFailsTheRun) {
 // The same scenario twice: byte-identical log.csv and convergence log, the same summary but for
 // its wall-clock fields.
 TEST_F(FaultTest, SameScenarioTwiceGivesIdenticalLogs) {
-  for (const std::vector<std::string>& o : std::vector<std::vector<std::string>>{
-           {"planner=global", "base=floating"}, {"planner=horizon"}, {"planner=local"},
-           {"planner=balancing-arm", "base=floating"}}) {
+  for (const std::vector<std::string>& o :
+       std::vector<std::vector<std::string>>{{"planner=global", "base=floating"},
+                                             {"planner=horizon"},
+                                             {"planner=local"},
+                                             {"planner=balancing-arm", "base=floating"}}) {
     const std::string scenario = o.front() == "planner=global" ? "example6" : "example3";
     const fs::path a = TempDir("twice_a"), b = TempDir("twice_b");
     RunOutcome ra = RunScenario(LoadScenario(scenario, o), a);
@@ -303,8 +312,8 @@ TEST_F(FaultTest, SameScenarioTwiceGivesIdenticalLogs) {
       }
     }
     nlohmann::json sa = ra.summary, sb = rb.summary;
-    for (const char* timing : {"wall_s", "plan_time_per_step_us", "plan_reset_ms", "sim_steps_per_s",
-                               "loop_steps_per_s"}) {
+    for (const char* timing : {"wall_s", "plan_time_per_step_us", "plan_reset_ms",
+                               "sim_steps_per_s", "loop_steps_per_s"}) {
       sa.erase(timing);
       sb.erase(timing);
     }
@@ -354,9 +363,9 @@ bool WaitFor(const fs::path& file, double seconds) {
 TEST(SignalTest, SigtermEndsARunWithCompleteOutputs) {
   const fs::path out = TempDir("sigterm_run");
   // a long hold after the maneuver: the run is still going when the signal comes
-  pid_t pid = Spawn({"run", "example1", "--planner", "rns", "--set", "sim.hold=600", "--out",
-                     out.string()},
-                    out.parent_path() / "basereact_reliability_sigterm_run.log");
+  pid_t pid =
+      Spawn({"run", "example1", "--planner", "rns", "--set", "sim.hold=600", "--out", out.string()},
+            out.parent_path() / "basereact_reliability_sigterm_run.log");
   ASSERT_TRUE(WaitFor(out / "log.csv", 30));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   kill(pid, SIGTERM);
@@ -371,10 +380,10 @@ TEST(SignalTest, SigtermEndsARunWithCompleteOutputs) {
 // running the finished runs again; a different bench is refused.
 TEST(SignalTest, InterruptedBenchResumes) {
   const fs::path out = TempDir("bench_resume");
-  const std::vector<std::string> args = {"bench", "example1", "example2", "--planners",
-                                         "unoptimized,pseudoinverse,rns", "--bases", "mounted",
-                                         "--jobs", "1", "--no-figures", "--set", "sim.hold=3",
-                                         "--out", out.string()};
+  const std::vector<std::string> args = {
+      "bench",   "example1",   "example2", "--planners", "unoptimized,pseudoinverse,rns",
+      "--bases", "mounted",    "--jobs",   "1",          "--no-figures",
+      "--set",   "sim.hold=3", "--out",    out.string()};
   const fs::path log = out.parent_path() / "basereact_reliability_bench.log";
   pid_t pid = Spawn(args, log);
   // after the first run finished
@@ -384,9 +393,9 @@ TEST(SignalTest, InterruptedBenchResumes) {
   ASSERT_TRUE(fs::exists(out / "results.csv"));
   std::vector<std::string> finished;
   const std::string csv = ReadText(out / "results.csv");
-  for (const char* name : {"example1-unoptimized-mounted", "example1-pseudoinverse-mounted",
-                           "example1-rns-mounted", "example2-unoptimized-mounted",
-                           "example2-pseudoinverse-mounted", "example2-rns-mounted"}) {
+  for (const char* name :
+       {"example1-unoptimized-mounted", "example1-pseudoinverse-mounted", "example1-rns-mounted",
+        "example2-unoptimized-mounted", "example2-pseudoinverse-mounted", "example2-rns-mounted"}) {
     const fs::path summary = out / "runs" / name / "summary.json";
     if (fs::exists(summary) && ReadJson(summary)["status"] == "ok") finished.push_back(name);
   }
@@ -394,7 +403,8 @@ TEST(SignalTest, InterruptedBenchResumes) {
   ASSERT_LT(finished.size(), 6u) << "the bench finished before the signal";
   EXPECT_NE(csv.find("interrupted"), std::string::npos);
   std::vector<fs::file_time_type> stamps;
-  for (const std::string& name : finished) stamps.push_back(fs::last_write_time(out / "runs" / name / "log.csv"));
+  for (const std::string& name : finished)
+    stamps.push_back(fs::last_write_time(out / "runs" / name / "log.csv"));
 
   // resume
   std::vector<std::string> resume = args;
@@ -403,9 +413,11 @@ TEST(SignalTest, InterruptedBenchResumes) {
   for (const std::string& a : resume) command += " '" + a + "'";
   CliResult r = RunCli(command);
   EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find(std::to_string(finished.size()) + " runs reused"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(std::to_string(finished.size()) + " runs reused"), std::string::npos)
+      << r.output;
   for (size_t i = 0; i < finished.size(); ++i) {
-    EXPECT_EQ(fs::last_write_time(out / "runs" / finished[i] / "log.csv"), stamps[i]) << finished[i];
+    EXPECT_EQ(fs::last_write_time(out / "runs" / finished[i] / "log.csv"), stamps[i])
+        << finished[i];
   }
   const std::string done = ReadText(out / "results.csv");
   EXPECT_EQ(std::count(done.begin(), done.end(), '\n'), 7);  // header and 6 runs

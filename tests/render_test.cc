@@ -13,15 +13,15 @@
 
 #include <fmt/format.h>
 
+#include "assembly/run_scenario.h"
 #include "core/errors.h"
 #include "core/model.h"
 #include "fixture.h"
-#include "assembly/run_scenario.h"
 #include "io/scenario.h"
 #include "render/frames.h"
 #include "render/offscreen.h"
-#include "sys/process.h"
 #include "render/timelapse.h"
+#include "sys/process.h"
 
 namespace basereact {
 namespace {
@@ -56,7 +56,8 @@ size_t DistinctColours(const Image& image) {
 
 // The geom id seen at the pixel of `p`, or within one pixel of it (a capsule's axis may fall on
 // a pixel edge); -2 when `p` projects outside the image.
-int GeomAt(const SceneRenderer& r, const std::vector<int>& ids, const Eigen::Vector3d& p, int want) {
+int GeomAt(const SceneRenderer& r, const std::vector<int>& ids, const Eigen::Vector3d& p,
+           int want) {
   PixelPoint px = r.Project(p);
   if (!px.visible) return -2;
   int seen = -1;
@@ -94,7 +95,8 @@ TEST_P(ModelRenderTest, ArmAppearsWhereProjected) {
   ASSERT_GE(link1, 0);
   for (int j = 0; j < m->njnt; ++j) {
     const std::string name = ObjectName(m.get(), mjOBJ_JOINT, j);
-    if (name.size() >= 2 && name[0] == 'j' && std::isdigit(name[1])) d->qpos[m->jnt_qposadr[j]] = 0.4;
+    if (name.size() >= 2 && name[0] == 'j' && std::isdigit(name[1]))
+      d->qpos[m->jnt_qposadr[j]] = 0.4;
   }
   mj_forward(m.get(), d.get());
 
@@ -196,7 +198,8 @@ TEST_F(RenderTest, FramesDuringRunMatchFramesFromLog) {
   EXPECT_EQ(recorder.frames(), expected) << "last t " << last_t;
   EXPECT_FALSE(fs::exists(dir / "frames" / "999999.png"));
   int files = 0;
-  for (const auto& e : fs::directory_iterator(dir / "frames")) files += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(dir / "frames"))
+    files += e.path().extension() == ".png";
   EXPECT_EQ(files, expected);
   Image first = ReadPng(dir / "frames" / "000000.png");
   Image middle = ReadPng(dir / "frames" / fmt::format("{:06d}.png", expected / 2));
@@ -256,7 +259,8 @@ class TimelapseMovingPartsTest : public MujocoTest,
 TEST_P(TimelapseMovingPartsTest, EveryMovingGeomVisible) {
   const MovingPartsCase& c = GetParam();
   fs::path dir = TempDir("parts_" + c.scenario + c.planner + c.base);
-  ASSERT_TRUE(RunScenario(LoadScenario(c.scenario, {"planner=" + c.planner, "base=" + c.base}), dir).ok);
+  ASSERT_TRUE(
+      RunScenario(LoadScenario(c.scenario, {"planner=" + c.planner, "base=" + c.base}), dir).ok);
   RunReplay run = RunReplay::Load(dir);
   TimelapseOptions o;
   o.width = 800;
@@ -279,17 +283,18 @@ TEST_P(TimelapseMovingPartsTest, EveryMovingGeomVisible) {
   EXPECT_GE(moving, 3);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Compensated, TimelapseMovingPartsTest,
-    ::testing::Values(MovingPartsCase{"example1", "base-actuators", "mounted"},
-                      MovingPartsCase{"example6", "base-actuators", "floating"},
-                      MovingPartsCase{"example2", "balancing-arm", "mounted"},
-                      MovingPartsCase{"example6", "balancing-arm", "mounted"}),
-    [](const ::testing::TestParamInfo<MovingPartsCase>& info) {
-      std::string name = info.param.scenario + "_" + info.param.planner + "_" + info.param.base;
-      std::replace(name.begin(), name.end(), '-', '_');
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Compensated, TimelapseMovingPartsTest,
+                         ::testing::Values(MovingPartsCase{"example1", "base-actuators", "mounted"},
+                                           MovingPartsCase{"example6", "base-actuators",
+                                                           "floating"},
+                                           MovingPartsCase{"example2", "balancing-arm", "mounted"},
+                                           MovingPartsCase{"example6", "balancing-arm", "mounted"}),
+                         [](const ::testing::TestParamInfo<MovingPartsCase>& info) {
+                           std::string name = info.param.scenario + "_" + info.param.planner + "_" +
+                                              info.param.base;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 // Above the tick rate (2000 frames/s at 1 ms) frame k still shows t = k / fps: samples repeat.
 TEST_F(RenderTest, FramesAboveTheTickRate) {
@@ -300,7 +305,8 @@ TEST_F(RenderTest, FramesAboveTheTickRate) {
   o.height = 24;
   o.show_path = false;
   FrameRecorder recorder(dir / "frames", o);
-  RunOutcome outcome = RunScenario(LoadScenario("example1", {"planner=unoptimized"}), dir / "run", {&recorder});
+  RunOutcome outcome =
+      RunScenario(LoadScenario("example1", {"planner=unoptimized"}), dir / "run", {&recorder});
   ASSERT_TRUE(outcome.ok) << outcome.reason;
   const double last_t = RunReplay::Load(dir / "run").log().rows.back()[0];
   EXPECT_EQ(recorder.frames(), static_cast<int>(std::floor(last_t * o.fps + 0.5 + 1e-9)) + 1);

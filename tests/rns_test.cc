@@ -5,9 +5,9 @@
 #include <iostream>
 #include <string>
 
+#include "assembly/prepare_run.h"
 #include "core/runner.h"
 #include "io/run_log.h"
-#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 

@@ -9,11 +9,11 @@
 #include <tuple>
 #include <vector>
 
+#include "assembly/prepare_run.h"
 #include "core/compensator.h"
 #include "core/reaction.h"
 #include "core/rollout.h"
 #include "core/runner.h"
-#include "assembly/prepare_run.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
@@ -35,9 +35,8 @@ class Recorder : public RunObserver {
     Wrench w = ReactionFromMomentum(m, scratch_.get(), run_->arm, d->qpos, d->qvel, d->qacc);
     double scale = s.reaction.force.norm() + s.reaction.moment.norm();
     peak_scale = std::max(peak_scale, scale);
-    max_reaction_mismatch = std::max(
-        {max_reaction_mismatch, (w.force - s.reaction.force).norm(),
-         (w.moment - s.reaction.moment).norm()});
+    max_reaction_mismatch = std::max({max_reaction_mismatch, (w.force - s.reaction.force).norm(),
+                                      (w.moment - s.reaction.moment).norm()});
     // total momentum of the robot (base and arm) about the world origin
     mju_copy(scratch_->qpos, d->qpos, m->nq);
     mju_copy(scratch_->qvel, d->qvel, m->nv);
@@ -52,9 +51,10 @@ class Recorder : public RunObserver {
     max_momentum = std::max({max_momentum, P.norm(), L.norm()});
     // arm momentum scale: link1 subtree
     int b = run_->arm.link1_body;
-    arm_momentum = std::max(arm_momentum, m->body_subtreemass[b] *
-                                              Eigen::Map<const Eigen::Vector3d>(
-                                                  scratch_->subtree_linvel + 3 * b).norm());
+    arm_momentum =
+        std::max(arm_momentum,
+                 m->body_subtreemass[b] *
+                     Eigen::Map<const Eigen::Vector3d>(scratch_->subtree_linvel + 3 * b).norm());
     if (s.step_end > 0) ++step_ends;
     last_t = s.t;
   }
@@ -140,7 +140,8 @@ INSTANTIATE_TEST_SUITE_P(Examples, PlannerRunTest, ::testing::ValuesIn(AllCases(
 TEST(MomentumTest, SmoothPlansConserveMomentumTightly) {
   for (const char* example : {"example1", "example3", "example5", "example6"}) {
     for (const char* planner : {"unoptimized", "pseudoinverse"}) {
-      auto run = PrepareRun(LoadScenario(example, {"base=floating", std::string("planner=") + planner}));
+      auto run =
+          PrepareRun(LoadScenario(example, {"base=floating", std::string("planner=") + planner}));
       Recorder recorder(run.get());
       ASSERT_TRUE(basereact::Run(run->setup, *run->planner, {&recorder}).ok);
       EXPECT_GT(recorder.arm_momentum, 0.1);
@@ -158,8 +159,8 @@ TEST(UnoptimizedTest, Example1HoldsJoint2) {
   ASSERT_FALSE(info.empty());
   EXPECT_EQ(info[0].second, "[2]");
 
-  auto held1 = PrepareRun(LoadScenario("example1", {"planner=unoptimized",
-                                                    "planners.unoptimized.held=[1]"}));
+  auto held1 = PrepareRun(
+      LoadScenario("example1", {"planner=unoptimized", "planners.unoptimized.held=[1]"}));
   SummaryStats stats;
   RunResult result = basereact::Run(held1->setup, *held1->planner, {&stats});
   EXPECT_TRUE(!result.ok || stats.max_path_err() > 1e-3)
@@ -210,7 +211,10 @@ TEST(CustomPlannerTest, PlugsIntoRunLoop) {
 // A planner whose law blows up fails the run with a reason instead of crashing or going on.
 class DivergingPlanner : public Planner {
  public:
-  void Reset(const PlannerSetup& setup) override { n_ = setup.arm->n(); dt_ = setup.sim_dt; }
+  void Reset(const PlannerSetup& setup) override {
+    n_ = setup.arm->n();
+    dt_ = setup.sim_dt;
+  }
   void Plan(const PlannerState& state, JointPlan* plan) override {
     plan->Reset(state.time, dt_, n_);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(n_), a = Eigen::VectorXd::Constant(n_, 1e300);

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <string>
 
+#include "assembly/prepare_run.h"
 #include "core/errors.h"
 #include "core/rotation.h"
-#include "assembly/prepare_run.h"
 #include "io/scenario.h"
 #include "tests/fixture.h"
 
@@ -68,7 +68,8 @@ TEST(ScenarioTest, Example4KeepsOrientation) {
 TEST(ScenarioTest, Example6InverseKinematicsAndLimits) {
   auto run = PrepareRun(LoadScenario("example6"));
   EXPECT_LT(run->ik_error, 1e-10);
-  const double documented[7] = {56.14, -118.65, 5.76, 122.99, 26.30, -15.52, -14.89};  // docs/scenarios.md
+  const double documented[7] = {56.14, -118.65, 5.76,  122.99,
+                                26.30, -15.52,  -14.89};  // docs/scenarios.md
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(run->q0(i) * 180 / M_PI, documented[i], 0.01) << i;
   const mjModel* m = run->model.get();
   DataPtr d = MakeData(m);
@@ -101,12 +102,14 @@ TEST(ScenarioTest, OverridesApply) {
 TEST(ScenarioTest, StrictKeys) {
   EXPECT_NE(Message("example1", {"plan.stepz=3"}).find("unknown key 'stepz'"), std::string::npos);
   EXPECT_NE(Message("example1", {"colour=red"}).find("unknown key 'colour'"), std::string::npos);
-  EXPECT_NE(Message("example1", {"plan.steps=many"}).find("expected an integer"), std::string::npos);
+  EXPECT_NE(Message("example1", {"plan.steps=many"}).find("expected an integer"),
+            std::string::npos);
   EXPECT_NE(Message("example1", {"planners.pseudoinverse.gain=1"}).find("unknown key 'gain'"),
             std::string::npos);
   EXPECT_NE(Message("example1", {"planners.magic.x=1"}).find("unknown planner 'magic'"),
             std::string::npos);
-  EXPECT_NE(Message("example1", {"planner=magic"}).find("unknown planner 'magic'"), std::string::npos);
+  EXPECT_NE(Message("example1", {"planner=magic"}).find("unknown planner 'magic'"),
+            std::string::npos);
   EXPECT_NE(Message("example1", {"base=orbit"}).find("mounted or floating"), std::string::npos);
   EXPECT_NE(Message("example1", {"initial.q_deg=[1, 2]"}).find("needs 3 joint angles"),
             std::string::npos);

@@ -1,8 +1,8 @@
 #include "planners/balancing_arm/balancing_arm.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 
 #include "core/errors.h"
@@ -37,8 +37,10 @@ Eigen::VectorXd BalancingArmCompensator::DefaultHome(int n) {
   } else if (n == 7) {
     home << 0, 30, 0, 90, 30, 0, 0;
   } else {
-    throw InputError(fmt::format("balancing-arm: no default home pose for a {}-joint counter-arm; "
-                                 "give home_deg", n));
+    throw InputError(
+        fmt::format("balancing-arm: no default home pose for a {}-joint counter-arm; "
+                    "give home_deg",
+                    n));
   }
   return home * kDeg;
 }
@@ -65,8 +67,10 @@ void BalancingArmCompensator::Reset(const CompensatorSetup& setup) {
   }
   for (int i = 0; i < arm.n_aux(); ++i) {
     const int j = arm.aux_joints[i];
-    if (m->jnt_limited[j] && (home_(i) < m->jnt_range[2 * j] || home_(i) > m->jnt_range[2 * j + 1])) {
-      throw InputError("balancing-arm: home pose of '" + arm.aux_names[i] + "' is outside its range");
+    if (m->jnt_limited[j] &&
+        (home_(i) < m->jnt_range[2 * j] || home_(i) > m->jnt_range[2 * j + 1])) {
+      throw InputError("balancing-arm: home pose of '" + arm.aux_names[i] +
+                       "' is outside its range");
     }
   }
   CancellationSettings cancel = settings_.common.cancel;

@@ -29,17 +29,18 @@ namespace basereact {
 
 struct BalancingArmSettings {
   CompensatedSettings common;
-  std::vector<double> home_deg;  // ARM2's home pose (deg); empty: the default for its joints
-  double home_weight = 1e-4;     // relative weight of the return to home
+  std::vector<double> home_deg;     // ARM2's home pose (deg); empty: the default for its joints
+  double home_weight = 1e-4;        // relative weight of the return to home
   double home_kp = 4, home_kd = 4;  // 1/s^2, 1/s
-  double limit_margin = 0.05;    // rad
+  double limit_margin = 0.05;       // rad
 
   static const SettingsDeclaration<BalancingArmSettings>& Declaration();
 };
 
 class BalancingArmCompensator : public Compensator {
  public:
-  explicit BalancingArmCompensator(BalancingArmSettings settings) : settings_(std::move(settings)) {}
+  explicit BalancingArmCompensator(BalancingArmSettings settings)
+      : settings_(std::move(settings)) {}
 
   // The default home pose for a counter-arm of n joints (rad): planar 3, spatial 7.
   static Eigen::VectorXd DefaultHome(int n);

@@ -1,8 +1,8 @@
 #include "planners/base_actuators/base_actuators.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 
 #include "core/errors.h"
@@ -38,12 +38,14 @@ void BaseActuatorsCompensator::Reset(const CompensatorSetup& setup) {
   const mjModel* m = setup.model;
   const ArmIndex& arm = *setup.arm;
   if (settings_.devices == BaseDevices::kMomentum && (arm.n_aux() == 0 || !arm.thrusters.empty())) {
-    throw InputError("base-actuators (devices = momentum) needs a model with wheels and proof "
-                     "masses and no thrusters (models/*_devices.xml)");
+    throw InputError(
+        "base-actuators (devices = momentum) needs a model with wheels and proof "
+        "masses and no thrusters (models/*_devices.xml)");
   }
   if (settings_.devices == BaseDevices::kThrusters && (arm.thrusters.empty() || arm.n_aux() != 0)) {
-    throw InputError("base-actuators (devices = thrusters) needs a model with thrusters only "
-                     "(models/*_floating_thrusters.xml)");
+    throw InputError(
+        "base-actuators (devices = thrusters) needs a model with thrusters only "
+        "(models/*_floating_thrusters.xml)");
   }
   canceller_.Reset(setup, settings_.common.cancel);
 

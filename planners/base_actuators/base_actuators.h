@@ -45,7 +45,8 @@ struct BaseActuatorsSettings {
 
 class BaseActuatorsCompensator : public Compensator {
  public:
-  explicit BaseActuatorsCompensator(BaseActuatorsSettings settings) : settings_(std::move(settings)) {}
+  explicit BaseActuatorsCompensator(BaseActuatorsSettings settings)
+      : settings_(std::move(settings)) {}
 
   void Reset(const CompensatorSetup& setup) override;
   Eigen::VectorXd InitialAux() const override;

@@ -114,7 +114,7 @@ struct GlobalPlanner::Problem {
   int ticks = 0;        // coarse ticks over [0, T]
   int nb = 0;           // basis functions
   int nr = 0, rows = 0;
-  int first = 2;  // fixed coefficients at each end of the velocity splines
+  int first = 2;                          // fixed coefficients at each end of the velocity splines
   int per_joint = 0, per_row = 0, n = 0;  // variables: per redundant joint, per free row, all
   std::vector<int> free_rows;             // task rows (0..rows-1) whose reference is offset
   optim::RolloutGrid grid;                // the coarse knots as the objective sees them
@@ -135,8 +135,7 @@ void GlobalPlanner::Reset(const PlannerSetup& setup) {
   rollout_ = std::make_unique<KinematicRollout>(setup_);
   task_rows_ = TaskRows(setup_.task);
   const RolloutPoint& p0 = rollout_->Evaluate(0, setup_.qpos0, setup_.qvel0);
-  partition_ =
-      StartPartition(setup_, p0.task.A, settings_.redundant, "global", &partition_choice_);
+  partition_ = StartPartition(setup_, p0.task.A, settings_.redundant, "global", &partition_choice_);
   objective_ = std::make_unique<optim::ReactionObjective>(
       setup_, rollout_.get(), static_cast<int>(partition_.redundant.size()),
       settings_.accel_weight);
@@ -283,8 +282,8 @@ Eigen::VectorXd GlobalPlanner::WarmStart() {
     Eigen::VectorXd target(pb.ticks + 1);
     for (int k = 0; k <= pb.ticks; ++k) {
       int tick = std::clamp(static_cast<int>(std::lround(k * pb.d / setup_.sim_dt)), 0, last);
-      target(k) = qd(partition_.redundant[j], tick) -
-                  pb.qd_r0(j) * pb.V.col(k).head(pb.first).sum();
+      target(k) =
+          qd(partition_.redundant[j], tick) - pb.qd_r0(j) * pb.V.col(k).head(pb.first).sum();
     }
     x.segment(j * pb.per_joint, pb.per_joint) = qr.solve(target);
   }
@@ -327,8 +326,8 @@ int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::Matri
   solver_ = &solver;
   std::vector<double> y(active, 0.0);
   double fmin = 0;
-  int status = solver.Minimize([this](const double* yp, double* g) { return Objective(yp, g); },
-                               &y, &fmin);
+  int status =
+      solver.Minimize([this](const double* yp, double* g) { return Objective(yp, g); }, &y, &fmin);
   solver_ = nullptr;
   start_gradient_.resize(0);
   // the budget (counted in rollouts, not NLopt calls) reads as NLopt's own limit
@@ -397,8 +396,7 @@ double GlobalPlanner::ChooseStart(Eigen::VectorXd* r) {
   return result_.start_cost;
 }
 
-int GlobalPlanner::RunStages(Eigen::VectorXd* x, double* f, Eigen::VectorXd* r,
-                             Eigen::MatrixXd J) {
+int GlobalPlanner::RunStages(Eigen::VectorXd* x, double* f, Eigen::VectorXd* r, Eigen::MatrixXd J) {
   // free path: the redundant motion alone first, then everything from there (the path-specified
   // optimum is a point of the free-path problem, so the second stage can only improve on it)
   const Problem& pb = *problem_;
@@ -421,8 +419,8 @@ int GlobalPlanner::RunStages(Eigen::VectorXd* x, double* f, Eigen::VectorXd* r,
 
 void GlobalPlanner::Solve(const PlannerState& state) {
   if (state.time > 1e-9) {
-    throw RunError(fmt::format("global: the first plan must start the maneuver (t = 0), not {}",
-                               state.time));
+    throw RunError(
+        fmt::format("global: the first plan must start the maneuver (t = 0), not {}", state.time));
   }
   observer_.Begin(setup_.on_iteration, 0);
   evals_ = 0;
@@ -477,13 +475,13 @@ void GlobalPlanner::Plan(const PlannerState& state, JointPlan* plan) {
       [&](const RolloutPoint& p) {
         const UniformBSpline& s = pb.spline;
         Eigen::VectorXd qdd_r, delta;
-        Eigen::VectorXd qdd = SplineAccelerations(p, Cr_, Cd_, s.Basis(p.t), s.Basis(p.t, 1),
-                                                  s.Basis(p.t + dt, 1), s.Basis(p.t + dt), dt,
-                                                  &qdd_r, &delta);
+        Eigen::VectorXd qdd =
+            SplineAccelerations(p, Cr_, Cd_, s.Basis(p.t), s.Basis(p.t, 1), s.Basis(p.t + dt, 1),
+                                s.Basis(p.t + dt), dt, &qdd_r, &delta);
         if (!qdd.allFinite()) {
           throw RunError(fmt::format(
-              "global: non-finite accelerations at t = {} (A_n singular? redundant joints {})",
-              p.t, OneBased(partition_.redundant)));
+              "global: non-finite accelerations at t = {} (A_n singular? redundant joints {})", p.t,
+              OneBased(partition_.redundant)));
         }
         return qdd;
       },
@@ -529,22 +527,24 @@ std::vector<std::pair<std::string, std::string>> GlobalPlanner::Info() const {
   };
   if (solved_) {
     info.insert(info.end(), {
-        {"variables", std::to_string(result_.variables)},
-        {"start", result_.start},
-        {"warm_start_cost", std::isnan(result_.warm_cost) ? "-" : number(result_.warm_cost)},
-        {"converged", result_.status == optim::kNloptFtolReached ||
-                                  result_.status == optim::kNloptXtolReached
-                          ? "true" : "false"},
-        {"start_cost", number(result_.start_cost)},
-        {"predicted_cost", number(result_.cost)},
-        {"nlopt_status", std::to_string(result_.status)},
-        {"iterations", std::to_string(result_.iterations)},
-        {"evals", std::to_string(result_.evals)},
-        {"search_s", number(result_.search_s)},
-        {"warm_start_s", number(result_.warm_s)},
-        {"start_gradient_norm", number(result_.start_gradient_norm)},
-        {"gradient_norm", number(result_.gradient_norm)},
-    });
+                                {"variables", std::to_string(result_.variables)},
+                                {"start", result_.start},
+                                {"warm_start_cost",
+                                 std::isnan(result_.warm_cost) ? "-" : number(result_.warm_cost)},
+                                {"converged", result_.status == optim::kNloptFtolReached ||
+                                                      result_.status == optim::kNloptXtolReached
+                                                  ? "true"
+                                                  : "false"},
+                                {"start_cost", number(result_.start_cost)},
+                                {"predicted_cost", number(result_.cost)},
+                                {"nlopt_status", std::to_string(result_.status)},
+                                {"iterations", std::to_string(result_.iterations)},
+                                {"evals", std::to_string(result_.evals)},
+                                {"search_s", number(result_.search_s)},
+                                {"warm_start_s", number(result_.warm_s)},
+                                {"start_gradient_norm", number(result_.start_gradient_norm)},
+                                {"gradient_norm", number(result_.gradient_norm)},
+                            });
     if (!result_.warm_failure.empty()) info.push_back({"warm_start_failure", result_.warm_failure});
   }
   return info;

@@ -108,20 +108,20 @@ enum class GlobalContinuity { kVelocity, kAcceleration };  // also qdd_r = 0 at 
 
 struct GlobalSettings {
   GlobalMode mode = GlobalMode::kPath;
-  int intervals = 8;                 // S: B-spline intervals over the maneuver
+  int intervals = 8;  // S: B-spline intervals over the maneuver
   GlobalContinuity continuity = GlobalContinuity::kVelocity;
-  int eval_ticks = 120;              // coarse rollout ticks over the maneuver for the cost
-  std::string warm_start = "rns";    // an arm planner's name, or "none" (rest)
-  std::any warm_settings;            // the warm-start planner's parsed settings (planners.h)
+  int eval_ticks = 120;            // coarse rollout ticks over the maneuver for the cost
+  std::string warm_start = "rns";  // an arm planner's name, or "none" (rest)
+  std::any warm_settings;          // the warm-start planner's parsed settings (planners.h)
   std::string algorithm = "LD_LBFGS";
-  double initial_step = 0.1;         // derivative-free algorithms' first step (rad/s, m, rad)
-  bool scaling = true;               // scale the variables by the Gauss-Newton Hessian diagonal
-  bool free_orientation = true;      // free_path: offset the orientation rows too
-  int max_evals = 4000;              // cost rollouts for the whole search
+  double initial_step = 0.1;     // derivative-free algorithms' first step (rad/s, m, rad)
+  bool scaling = true;           // scale the variables by the Gauss-Newton Hessian diagonal
+  bool free_orientation = true;  // free_path: offset the orientation rows too
+  int max_evals = 4000;          // cost rollouts for the whole search
   double ftol_rel = 1e-9, xtol_rel = 1e-8;
-  double fd_step = 1e-6;             // forward-difference step, relative to max(1, |x_i|)
-  double accel_weight = 0;           // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
-  std::vector<int> redundant;        // 1-based joints; empty = BestPartition at the start
+  double fd_step = 1e-6;       // forward-difference step, relative to max(1, |x_i|)
+  double accel_weight = 0;     // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
+  std::vector<int> redundant;  // 1-based joints; empty = BestPartition at the start
 
   // The table `warm_settings` follows the declaration of the planner warm_start names.
   static const SettingsDeclaration<GlobalSettings>& Declaration();
@@ -141,18 +141,18 @@ class GlobalPlanner : public Planner {
   // After the first Plan: the search's outcome. Costs J in N^2 s (G integrated, plus the
   // accel_weight term); gradients |dJ/dx| in N^2 s per unit of the coefficients (rad/s, m, rad).
   struct Result {
-    int status = 0;              // NLopt result code (0: nothing to search)
+    int status = 0;  // NLopt result code (0: nothing to search)
     int variables = 0;
-    long evals = 0;              // cost rollouts of the search (start and warm-start fit included)
-    int iterations = 0;          // NLopt objective calls (line-search points included)
-    double search_s = 0;         // wall time of the whole first Plan (warm start included)
-    double warm_s = 0;           // ... of which predicting the warm-start planner
-    double start_cost = 0;       // J at the start point
-    double warm_cost = 0;        // J of the warm-start fit (NaN when not used or failed)
-    double cost = 0;             // J at the solution (predicted)
+    long evals = 0;         // cost rollouts of the search (start and warm-start fit included)
+    int iterations = 0;     // NLopt objective calls (line-search points included)
+    double search_s = 0;    // wall time of the whole first Plan (warm start included)
+    double warm_s = 0;      // ... of which predicting the warm-start planner
+    double start_cost = 0;  // J at the start point
+    double warm_cost = 0;   // J of the warm-start fit (NaN when not used or failed)
+    double cost = 0;        // J at the solution (predicted)
     double start_gradient_norm = 0, gradient_norm = 0;  // |dJ/dx| at start and solution
-    std::string start;           // "warm", "rest"
-    std::string warm_failure;    // why the warm start was not used, when it failed
+    std::string start;                                  // "warm", "rest"
+    std::string warm_failure;  // why the warm start was not used, when it failed
   };
   const Result& result() const { return result_; }
   const Partition& partition() const { return partition_; }
@@ -227,11 +227,11 @@ class GlobalPlanner : public Planner {
 
   // search bookkeeping
   Eigen::VectorXd x0_;
-  int active_ = 0;          // variables searched: x = x0_ + [y / scale_; 0]
+  int active_ = 0;  // variables searched: x = x0_ + [y / scale_; 0]
   bool budget_hit_ = false;
   double start_cost_ = 0;
   Eigen::VectorXd start_gradient_;  // dJ/dx at x0_ (known when a stage starts)
-  Eigen::VectorXd scale_;   // their scales
+  Eigen::VectorXd scale_;           // their scales
   Eigen::VectorXd best_y_;
   double best_cost_ = 0;
   long evals_ = 0;

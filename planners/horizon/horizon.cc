@@ -172,8 +172,7 @@ double HorizonPlanner::Cost(const Problem& problem, const double* z, Eigen::Vect
   return cost;
 }
 
-int HorizonPlanner::LeastSquares(const Problem& problem, const std::vector<double>& z,
-                                 int budget) {
+int HorizonPlanner::LeastSquares(const Problem& problem, const std::vector<double>& z, int budget) {
   // Levenberg-Marquardt on the residuals r(z) (cost = |r|^2), forward-difference Jacobian
   optim::LeastSquaresOptions options;
   options.max_evals = budget;

@@ -329,8 +329,8 @@ void LocalPlanner::Optimize() {
 
   // every outcome is a diagnostic; keep the best point seen, else the initial guess
   double minf = 0;
-  status_ = solver_->Minimize([this](const double* y, double* g) { return Objective(y, g); }, &x,
-                              &minf);
+  status_ =
+      solver_->Minimize([this](const double* y, double* g) { return Objective(y, g); }, &x, &minf);
   if (std::isfinite(best_cost_)) {
     R_ = Coefficients(best_x_.data());
     opt_cost_ = best_cost_;

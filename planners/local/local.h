@@ -108,14 +108,14 @@ enum class LocalContinuity { kVelocity, kAcceleration };
 enum class LocalCost { kEnd, kIntegral };
 
 struct LocalSettings {
-  std::string algorithm = "LD_LBFGS";   // LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
-  int shape_functions = 3;              // m >= 2
+  std::string algorithm = "LD_LBFGS";  // LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
+  int shape_functions = 3;             // m >= 2
   LocalContinuity continuity = LocalContinuity::kVelocity;  // acceleration needs m >= 3
-  LocalCost cost = LocalCost::kEnd;     // end (eq. 21) | integral
-  int eval_substeps = 4;                // coarse rollout ticks per step for the cost
-  double fd_step = 1e-4;                // forward-difference step, scaled by max(1, |x|)
-  double bound = 1e3;                   // |y| <= bound (rad/s^2, scaled variables)
-  double initial_step = 1;              // derivative-free algorithms' first step (rad/s^2)
+  LocalCost cost = LocalCost::kEnd;                         // end (eq. 21) | integral
+  int eval_substeps = 4;    // coarse rollout ticks per step for the cost
+  double fd_step = 1e-4;    // forward-difference step, scaled by max(1, |x|)
+  double bound = 1e3;       // |y| <= bound (rad/s^2, scaled variables)
+  double initial_step = 1;  // derivative-free algorithms' first step (rad/s^2)
   double xtol_rel = 1e-4, ftol_rel = 1e-10;
   int max_evals = 200;          // NLopt objective calls per step (NLopt's maxeval)
   double rechoose_ratio = 0.5;  // keep the partition while sigma >= ratio x best's
@@ -169,7 +169,7 @@ class LocalPlanner : public Planner {
   int m_ = 3, first_free_ = 1;              // shape functions; first variable column of R
   bool pinned_ = false, chosen_ = false, integral_ = false, accel_continuity_ = false;
   Partition partition_;
-  std::unique_ptr<optim::NloptSolver> solver_;          // one for the run (fixed dimension)
+  std::unique_ptr<optim::NloptSolver> solver_;           // one for the run (fixed dimension)
   std::unique_ptr<optim::ReactionObjective> objective_;  // the sensors' G at a point
 
   // the step being planned

@@ -54,8 +54,8 @@ Eigen::VectorXd PseudoinversePlanner::Law(const RolloutPoint& point) {
 
 void PseudoinversePlanner::Plan(const PlannerState& state, JointPlan* plan) {
   sigma_min_.Reset(state.time, setup_.sim_dt);
-  PlanToNextStep(setup_, rollout_.get(), state,
-                 [this](const RolloutPoint& p) { return Law(p); }, plan);
+  PlanToNextStep(
+      setup_, rollout_.get(), state, [this](const RolloutPoint& p) { return Law(p); }, plan);
 }
 
 std::vector<std::string> PseudoinversePlanner::DiagnosticNames() const { return {"sigma_min"}; }

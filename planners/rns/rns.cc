@@ -1,9 +1,9 @@
 #include "planners/rns/rns.h"
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
-#include <fmt/format.h>
 
 #include "core/errors.h"
 #include "core/reaction_model.h"
@@ -106,7 +106,8 @@ void RnsPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   // one tick, from the measured state
   plan->Reset(state.time, setup_.sim_dt, setup_.arm->n());
   Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
-  rollout_->Run(state.time, 1, [this](const RolloutPoint& p) { return Law(p); }, &qpos, &qvel, plan);
+  rollout_->Run(
+      state.time, 1, [this](const RolloutPoint& p) { return Law(p); }, &qpos, &qvel, plan);
 }
 
 std::vector<std::string> RnsPlanner::DiagnosticNames() const {

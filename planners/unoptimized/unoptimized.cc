@@ -1,11 +1,11 @@
 #include "planners/unoptimized/unoptimized.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "core/errors.h"
 #include "core/redundancy.h"
@@ -103,14 +103,15 @@ void UnoptimizedPlanner::Reset(const PlannerSetup& setup) {
 
 void UnoptimizedPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   sigma_min_.Reset(state.time, setup_.sim_dt);
-  PlanToNextStep(setup_, rollout_.get(), state,
-                 [this](const RolloutPoint& p) {
-                   double sigma;
-                   Eigen::VectorXd qdd = Law(p, solving_, &sigma);
-                   sigma_min_.Push(sigma);
-                   return qdd;
-                 },
-                 plan);
+  PlanToNextStep(
+      setup_, rollout_.get(), state,
+      [this](const RolloutPoint& p) {
+        double sigma;
+        Eigen::VectorXd qdd = Law(p, solving_, &sigma);
+        sigma_min_.Push(sigma);
+        return qdd;
+      },
+      plan);
 }
 
 std::vector<std::string> UnoptimizedPlanner::DiagnosticNames() const { return {"sigma_min"}; }

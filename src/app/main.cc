@@ -3,9 +3,9 @@
 //
 // Exit status: 0 success; 2 bad input (unknown scenario/planner/key, malformed MJCF or scenario);
 // 1 a run that started and failed (its partial log and a summary with the reason are kept).
-#include <algorithm>
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <algorithm>
 
 #include <filesystem>
 #include <iostream>
@@ -66,7 +66,6 @@ int ListSettings(const std::string& name, bool markdown) {
   return 0;
 }
 
-
 // `compare`: a thin front of `bench` (kept for the command lines that use it): the same
 // scenarios x bases x planners matrix, its defaults, no figures; writes OUT/results.{csv,md,json}.
 struct CompareArgs {
@@ -106,10 +105,9 @@ int RunCommand(const RunArgs& args) {
   VisualArgs visuals = args.visuals;
   visuals.quiet = args.quiet;
   Scenario scenario = LoadScenario(args.scenario, overrides);
-  fs::path out = args.out.empty()
-                     ? fs::path("runs") / fmt::format("{}-{}-{}", scenario.name, scenario.planner,
-                                                      scenario.base)
-                     : fs::path(args.out);
+  fs::path out = args.out.empty() ? fs::path("runs") / fmt::format("{}-{}-{}", scenario.name,
+                                                                   scenario.planner, scenario.base)
+                                  : fs::path(args.out);
   std::unique_ptr<PreparedRun> run = PrepareRun(scenario);
   CheckCamera(args.visuals, run->scenario.model);
   std::unique_ptr<FrameRecorder> frames = MakeFrameObserver(args.visuals, out);
@@ -193,8 +191,9 @@ CLI::App* AddPlotCommand(CLI::App* app, PlotArgs* args) {
 
 CLI::App* AddCompareCommand(CLI::App* app, CompareArgs* args) {
   CLI::App* compare = app->add_subcommand(
-      "compare", "bench's matrix under compare's defaults, no figures (a front of `bench`); "
-                 "writes OUT/results.{csv,md,json}");
+      "compare",
+      "bench's matrix under compare's defaults, no figures (a front of `bench`); "
+      "writes OUT/results.{csv,md,json}");
   compare->add_option("--scenarios", args->scenarios, "comma-separated scenarios")
       ->capture_default_str();
   compare->add_option("--planners", args->planners, "comma-separated planners")
@@ -244,8 +243,9 @@ CLI::App* AddReproduceCommand(CLI::App* app, ReproduceOptions* options) {
       ->allow_extra_args(false);
   reproduce->add_option("--jobs,-j", options->jobs, "runs at a time (0: the number of cores)")
       ->capture_default_str();
-  reproduce->add_option("--timeout", options->timeout,
-                        "wall seconds a run may take before it is killed (0: no limit)")
+  reproduce
+      ->add_option("--timeout", options->timeout,
+                   "wall seconds a run may take before it is killed (0: no limit)")
       ->capture_default_str();
   return reproduce;
 }

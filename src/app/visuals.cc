@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "core/errors.h"
-#include "io/params.h"
 #include "core/model.h"
+#include "io/params.h"
 #include "render/frames.h"
 #include "render/plot.h"
 #include "render/timelapse.h"
@@ -18,7 +18,6 @@ namespace basereact {
 namespace fs = std::filesystem;
 
 namespace {
-
 
 FrameOptions ToFrameOptions(const VisualArgs& args) {
   FrameOptions o;

@@ -17,7 +17,7 @@ namespace basereact {
 
 // What to draw, shared by `run` and `render`.
 struct VisualArgs {
-  bool frames = false;        // DIR/frames/NNNNNN.png
+  bool frames = false;  // DIR/frames/NNNNNN.png
   double fps = 30;
   std::string size = "640x480";
   std::string camera;         // empty: the model's first camera
@@ -25,8 +25,8 @@ struct VisualArgs {
   bool timelapse = false;     // DIR/timelapse.png
   int poses = 8;
   std::string timelapse_size = "1200x900";
-  bool plots = false;         // DIR/plots/{cost,reaction,ee_accel}.{png,svg}
-  bool quiet = false;         // print nothing but errors (run --quiet)
+  bool plots = false;  // DIR/plots/{cost,reaction,ee_accel}.{png,svg}
+  bool quiet = false;  // print nothing but errors (run --quiet)
 };
 
 // Adds the VisualArgs options to a subcommand.

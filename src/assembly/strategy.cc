@@ -19,8 +19,8 @@ std::any SettingsOf(const Scenario& s, const std::string& name, const std::any& 
 Strategy BuildStrategy(const Scenario& s) {
   Strategy strategy;
   if (s.compensated) {
-    CompensatedStrategy c = FindPlanner(s.planner).make_compensated(
-        SettingsOf(s, s.planner, s.strategy_settings));
+    CompensatedStrategy c =
+        FindPlanner(s.planner).make_compensated(SettingsOf(s, s.planner, s.strategy_settings));
     strategy.compensator = std::move(c.compensator);
     strategy.stop_on_saturation = c.common.stop_on_saturation;
   }

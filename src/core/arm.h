@@ -42,10 +42,10 @@ struct ArmIndex {
   // compensated models only (empty / -1 otherwise)
   std::vector<int> aux_joints, aux_qpos, aux_dofs, aux_actuators;  // model order
   std::vector<std::string> aux_names;
-  std::vector<int> thrusters;       // site actuators on the base
-  int arm_site = -1;                 // arm_mount on link1, at joint 1's origin (mounted)
+  std::vector<int> thrusters;                   // site actuators on the base
+  int arm_site = -1;                            // arm_mount on link1, at joint 1's origin (mounted)
   int arm_force_adr = -1, arm_torque_adr = -1;  // its sensors arm_force / arm_torque
-  int imu_site = -1;                 // base_com (floating)
+  int imu_site = -1;                            // base_com (floating)
   int imu_linacc_adr = -1, imu_angacc_adr = -1, imu_angvel_adr = -1;
 
   int n() const { return static_cast<int>(joints.size()); }

@@ -36,8 +36,7 @@ Eigen::VectorXd UniformBSpline::Basis(double t, int order) const {
   const Eigen::DenseIndex span = Spline1::Span(u, degree_, knots_);
   // derivatives with respect to u: row r holds the r-th derivative of the p + 1 functions
   // non-zero at u, N_{span-p} .. N_span
-  Spline1::BasisDerivativeType d =
-      Spline1::BasisFunctionDerivatives(u, order, degree_, knots_);
+  Spline1::BasisDerivativeType d = Spline1::BasisFunctionDerivatives(u, order, degree_, knots_);
   const double scale = std::pow(duration_, -order);
   for (int j = 0; j <= degree_; ++j) out(span - degree_ + j) = scale * d(order, j);
   return out;

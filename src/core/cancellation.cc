@@ -1,9 +1,9 @@
 #include "core/cancellation.h"
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/dynamics.h"
 #include "core/errors.h"

@@ -24,8 +24,8 @@ namespace basereact {
 
 // Everything fixed for a run, handed to Compensator::Reset.
 struct CompensatorSetup {
-  const mjModel* model = nullptr;  // the simulated model (read-only; the truth)
-  const ArmIndex* arm = nullptr;   // its index: arm joints, auxiliary joints, thrusters
+  const mjModel* model = nullptr;    // the simulated model (read-only; the truth)
+  const ArmIndex* arm = nullptr;     // its index: arm joints, auxiliary joints, thrusters
   double w_force = 1, w_moment = 1;  // W_F, W_M of eq. 4
   double dt = 0.001;                 // control tick (s)
 };

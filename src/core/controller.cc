@@ -12,8 +12,9 @@ TrackingController::TrackingController(const mjModel* m, const ArmIndex& arm, Tr
                                        Compensator* compensator)
     : model_(m), arm_(arm), gains_(gains), compensator_(compensator) {
   if (!compensator_ && arm.compensated()) {
-    throw InputError("the model has devices, thrusters or a second arm: it needs a compensated "
-                     "strategy (base-actuators, balancing-arm)");
+    throw InputError(
+        "the model has devices, thrusters or a second arm: it needs a compensated "
+        "strategy (base-actuators, balancing-arm)");
   }
   commanded_dofs_ = arm.dofs;
   commanded_dofs_.insert(commanded_dofs_.end(), arm.aux_dofs.begin(), arm.aux_dofs.end());
@@ -32,7 +33,8 @@ double TrackingController::Clip(int a, double u) {
   if (!model_->actuator_ctrllimited[a]) return u;
   double lo = model_->actuator_ctrlrange[2 * a], hi = model_->actuator_ctrlrange[2 * a + 1];
   if (u >= lo && u <= hi) return u;
-  if (saturation_.empty()) saturation_ = ObjectName(model_, mjOBJ_ACTUATOR, a) + " at its ctrlrange";
+  if (saturation_.empty())
+    saturation_ = ObjectName(model_, mjOBJ_ACTUATOR, a) + " at its ctrlrange";
   return std::clamp(u, lo, hi);
 }
 

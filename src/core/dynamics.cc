@@ -1,5 +1,5 @@
-#include "core/model.h"
 #include "core/dynamics.h"
+#include "core/model.h"
 
 #include <Eigen/Cholesky>
 

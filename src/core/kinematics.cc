@@ -1,5 +1,5 @@
-#include "core/model.h"
 #include "core/kinematics.h"
+#include "core/model.h"
 
 #include <Eigen/SVD>
 
@@ -19,10 +19,14 @@ std::optional<TaskSpace> ParseTaskSpace(const std::string& name) {
 
 std::vector<int> TaskRows(TaskSpace space) {
   switch (space) {
-    case TaskSpace::kPosition2d: return {0, 1};
-    case TaskSpace::kPose2d: return {0, 1, 5};
-    case TaskSpace::kPosition3d: return {0, 1, 2};
-    case TaskSpace::kPose3d: return {0, 1, 2, 3, 4, 5};
+    case TaskSpace::kPosition2d:
+      return {0, 1};
+    case TaskSpace::kPose2d:
+      return {0, 1, 5};
+    case TaskSpace::kPosition3d:
+      return {0, 1, 2};
+    case TaskSpace::kPose3d:
+      return {0, 1, 2, 3, 4, 5};
   }
   return {};
 }
@@ -31,8 +35,7 @@ bool HasOrientation(TaskSpace space) {
   return space == TaskSpace::kPose2d || space == TaskSpace::kPose3d;
 }
 
-void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p,
-                     Eigen::Matrix3d* R) {
+void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p, Eigen::Matrix3d* R) {
   *p = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.ee_site);
   *R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat +
                                                                       9 * arm.ee_site);
@@ -58,8 +61,7 @@ void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEff
   ee->drift << acc[3], acc[4], acc[5], acc[0], acc[1], acc[2];
 }
 
-Vector6d PoseError(const PoseSample& desired, const Eigen::Vector3d& p,
-                   const Eigen::Matrix3d& R) {
+Vector6d PoseError(const PoseSample& desired, const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
   Vector6d e;
   e.head<3>() = desired.p - p;
   e.tail<3>() = LogSO3(desired.R * R.transpose());

@@ -33,11 +33,11 @@ bool HasOrientation(TaskSpace space);
 
 // End-effector (site `ee`) quantities at the state in `d`; requires ComputePosVel.
 struct EndEffector {
-  Eigen::Vector3d p;        // position (m)
-  Eigen::Matrix3d R;        // orientation, world from site
-  Vector6d vel;             // [v; w] (m/s, rad/s)
-  Eigen::MatrixXd J;        // 6 x nv, [jacp; jacr]
-  Vector6d drift;           // [a; alpha] at qacc = 0, i.e. Jdot qdot
+  Eigen::Vector3d p;  // position (m)
+  Eigen::Matrix3d R;  // orientation, world from site
+  Vector6d vel;       // [v; w] (m/s, rad/s)
+  Eigen::MatrixXd J;  // 6 x nv, [jacp; jacr]
+  Vector6d drift;     // [a; alpha] at qacc = 0, i.e. Jdot qdot
 };
 
 // Fills `ee`. Computing the drift writes qacc = 0 and runs mj_rnePostConstraint on `d`, which
@@ -45,8 +45,7 @@ struct EndEffector {
 void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee);
 
 // End-effector position and orientation only (requires mj_kinematics or later on `d`).
-void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p,
-                     Eigen::Matrix3d* R);
+void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p, Eigen::Matrix3d* R);
 
 // Pose error e = [p_d - p; log(R_d R^T)] (world frame, m and rad).
 Vector6d PoseError(const PoseSample& desired, const Eigen::Vector3d& p, const Eigen::Matrix3d& R);
@@ -61,7 +60,6 @@ TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const Bas
                            const std::vector<int>& rows);
 
 }  // namespace basereact
-
 
 namespace basereact {
 
@@ -78,12 +76,12 @@ double SolveInverseKinematics(const mjModel* m, mjData* d, const ArmIndex& arm, 
 // by qpos; a floating base held where qpos puts it) and the smallest singular value of the task
 // matrix A_f (rows x free joints, m/rad or rad/rad) there. `d` is scratch.
 struct PathKinematics {
-  double start_sigma = 0;     // sigma_min of A_f at qpos itself
-  double min_sigma = 0;       // smallest sigma_min along the path (at the IK solutions)
-  double t_min_sigma = 0;     // where (s)
-  double max_error = 0;       // largest IK residual (m or rad, task norm)
-  double t_first_miss = -1;   // first instant whose residual exceeds `tolerance` (s), else -1
-  double first_miss = 0;      // its residual
+  double start_sigma = 0;    // sigma_min of A_f at qpos itself
+  double min_sigma = 0;      // smallest sigma_min along the path (at the IK solutions)
+  double t_min_sigma = 0;    // where (s)
+  double max_error = 0;      // largest IK residual (m or rad, task norm)
+  double t_first_miss = -1;  // first instant whose residual exceeds `tolerance` (s), else -1
+  double first_miss = 0;     // its residual
 };
 PathKinematics CheckPathKinematics(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    TaskSpace space, const CartesianPath& path,

@@ -33,8 +33,8 @@ void OnMujocoWarning(const char* msg) {
 }
 
 constexpr const char* kWarningNames[mjNWARNING] = {
-    "near-singular inertia matrix", "too many contacts",       "too many constraints",
-    "too many visual geoms",        "bad number in qpos",      "bad number in qvel",
+    "near-singular inertia matrix", "too many contacts",  "too many constraints",
+    "too many visual geoms",        "bad number in qpos", "bad number in qvel",
     "bad number in qacc",           "bad number in ctrl",
 };
 
@@ -53,7 +53,8 @@ ModelPtr LoadModel(const std::filesystem::path& path) {
   char error[1024] = "";
   mjModel* m = nullptr;
   try {
-    MujocoGuarded("mj_loadXML", [&] { m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error)); });
+    MujocoGuarded("mj_loadXML",
+                  [&] { m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error)); });
   } catch (const RunError& e) {
     throw InputError(path.string() + ": " + e.what());
   }

@@ -33,14 +33,14 @@ struct PathGains {
 // One iteration of an optimizing planner's search, reported through PlannerSetup::on_iteration
 // (the convergence log: cost against iterations and evaluations).
 struct PlannerIteration {
-  double plan_time = 0;    // the planning instant whose search this is (s)
-  int stage = 1;           // search stage (a planner may search in several, e.g. global free_path)
-  int iteration = 0;       // 0 = the starting point; then the optimizer's objective calls
-  long evals = 0;          // cost evaluations so far in this search (gradient ones included)
-  double cost = 0;         // objective at this point (the planner's units, e.g. N^2 s)
-  double best_cost = 0;    // lowest objective so far (monotone: the convergence curve)
+  double plan_time = 0;  // the planning instant whose search this is (s)
+  int stage = 1;         // search stage (a planner may search in several, e.g. global free_path)
+  int iteration = 0;     // 0 = the starting point; then the optimizer's objective calls
+  long evals = 0;        // cost evaluations so far in this search (gradient ones included)
+  double cost = 0;       // objective at this point (the planner's units, e.g. N^2 s)
+  double best_cost = 0;  // lowest objective so far (monotone: the convergence curve)
   double gradient_norm = 0;  // |dcost/dx| at this point (NaN when not computed)
-  double wall_s = 0;       // since the search began
+  double wall_s = 0;         // since the search began
 };
 
 // Everything fixed for a run, handed to Planner::Reset.
@@ -49,9 +49,9 @@ struct PlannerSetup {
   const ArmIndex* arm = nullptr;
   const CartesianPath* path = nullptr;
   TaskSpace task = TaskSpace::kPosition2d;
-  std::vector<bool> locked;  // per arm joint: held at its initial angle
-  double sim_dt = 0.001;     // control tick (s); plans are sampled on it
-  int plan_steps = 20;       // paper planner steps per maneuver
+  std::vector<bool> locked;          // per arm joint: held at its initial angle
+  double sim_dt = 0.001;             // control tick (s); plans are sampled on it
+  int plan_steps = 20;               // paper planner steps per maneuver
   double w_force = 1, w_moment = 1;  // W_F, W_M of eq. 4 (scalar weights)
   PathGains gains;
   Eigen::VectorXd qpos0, qvel0;  // initial state (nq, nv)

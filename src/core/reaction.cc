@@ -1,5 +1,5 @@
-#include "core/model.h"
 #include "core/reaction.h"
+#include "core/model.h"
 
 #include <vector>
 
@@ -65,8 +65,8 @@ Wrench MeasuredBaseReaction(const mjModel* m, const mjData* d, const ArmIndex& a
   if (arm.imu_site < 0) return MeasuredReaction(d, arm);
   const int b = arm.base_body;
   RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
-  Eigen::Matrix3d I = R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() *
-                      R.transpose();
+  Eigen::Matrix3d I =
+      R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
   Eigen::Map<const Eigen::Vector3d> a(d->sensordata + arm.imu_linacc_adr);
   Eigen::Map<const Eigen::Vector3d> alpha(d->sensordata + arm.imu_angacc_adr);
   Eigen::Map<const Eigen::Vector3d> w(d->sensordata + arm.imu_angvel_adr);

@@ -1,8 +1,8 @@
 // Base reactions: what the arm does to what it is mounted on.
 //
-// Convention (docs/concepts.md, "Conventions"): the wrench the robot exerts ON the station (mounted base)
-// or the arm exerts ON the base body (floating base), in the world frame, moment about the mount
-// point: joint 1's origin, site `mount`. N and N m.
+// Convention (docs/concepts.md, "Conventions"): the wrench the robot exerts ON the station (mounted
+// base) or the arm exerts ON the base body (floating base), in the world frame, moment about the
+// mount point: joint 1's origin, site `mount`. N and N m.
 #ifndef BASEREACT_CORE_REACTION_H_
 #define BASEREACT_CORE_REACTION_H_
 

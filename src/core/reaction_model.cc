@@ -1,5 +1,5 @@
-#include "core/model.h"
 #include "core/reaction_model.h"
+#include "core/model.h"
 
 #include "core/rotation.h"
 
@@ -40,8 +40,8 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
     double mass = m->body_mass[b];
     Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - O;
     RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
-    Eigen::Matrix3d I = R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() *
-                        R.transpose();
+    Eigen::Matrix3d I =
+        R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
     full.topRows<3>() -= mass * jacp;
     full.bottomRows<3>() -= mass * Skew(r) * jacp + I * jacr;
   }
@@ -79,8 +79,8 @@ BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmInd
     mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
     Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - O;
     RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
-    Eigen::Matrix3d I = R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() *
-                        R.transpose();
+    Eigen::Matrix3d I =
+        R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
     full.topRows<3>() -= m->body_mass[b] * jacp;
     full.bottomRows<3>() -= m->body_mass[b] * Skew(r) * jacp + I * jacr;
   }

@@ -26,7 +26,7 @@ namespace basereact {
 
 struct ReactionModel {
   Eigen::Matrix<double, 6, Eigen::Dynamic> B;  // 6 x n, [N; N m] per rad/s^2
-  Eigen::Matrix<double, 6, 1> w0;             // wrench at qdd_a = 0
+  Eigen::Matrix<double, 6, 1> w0;              // wrench at qdd_a = 0
 
   // Predicted wrench for arm accelerations qdd_a (n).
   Wrench Predict(const Eigen::VectorXd& qdd_a) const;

@@ -43,7 +43,8 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   Vector6d vel_ref, acc_ref;
   vel_ref << ref.v, ref.w;
   acc_ref << (next.v - ref.v) / dt, (next.w - ref.w) / dt;
-  Vector6d cmd = acc_ref + setup_.gains.kd * (vel_ref - point_.ee.vel) + setup_.gains.kp * point_.error;
+  Vector6d cmd =
+      acc_ref + setup_.gains.kd * (vel_ref - point_.ee.vel) + setup_.gains.kp * point_.error;
   point_.xdd_cmd.resize(rows_.size());
   for (size_t r = 0; r < rows_.size(); ++r) point_.xdd_cmd(r) = cmd(rows_[r]);
   return point_;
@@ -54,7 +55,8 @@ void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eig
   const mjModel* m = setup_.model;
   const ArmIndex& arm = *setup_.arm;
   if (dt == 0) dt = setup_.sim_dt;
-  if (plan && dt != setup_.sim_dt) throw std::logic_error("plans are sampled on the simulation tick");
+  if (plan && dt != setup_.sim_dt)
+    throw std::logic_error("plans are sampled on the simulation tick");
   for (int k = 0; k < ticks; ++k) {
     // the law's accelerations; locked joints stay still
     const RolloutPoint& point = Evaluate(t0 + k * dt, *qpos, *qvel, dt);
@@ -102,8 +104,8 @@ Eigen::MatrixXd PredictArmVelocities(Planner& planner, const PlannerSetup& setup
   while (k < ticks) {
     state.time = k * setup.sim_dt;
     planner.Plan(state, &plan);
-    const int n = std::min(ticks - k, std::max(1, TicksUntil(state.time, plan.end_time(),
-                                                             setup.sim_dt)));
+    const int n =
+        std::min(ticks - k, std::max(1, TicksUntil(state.time, plan.end_time(), setup.sim_dt)));
     rollout->Run(
         state.time, n,
         [&](const RolloutPoint& p) {

@@ -41,7 +41,7 @@ struct RunSetup {
   Compensator* compensator = nullptr;  // compensated strategies; Reset by Run, which then
                                        // places the auxiliary joints at its InitialAux
   bool stop_on_saturation = false;     // end the run (failed, with the reason) on saturation
-  double duration = 0;             // simulated time (s): the maneuver plus any hold after it
+  double duration = 0;                 // simulated time (s): the maneuver plus any hold after it
   TrackingGains tracking;
   // Fail the run if a planner call changes the simulated mjData (a byte-wise comparison of its
   // buffer around every Plan call; planners only get copies, so this checks the run loop too).
@@ -51,26 +51,26 @@ struct RunSetup {
 // One simulated instant, after mj_forward at time t.
 struct Sample {
   double t = 0;
-  const mjData* data = nullptr;    // the simulated state (read-only)
-  Eigen::VectorXd q, qd, qdd;      // arm joints (rad, rad/s, rad/s^2)
-  Eigen::VectorXd q_ref;           // planned arm joints at t
-  Wrench reaction;                 // measured base reaction (reaction.h convention)
-  double cost = 0;                 // G, eq. 4
+  const mjData* data = nullptr;  // the simulated state (read-only)
+  Eigen::VectorXd q, qd, qdd;    // arm joints (rad, rad/s, rad/s^2)
+  Eigen::VectorXd q_ref;         // planned arm joints at t
+  Wrench reaction;               // measured base reaction (reaction.h convention)
+  double cost = 0;               // G, eq. 4
   bool floating = false;
-  BaseMotion base;                 // floating only
-  Eigen::Vector3d ee, ee_ref;      // measured and desired tip position (m)
+  BaseMotion base;                     // floating only
+  Eigen::Vector3d ee, ee_ref;          // measured and desired tip position (m)
   Eigen::Vector3d ee_acc, ee_ref_acc;  // measured and desired tip acceleration (m/s^2, world)
-  double path_err = 0;             // |ee_ref - ee| (m)
-  double ori_err = 0;              // orientation error on the task's rotation rows (rad)
-  std::vector<double> diagnostics; // planner diagnostics (Planner::DiagnosticNames)
-  int step_end = 0;                // i >= 1 at PlannerSetup::StepEndTick(i), else 0
+  double path_err = 0;                 // |ee_ref - ee| (m)
+  double ori_err = 0;                  // orientation error on the task's rotation rows (rad)
+  std::vector<double> diagnostics;     // planner diagnostics (Planner::DiagnosticNames)
+  int step_end = 0;                    // i >= 1 at PlannerSetup::StepEndTick(i), else 0
 
   // compensated strategies only
   bool compensated = false;
-  Wrench arm_reaction;                 // the arm's own measured reaction (reaction.h)
+  Wrench arm_reaction;                     // the arm's own measured reaction (reaction.h)
   Eigen::VectorXd aux_q, aux_qd, aux_qdd;  // auxiliary joints (rad or m, /s, /s^2)
-  Eigen::VectorXd aux_ctrl, thrust;    // their motor commands and the thrusts (N m, N)
-  bool saturated = false;              // a device limit acted or a command was clipped
+  Eigen::VectorXd aux_ctrl, thrust;        // their motor commands and the thrusts (N m, N)
+  bool saturated = false;                  // a device limit acted or a command was clipped
   std::vector<double> compensator_diagnostics;
 };
 
@@ -85,15 +85,15 @@ struct RunInfo {
 
 struct RunResult {
   bool ok = true;
-  std::string reason;          // why it failed (or was interrupted)
-  int interrupted = 0;         // the signal that stopped it (interrupt.h), else 0
-  double wall_s = 0;           // whole run
-  double reset_wall_s = 0;     // inside Planner::Reset
-  double plan_wall_s = 0;      // inside Planner::Plan
-  double loop_wall_s = 0;      // the tick loop (step, control, measurement, observers) less Plan
+  std::string reason;       // why it failed (or was interrupted)
+  int interrupted = 0;      // the signal that stopped it (interrupt.h), else 0
+  double wall_s = 0;        // whole run
+  double reset_wall_s = 0;  // inside Planner::Reset
+  double plan_wall_s = 0;   // inside Planner::Plan
+  double loop_wall_s = 0;   // the tick loop (step, control, measurement, observers) less Plan
   int plan_calls = 0;
   long sim_steps = 0;
-  long saturated_ticks = 0;     // ticks in which a device saturated
+  long saturated_ticks = 0;  // ticks in which a device saturated
   double first_saturation_t = -1;
   std::string first_saturation;  // what saturated first
 };

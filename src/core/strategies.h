@@ -19,7 +19,7 @@ struct StrategySettings {
   bool compensated = false;
   // compensated strategies: the arm planner and the model variant (models/*_<variant>.xml)
   // their parsed settings choose
-  std::function<std::string(const std::any& settings)> arm_planner, variant;
+  std::function<std::string(const std::any&settings)> arm_planner, variant;
 };
 
 // The strategy named `name`; throws InputError listing the known names otherwise.

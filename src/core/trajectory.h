@@ -89,8 +89,8 @@ class CartesianPath {
 
   double duration() const { return profile_.duration(); }
   const CycloidProfile& profile() const { return profile_; }
-  double distance() const { return distance_; }        // D (m)
-  double angle() const { return angle_; }              // Theta (rad)
+  double distance() const { return distance_; }            // D (m)
+  double angle() const { return angle_; }                  // Theta (rad)
   const Eigen::Vector3d& direction() const { return u_; }  // unit u (zero when D = 0)
   const Eigen::Vector3d& axis() const { return axis_; }    // unit K (zero when Theta = 0)
   double PeakLinearAccel() const { return distance_ * profile_.PeakAccel(); }

@@ -52,7 +52,8 @@ RunLog ReadRunLog(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string() + ": cannot read");
   std::string line;
-  if (!std::getline(in, line) || line.empty()) throw InputError(path.string() + ": empty, no header");
+  if (!std::getline(in, line) || line.empty())
+    throw InputError(path.string() + ": empty, no header");
   log.columns = Split(line);
   long number = 1;
   bool complete = true;  // whether the line just read ended with a newline

@@ -82,10 +82,10 @@ std::optional<double> ResultRow::Value(const std::string& column) const {
 }
 
 nlohmann::json ResultRow::ToJson() const {
-  nlohmann::json j = {{"id", id},         {"name", name},     {"scenario", scenario},
-                      {"sweep", sweep},   {"point", point},   {"planner", planner},
-                      {"strategy", strategy}, {"base", base}, {"status", status},
-                      {"reason", reason}, {"planner_info", planner_info}};
+  nlohmann::json j = {
+      {"id", id},         {"name", name},       {"scenario", scenario},        {"sweep", sweep},
+      {"point", point},   {"planner", planner}, {"strategy", strategy},        {"base", base},
+      {"status", status}, {"reason", reason},   {"planner_info", planner_info}};
   nlohmann::json v = nlohmann::json::object();
   for (size_t i = 0; i < values.size(); ++i) {
     if (values[i]) v[ResultColumns()[i]] = *values[i];
@@ -151,9 +151,9 @@ std::string ResultsCsv(const std::vector<ResultRow>& rows) {
   for (const std::string& c : ResultColumns()) out += "," + c;
   out += "\n";
   for (const ResultRow& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{}", r.id, CsvText(r.name),
-                       CsvText(r.scenario), r.point, CsvText(r.sweep), r.planner,
-                       CsvText(r.strategy), r.base, r.status, CsvText(r.reason));
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{}", r.id, CsvText(r.name), CsvText(r.scenario),
+                       r.point, CsvText(r.sweep), r.planner, CsvText(r.strategy), r.base, r.status,
+                       CsvText(r.reason));
     for (const std::optional<double>& v : r.values) out += v ? fmt::format(",{}", *v) : ",";
     out += "\n";
   }
@@ -189,7 +189,8 @@ std::string ResultsMarkdown(const std::vector<ResultRow>& rows) {
     for (const ResultRow* r : runs) {
       if (r->planner == "unoptimized" && r->status == "ok") reference = r->Value("cost_integral");
     }
-    md += "### " + title + "\n\n"
+    md += "### " + title +
+          "\n\n"
           "| rank | planner | status | ∫G dt | unoptimized / this | peak F (N) | peak M (N m) | "
           "max path err (m) | device effort |\n|---|---|---|---|---|---|---|---|---|\n";
     int rank = 0;

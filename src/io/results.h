@@ -24,12 +24,12 @@ Effort DeviceEffort(const nlohmann::json& summary);
 
 // One run of a bench, as a row of results.csv.
 struct ResultRow {
-  int id = 0;                 // position in the bench's full run list
-  std::string name;           // run directory name under runs/
+  int id = 0;                                  // position in the bench's full run list
+  std::string name;                            // run directory name under runs/
   std::string scenario, sweep, planner, base;  // sweep: "key=value; ..." of the point, or ""
-  std::string strategy;       // label: the planner, or e.g. "local+rest" (planner and settings)
-  int point = 0;              // sweep point (0 without a sweep)
-  std::string status;         // ok | failed | error (bad input) | crashed (no summary) | timeout
+  std::string strategy;  // label: the planner, or e.g. "local+rest" (planner and settings)
+  int point = 0;         // sweep point (0 without a sweep)
+  std::string status;    // ok | failed | error (bad input) | crashed (no summary) | timeout
   std::string reason;
   // ResultColumns() order; nullopt when the summary lacks the field (failed early, crashed)
   std::vector<std::optional<double>> values;

@@ -3,9 +3,9 @@
 #include <cerrno>
 #include <cstring>
 
-#include <cmath>
 #include <fmt/compile.h>
 #include <fmt/format.h>
+#include <cmath>
 #include <fstream>
 
 #include "core/errors.h"
@@ -13,8 +13,8 @@
 
 namespace basereact {
 
-std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics,
-                                    const mjModel* m,
+std::vector<std::string> LogColumns(const ArmIndex& arm,
+                                    const std::vector<std::string>& diagnostics, const mjModel* m,
                                     const std::vector<std::string>& compensator_diagnostics) {
   std::vector<std::string> c = {"t"};
   for (const char* prefix : {"q_", "qd_", "qdd_"}) {
@@ -23,7 +23,8 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
   }
   for (const char* n : {"fx", "fy", "fz", "mx", "my", "mz"}) c.push_back(n);
   if (arm.compensated()) {
-    for (const char* n : {"arm_fx", "arm_fy", "arm_fz", "arm_mx", "arm_my", "arm_mz"}) c.push_back(n);
+    for (const char* n : {"arm_fx", "arm_fy", "arm_fz", "arm_mx", "arm_my", "arm_mz"})
+      c.push_back(n);
   }
   if (arm.floating) {
     for (const char* n : {"base_x", "base_y", "base_z", "base_rx", "base_ry", "base_rz", "base_ax",
@@ -31,8 +32,9 @@ std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::
       c.push_back(n);
     }
   }
-  for (const char* n : {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "ee_ax", "ee_ay",
-                        "ee_az", "ee_ref_ax", "ee_ref_ay", "ee_ref_az", "path_err", "ori_err", "cost"}) {
+  for (const char* n :
+       {"ee_x", "ee_y", "ee_z", "ee_ref_x", "ee_ref_y", "ee_ref_z", "ee_ax", "ee_ay", "ee_az",
+        "ee_ref_ax", "ee_ref_ay", "ee_ref_az", "path_err", "ori_err", "cost"}) {
     c.push_back(n);
   }
   // diagnostics: the run loop's, then the planner's
@@ -123,7 +125,7 @@ void CsvLog::WriteRow(const Sample& s) {
 void CsvLog::Writer() {
   std::string text;  // formatted rows not yet written
   int rows = 0;
-  char buffer[32];   // the longest shortest-round-trip double is 24 characters
+  char buffer[32];  // the longest shortest-round-trip double is 24 characters
   bool failed = false;
   auto write = [&] {
     // whole rows in one write, so the file always ends with a complete row; after an error,
@@ -140,7 +142,8 @@ void CsvLog::Writer() {
     std::deque<std::vector<double>> batch;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      changed_.wait(lock, [&] { return queue_.size() >= static_cast<size_t>(kFlushRows) || done_; });
+      changed_.wait(lock,
+                    [&] { return queue_.size() >= static_cast<size_t>(kFlushRows) || done_; });
       if (queue_.empty()) break;  // done, and everything taken
       batch.swap(queue_);
       changed_.notify_all();
@@ -306,9 +309,12 @@ nlohmann::json SummaryStats::ToJson() const {
     j["arm_cost_integral"] = arm_cost_integral_;
     nlohmann::json joints = nlohmann::json::object(), thrusters = nlohmann::json::object();
     for (size_t i = 0; i < aux_q_.size(); ++i) {
-      joints[aux_q_[i].name] = {{"peak_abs_q", aux_q_[i].peak_abs},      {"final_q", aux_q_[i].last},
-                                {"peak_abs_qd", aux_qd_[i].peak_abs},    {"final_qd", aux_qd_[i].last},
-                                {"motor", aux_ctrl_[i].name},            {"peak_abs_ctrl", aux_ctrl_[i].peak_abs},
+      joints[aux_q_[i].name] = {{"peak_abs_q", aux_q_[i].peak_abs},
+                                {"final_q", aux_q_[i].last},
+                                {"peak_abs_qd", aux_qd_[i].peak_abs},
+                                {"final_qd", aux_qd_[i].last},
+                                {"motor", aux_ctrl_[i].name},
+                                {"peak_abs_ctrl", aux_ctrl_[i].peak_abs},
                                 {"ctrl_abs_integral", aux_ctrl_[i].abs_integral}};
     }
     double impulse = 0;

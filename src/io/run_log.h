@@ -6,10 +6,10 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
-#include <mutex>
-#include <thread>
 #include <filesystem>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -18,9 +18,10 @@
 
 namespace basereact {
 
-// Column names of log.csv for a model, in order (docs/outputs.md, log.csv). `m` names the actuators of
-// compensated models (may be null otherwise).
-std::vector<std::string> LogColumns(const ArmIndex& arm, const std::vector<std::string>& diagnostics,
+// Column names of log.csv for a model, in order (docs/outputs.md, log.csv). `m` names the actuators
+// of compensated models (may be null otherwise).
+std::vector<std::string> LogColumns(const ArmIndex& arm,
+                                    const std::vector<std::string>& diagnostics,
                                     const mjModel* m = nullptr,
                                     const std::vector<std::string>& compensator_diagnostics = {});
 
@@ -91,7 +92,8 @@ class SummaryStats : public RunObserver {
   double t_first_ = 0, t_last_ = 0, cost_last_ = 0;
   double peak_force_ = 0, peak_moment_ = 0, sum_f2_ = 0, sum_m2_ = 0;
   double cost_integral_ = 0, cost_step_sum_ = 0, peak_cost_ = 0, t_peak_cost_ = 0;
-  double max_path_err_ = 0, max_ori_err_ = 0, final_joint_speed_ = 0, final_path_err_ = 0, final_ori_err_ = 0;
+  double max_path_err_ = 0, max_ori_err_ = 0, final_joint_speed_ = 0, final_path_err_ = 0,
+         final_ori_err_ = 0;
   double max_base_disp_ = 0, max_base_rot_ = 0, peak_base_acc_ = 0, peak_base_alpha_ = 0;
   bool floating_ = false;
   RunResult result_;

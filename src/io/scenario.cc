@@ -1,8 +1,8 @@
 #include "io/scenario.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <sstream>
 
 #include "core/build_info.h"
@@ -76,7 +76,8 @@ void ParseInitial(Params& p, Scenario* s) {
 void ParseTask(Params& p, Scenario* s) {
   std::string space = p.String("space", "position2d");
   auto parsed = ParseTaskSpace(space);
-  if (!parsed) p.Fail("space", "unknown task space '" + space + "' (position2d, pose2d, position3d, pose3d)");
+  if (!parsed)
+    p.Fail("space", "unknown task space '" + space + "' (position2d, pose2d, position3d, pose3d)");
   s->space = *parsed;
   s->start = Vector3(p, "start");
   s->end = Vector3(p, "end");
@@ -89,9 +90,10 @@ void ParseTask(Params& p, Scenario* s) {
   s->limits.linear_accel = p.Number("linear_accel", 0);
   s->limits.angular_accel = p.Number("angular_accel", 0);
   s->limits.duration = p.Number("duration", 0);
-  for (const auto& [key, value] : {std::pair<const char*, double>{"linear_accel", s->limits.linear_accel},
-                                    {"angular_accel", s->limits.angular_accel},
-                                    {"duration", s->limits.duration}}) {
+  for (const auto& [key, value] :
+       {std::pair<const char*, double>{"linear_accel", s->limits.linear_accel},
+        {"angular_accel", s->limits.angular_accel},
+        {"duration", s->limits.duration}}) {
     if (value < 0) p.Fail(key, "must be >= 0");
   }
   p.Finish();
@@ -130,8 +132,10 @@ void ParseControl(Params& p, Scenario* s) {
 }
 
 void ParseFloating(Params& p, Scenario* s) {
-  if (p.Has("base_mass")) s->base_mass = p.Number("base_mass", 0);
-  else p.Number("base_mass", 0);
+  if (p.Has("base_mass"))
+    s->base_mass = p.Number("base_mass", 0);
+  else
+    p.Number("base_mass", 0);
   s->base_inertia = Vector3(p, "base_inertia");
   if (s->base_mass && !(*s->base_mass > 0)) p.Fail("base_mass", "must be > 0");
   if (s->base_inertia && !(s->base_inertia->minCoeff() > 0)) p.Fail("base_inertia", "must be > 0");
@@ -236,8 +240,9 @@ void ResolveModels(Params& top, const std::string& model, const std::string& pla
     } else if (!s->arm.empty()) {
       s->plan_model = DataDir() / "models" / (s->arm + "_mounted.xml");
     } else {
-      top.Fail("plan_model", "a compensated strategy with an explicit model needs plan_model "
-                             "(the arm alone) or arm");
+      top.Fail("plan_model",
+               "a compensated strategy with an explicit model needs plan_model "
+               "(the arm alone) or arm");
     }
   } else if (!plan_model.empty()) {
     top.Fail("plan_model", "only compensated strategies (base-actuators, balancing-arm) use it");
@@ -303,7 +308,8 @@ fs::path ResolveScenario(const std::string& name_or_path) {
   if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(builtin)) return builtin;
   std::string known;
   for (const std::string& n : BuiltinScenarios()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown scenario '" + name_or_path + "': not a file nor a built-in (" + known + ")");
+  throw InputError("unknown scenario '" + name_or_path + "': not a file nor a built-in (" + known +
+                   ")");
 }
 
 Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::string>& overrides) {
@@ -328,7 +334,8 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
 
 SweepAxis ParseSweepAxis(const std::string& text) {
   const size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--sweep '" + text + "': expected KEY=[v1, v2, ...]");
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--sweep '" + text + "': expected KEY=[v1, v2, ...]");
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + text.substr(eq + 1));

@@ -33,9 +33,9 @@ struct SweepAxis {
 };
 
 struct Scenario {
-  std::string name;             // file stem, e.g. "example1"
-  std::filesystem::path file;   // the TOML it came from
-  toml::table table;            // effective contents (overrides applied)
+  std::string name;            // file stem, e.g. "example1"
+  std::filesystem::path file;  // the TOML it came from
+  toml::table table;           // effective contents (overrides applied)
 
   std::string description;
   std::string arm;              // model family: planar3, planar4, planar5, spatial7
@@ -45,7 +45,7 @@ struct Scenario {
   // Compensated strategies (planners.h): the arm planner they run, their model variant, and the
   // planner's model of the arm (key plan_model, default models/<arm>_mounted.xml).
   bool compensated = false;
-  std::string arm_planner;      // == planner for arm planners
+  std::string arm_planner;  // == planner for arm planners
   std::string variant;
   std::filesystem::path plan_model;
   // [planners.<planner>] and [planners.<arm_planner>] parsed against their declarations

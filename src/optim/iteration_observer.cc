@@ -8,8 +8,7 @@ namespace basereact {
 namespace optim {
 
 double SteadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void IterationObserver::Begin(Sink sink, double plan_time) {

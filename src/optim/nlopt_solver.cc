@@ -73,8 +73,8 @@ NloptSolver::NloptSolver(const std::string& algorithm, int n)
     : algorithm_(algorithm), n_(n), handle_(std::make_unique<Handle>()) {
   auto it = Table().find(algorithm);
   if (it == Table().end()) {
-    throw std::invalid_argument("unknown NLopt algorithm '" + algorithm + "' (known: " +
-                                NloptAlgorithmList() + ")");
+    throw std::invalid_argument("unknown NLopt algorithm '" + algorithm +
+                                "' (known: " + NloptAlgorithmList() + ")");
   }
   if (n <= 0) throw std::invalid_argument("NLopt needs at least one variable");
   handle_->opt = nlopt_create(it->second, static_cast<unsigned>(n));
@@ -122,8 +122,7 @@ double NloptSolver::Trampoline(unsigned n, const double* x, double* grad, void* 
   }
 }
 
-int NloptSolver::Minimize(const NloptObjective& objective, std::vector<double>* x,
-                          double* fmin) {
+int NloptSolver::Minimize(const NloptObjective& objective, std::vector<double>* x, double* fmin) {
   x->resize(n_);
   Call call{&objective, this};
   nlopt_set_min_objective(handle_->opt, &NloptSolver::Trampoline, &call);

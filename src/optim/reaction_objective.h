@@ -60,9 +60,8 @@ class ReactionObjective {
 
   // J for the motion `law` from (qpos, qvel) at grid.t0 (N^2 s); `residuals` (when not null)
   // receives r, `g_integral` (when not null) the integral of G alone. Never throws.
-  double Evaluate(const RolloutGrid& grid, const Eigen::VectorXd& qpos,
-                  const Eigen::VectorXd& qvel, const TickLaw& law, Eigen::VectorXd* residuals,
-                  double* g_integral = nullptr);
+  double Evaluate(const RolloutGrid& grid, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
+                  const TickLaw& law, Eigen::VectorXd* residuals, double* g_integral = nullptr);
 
   // G (N^2) at the rollout's last evaluated point (its scratch data) for arm accelerations
   // qdd_a (n) with the base coupling of `point`.

@@ -168,8 +168,10 @@ VideoResult MakeVideo(const fs::path& frames_dir, double fps, const fs::path& ou
     result.message = "video skipped: " + program + " is not installed (apt-get install ffmpeg)";
     return result;
   }
-  std::vector<std::string> argv = {program, "-y", "-loglevel", "error", "-framerate",
-                                   fmt::format("{}", fps), "-i", (frames_dir / "%06d.png").string()};
+  std::vector<std::string> argv = {program,      "-y",
+                                   "-loglevel",  "error",
+                                   "-framerate", fmt::format("{}", fps),
+                                   "-i",         (frames_dir / "%06d.png").string()};
   if (ext == ".mp4") {
     // H.264 needs even sizes; yuv420p plays everywhere
     for (const char* a : {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt",
@@ -183,7 +185,8 @@ VideoResult MakeVideo(const fs::path& frames_dir, double fps, const fs::path& ou
   argv.push_back(out.string());
   ProgramResult run = RunProgram(argv);
   if (!run.ok()) {
-    result.message = fmt::format("video failed: {} exited with {}: {}", program, run.exit_code, run.output);
+    result.message =
+        fmt::format("video failed: {} exited with {}: {}", program, run.exit_code, run.output);
     return result;
   }
   result.written = true;

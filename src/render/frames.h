@@ -21,10 +21,10 @@
 namespace basereact {
 
 struct FrameOptions {
-  double fps = 30;               // frames per simulated second
-  int width = 640, height = 480; // pixels
-  CameraChoice camera;           // default: the model's first camera
-  bool show_path = true;         // draw the desired end-effector path (dashed, with an arrow)
+  double fps = 30;                // frames per simulated second
+  int width = 640, height = 480;  // pixels
+  CameraChoice camera;            // default: the model's first camera
+  bool show_path = true;          // draw the desired end-effector path (dashed, with an arrow)
 };
 
 // Parses "WxH" (e.g. "640x480"). Throws InputError naming `text` when malformed or not positive.

@@ -14,7 +14,9 @@ struct Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb;  // 3 * width * height
 
-  const std::uint8_t* at(int x, int y) const { return &rgb[3 * (static_cast<size_t>(y) * width + x)]; }
+  const std::uint8_t* at(int x, int y) const {
+    return &rgb[3 * (static_cast<size_t>(y) * width + x)];
+  }
   bool empty() const { return width == 0 || height == 0; }
 };
 

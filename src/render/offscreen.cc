@@ -192,8 +192,8 @@ PixelPoint SceneRenderer::Project(const Eigen::Vector3d& p) const {
   // the pinhole of mjr_render: glFrustum(center -+ halfwidth, bottom, top, near), where the
   // half-width matches the viewport's aspect ratio
   const mjvGLCamera& c = last_camera_;
-  Eigen::Vector3d pos(c.pos[0], c.pos[1], c.pos[2]), forward(c.forward[0], c.forward[1], c.forward[2]),
-      up(c.up[0], c.up[1], c.up[2]);
+  Eigen::Vector3d pos(c.pos[0], c.pos[1], c.pos[2]),
+      forward(c.forward[0], c.forward[1], c.forward[2]), up(c.up[0], c.up[1], c.up[2]);
   Eigen::Vector3d right = forward.cross(up);
   Eigen::Vector3d v = p - pos;
   PixelPoint out;

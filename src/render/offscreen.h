@@ -45,9 +45,9 @@ struct PixelPoint {
 // A decor line segment drawn into the scene (the desired path, arrows): world frame, metres.
 struct Segment {
   Eigen::Vector3d a, b;
-  double width = 0.01;             // capsule radius (m)
+  double width = 0.01;  // capsule radius (m)
   float rgba[4] = {0, 0, 0, 1};
-  bool arrow = false;              // an arrow from a to b instead of a capsule
+  bool arrow = false;  // an arrow from a to b instead of a capsule
 };
 
 class SceneRenderer {

@@ -5,7 +5,8 @@
 
 namespace basereact {
 
-std::vector<Segment> DashedPath(const std::vector<Eigen::Vector3d>& points, const PathStyle& style) {
+std::vector<Segment> DashedPath(const std::vector<Eigen::Vector3d>& points,
+                                const PathStyle& style) {
   std::vector<Segment> out;
   // drop repeated points (a path at rest at its ends samples the same point many times)
   std::vector<Eigen::Vector3d> p;

@@ -11,9 +11,9 @@
 namespace basereact {
 
 struct PathStyle {
-  double dash = 0.06;          // dash length = gap length, along the path (m)
-  double width = 0.012;        // line radius (m)
-  double arrow_length = 0.2;   // (m); 0: no arrow
+  double dash = 0.06;         // dash length = gap length, along the path (m)
+  double width = 0.012;       // line radius (m)
+  double arrow_length = 0.2;  // (m); 0: no arrow
   float rgba[4] = {0.05f, 0.05f, 0.05f, 1};
 };
 

@@ -102,8 +102,8 @@ RunData LoadRun(const PlotRun& run) {
   RunData data;
   data.log = run.dir / "log.csv";
   static const std::vector<std::string> kColumns = {
-      "t",     "cost",  "fx",    "fy",        "fz",        "mx",        "my", "mz",
-      "ee_ax", "ee_ay", "ee_az", "ee_ref_ax", "ee_ref_ay", "ee_ref_az"};
+      "t",  "cost",  "fx",    "fy",    "fz",        "mx",        "my",
+      "mz", "ee_ax", "ee_ay", "ee_az", "ee_ref_ax", "ee_ref_ay", "ee_ref_az"};
   std::vector<std::vector<double>> c = ReadColumns(data.log, kColumns);
   data.t = std::move(c[0]);
   data.cost = std::move(c[1]);
@@ -237,10 +237,10 @@ struct Figure {
 // Shared script text: header, terminals and style.
 class ScriptWriter {
  public:
-  ScriptWriter(const std::string& figure, const std::string& what,
-               const std::vector<RunData>& runs, const PlotOptions& options, const fs::path& out) {
-    const double scale = std::clamp(std::min(options.width / 900.0, options.height / 600.0), 0.67,
-                                    2.5);
+  ScriptWriter(const std::string& figure, const std::string& what, const std::vector<RunData>& runs,
+               const PlotOptions& options, const fs::path& out) {
+    const double scale =
+        std::clamp(std::min(options.width / 900.0, options.height / 600.0), 0.67, 2.5);
     font_ = std::max(8, static_cast<int>(std::lround(12 * scale)));
     lw_ = scale;  // the terminals' linewidth factor (curves use lw 2)
     std::string formats;
@@ -344,9 +344,9 @@ std::string CostFormula(double w_force, double w_moment) {
 // A plot element, as text: `datafile index N using 1:2 with lines ls S title '...' noenhanced`.
 std::string Element(int index, int style, const std::optional<std::string>& title,
                     bool enhanced = false) {
-  return fmt::format("datafile index {} using 1:2 with lines ls {} {}", index, style,
-                     title ? "title " + Quote(*title) + (enhanced ? "" : " noenhanced")
-                           : std::string("notitle"));
+  return fmt::format(
+      "datafile index {} using 1:2 with lines ls {} {}", index, style,
+      title ? "title " + Quote(*title) + (enhanced ? "" : " noenhanced") : std::string("notitle"));
 }
 
 // A `plot` command of `elements`, one per continued line.
@@ -553,12 +553,12 @@ Figure EeAccelFigure(const std::vector<RunData>& runs, const PlotOptions& option
   // the line styles' meaning, in neutral grey
   elements.push_back("keyentry with lines lc rgb '#555555' lw 2 dt solid title 'measured'");
   elements.push_back("keyentry with lines lc rgb '#555555' lw 2 dt (7,4) title 'desired'");
-  script.Add(fmt::format(
-      "  set title {} noenhanced\n"
-      "  set xlabel 'time t (s)'\n"
-      "  set ylabel 'end-effector acceleration |a| (m/s²)'\n"
-      "  set yrange [0:*]\n",
-      Quote(FigureTitle(options, "End-effector acceleration"))));
+  script.Add(
+      fmt::format("  set title {} noenhanced\n"
+                  "  set xlabel 'time t (s)'\n"
+                  "  set ylabel 'end-effector acceleration |a| (m/s²)'\n"
+                  "  set yrange [0:*]\n",
+                  Quote(FigureTitle(options, "End-effector acceleration"))));
   script.Add(PlotCommand(elements));
   return {"ee_accel", data.text(), script.Finish()};
 }
@@ -566,8 +566,8 @@ Figure EeAccelFigure(const std::vector<RunData>& runs, const PlotOptions& option
 // Runs `gnuplot -d -e "outbase = '...'" script` (sys/process.h: no shell; -d: ignore the
 // user's init file). Throws std::runtime_error when gnuplot is missing or fails (with its output).
 void RunGnuplot(const std::string& gnuplot, const fs::path& script, const fs::path& outbase) {
-  ProgramResult run = RunProgram({gnuplot, "-d", "-e", "outbase = " + Quote(outbase.string()),
-                                  script.string()});
+  ProgramResult run =
+      RunProgram({gnuplot, "-d", "-e", "outbase = " + Quote(outbase.string()), script.string()});
   if (!run.found) {
     throw std::runtime_error("gnuplot is missing: '" + gnuplot +
                              "' not found (install it: apt-get install gnuplot-nox)");
@@ -575,7 +575,8 @@ void RunGnuplot(const std::string& gnuplot, const fs::path& script, const fs::pa
   if (run.ok()) return;
   std::string output = run.output;
   while (!output.empty() && (output.back() == '\n' || output.back() == ' ')) output.pop_back();
-  std::string how = run.exit_code >= 0 ? fmt::format("exit status {}", run.exit_code) : "killed by a signal";
+  std::string how =
+      run.exit_code >= 0 ? fmt::format("exit status {}", run.exit_code) : "killed by a signal";
   throw std::runtime_error("gnuplot failed on " + script.string() + " (" + how + "):\n" + output);
 }
 
@@ -616,8 +617,8 @@ std::vector<fs::path> WritePlots(const std::vector<PlotRun>& runs, const PlotOpt
   if (options.out.empty()) throw InputError("plot: no output directory");
   if (options.width < 100 || options.height < 100 || options.width > 10000 ||
       options.height > 10000) {
-    throw InputError(fmt::format("plot: size {}x{} pixels out of range (100..10000)",
-                                 options.width, options.height));
+    throw InputError(fmt::format("plot: size {}x{} pixels out of range (100..10000)", options.width,
+                                 options.height));
   }
   PlotOptions opts = options;
   opts.formats.clear();

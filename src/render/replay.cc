@@ -17,7 +17,8 @@ RunReplay RunReplay::Load(const fs::path& dir) {
   RunReplay run;
   for (const char* file : {"model.xml", "log.csv", "summary.json"}) {
     if (!fs::exists(dir / file)) {
-      throw InputError((dir / file).string() + ": not found (is " + dir.string() + " a run directory?)");
+      throw InputError((dir / file).string() + ": not found (is " + dir.string() +
+                       " a run directory?)");
     }
   }
   run.model_ = LoadModel(dir / "model.xml");
@@ -52,7 +53,8 @@ RunReplay RunReplay::Load(const fs::path& dir) {
       run.joint_columns_.emplace_back(m->jnt_qposadr[j],
                                       run.log_.Require("q_" + ObjectName(m, mjOBJ_JOINT, j)));
     } else {
-      throw InputError((dir / "model.xml").string() + ": ball joints cannot be replayed from log.csv");
+      throw InputError((dir / "model.xml").string() +
+                       ": ball joints cannot be replayed from log.csv");
     }
   }
   run.ee_ref_column_ = run.log_.Require("ee_ref_x");

@@ -45,7 +45,7 @@ class RunReplay {
   std::string label_;
   std::vector<std::pair<int, int>> joint_columns_;  // (qpos address, column)
   int free_qpos_ = -1;
-  int base_column_ = -1;                            // base_x; base_rx = +3
+  int base_column_ = -1;  // base_x; base_rx = +3
   int ee_ref_column_ = -1;
 };
 

@@ -26,20 +26,20 @@
 namespace basereact {
 
 struct TimelapseOptions {
-  int poses = 8;                    // instants, evenly spaced over [0, maneuver_time], ends included
-  int width = 1200, height = 900;   // pixels
-  CameraChoice camera;              // default: the model's first camera
-  double faintest = 0.25;           // colour strength of the first pose (the last has 1)
+  int poses = 8;                   // instants, evenly spaced over [0, maneuver_time], ends included
+  int width = 1200, height = 900;  // pixels
+  CameraChoice camera;             // default: the model's first camera
+  double faintest = 0.25;          // colour strength of the first pose (the last has 1)
   bool show_path = true;
-  bool fit = true;                  // move the camera (same direction) to frame what is drawn
-  double margin = 1.1;              // with fit: the drawing's extent times this fills the image
+  bool fit = true;      // move the camera (same direction) to frame what is drawn
+  double margin = 1.1;  // with fit: the drawing's extent times this fills the image
 };
 
 // Composes the time-lapse scene of `run` in `renderer` (made for run.model() at the image size)
 // without drawing it; `times` (optional) receives the instants composed (s). For tests and
 // tools that inspect the scene (renderer->SceneGeomIds()). Throws as RenderTimelapse.
-void ComposeTimelapse(const RunReplay& run, const TimelapseOptions& options, SceneRenderer* renderer,
-                      std::vector<double>* times = nullptr);
+void ComposeTimelapse(const RunReplay& run, const TimelapseOptions& options,
+                      SceneRenderer* renderer, std::vector<double>* times = nullptr);
 
 // Renders the time-lapse of `run`; `times` (optional) receives the instants drawn (s). Throws
 // InputError for fewer than 1 pose or faintest outside (0, 1].
