@@ -9,10 +9,11 @@
 # Usage: bash scripts/update-docs.sh [--check] [--from SUBCOMMAND=DIR]... [SUBCOMMAND...]
 #   SUBCOMMAND...  only those (default: every subcommand a marker names)
 #   --from S=DIR   take S's output from DIR (an earlier run) instead of running it
-#   --check        change nothing; list the stale tables and exit 1 if any (timing columns such as
-#                  wall times differ between runs, so --check is for a --from of the same outputs)
+#   --check        change nothing; list the stale tables and exit 1 if any. Wall times differ
+#                  between runs: --check compares timing cells ("evals / calls / s") without their
+#                  seconds, so a fresh run checks the docs (ctest DocsTablesFresh does)
 # The settings tables (docs/settings.md) come from `basereact list --settings`; see docs/testing.md.
-# Needs build/basereact (bash scripts/build.sh).
+# Needs build/basereact (bash scripts/build.sh), or the binary named by $BASEREACT.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 exec python3 - "$@" <<'EOF'
@@ -48,7 +49,7 @@ def output_dir(sub):
     if sub not in dirs:
         out = os.path.join(tmp, sub)
         print(f'update-docs: running basereact {" ".join(COMMANDS[sub])} {out}', file=sys.stderr)
-        subprocess.run(['build/basereact'] + COMMANDS[sub] + [out], check=True,
+        subprocess.run([os.environ.get('BASEREACT', 'build/basereact')] + COMMANDS[sub] + [out], check=True,
                        stdout=subprocess.DEVNULL)
         dirs[sub] = out
     return dirs[sub]
@@ -75,6 +76,12 @@ def source_table(sub, file, after):
         sys.exit(f'update-docs: {path}: no table after {after!r}')
     return lines[first:end]
 
+TIMING = re.compile(r'(\d+ / \d+ / )\d+(?:\.\d+)?')
+
+def untimed(rows):
+    """The rows with the seconds of "evals / calls / s" cells masked (they differ between runs)."""
+    return [TIMING.sub(r'\1-', r) for r in rows]
+
 stale = 0
 for page in pages:
     lines = open(page, encoding='utf-8').read().split('\n')
@@ -93,7 +100,7 @@ for page in pages:
         first, end = table_at(lines, i + 1, blank_only=True)
         if first == end:
             sys.exit(f'update-docs: {page}:{i + 1}: no table right after the marker')
-        if lines[first:end] != new:
+        if (untimed(lines[first:end]) if check else lines[first:end]) != (untimed(new) if check else new):
             stale += 1
             print(f'update-docs: {page}:{i + 1}: {"stale" if check else "updated"} '
                   f'({sub}, {file}, {after or "first table"})', file=sys.stderr)

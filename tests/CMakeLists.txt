@@ -24,3 +24,10 @@ add_test(NAME GeneratedModelsUpToDate
 
 # The include layers (sys, core, io, planners, assembly, then render and app): nothing runs up.
 add_test(NAME LayeringHolds COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
+
+# The tables docs/ quotes from `basereact reproduce` are fresh (144 runs, ~30 s). Labelled
+# `reproduce`: the sanitized suite skips it (5x slower there, and local's chaotic runs may round
+# differently at -O1).
+add_test(NAME DocsTablesFresh
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_tables.sh $<TARGET_FILE:basereact> ${CMAKE_SOURCE_DIR})
+set_tests_properties(DocsTablesFresh PROPERTIES LABELS reproduce TIMEOUT 600)
