@@ -17,6 +17,8 @@
 
 #include "assembly/prepare_run.h"
 #include "core/errors.h"
+#include "core/joint_plan.h"
+#include "core/planner.h"
 #include "core/runner.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
@@ -251,6 +253,80 @@ TEST(LocalSettingsTest, BadSettingsAreInputErrors) {
   EXPECT_EQ(InputErrorMessage(3, {"redundant=[2, 4]", "cost=\"integral\""}), "");
 }
 
+// first_column: two plans of example 3 (redundant joints 1 and 2 pinned), the second from the
+// first plan's end state with the redundant joints' measured velocity off by kKick (as a
+// tracking error would be). Returned: the redundant velocities (rad/s) at the first plan's end,
+// as measured for the second, and the second plan's R f(0) (its first column): from knot 1 on
+// the plan's qd_r is R f(tau), quadratic in tau (m = 3), so knots 1-3 give R f(0) = 3 qd_1 -
+// 3 qd_2 + qd_3 (knot 0 is the measured state, the tick after it takes any velocity step).
+constexpr double kKick = 0.5;  // rad/s
+
+struct SecondPlan {
+  Eigen::Vector2d first_end, measured, start;
+};
+
+SecondPlan PlanTwice(const std::string& first_column) {
+  auto run = PrepareRun(LoadScenario(
+      "example3", Overrides("local", "mounted",
+                            {"redundant=[1, 2]", "first_column=\"" + first_column + "\""})));
+  const PlannerSetup& setup = run->setup.planner;
+  const ArmIndex& arm = *setup.arm;
+  run->planner->Reset(setup);
+  PlannerState state{0.0, setup.qpos0, setup.qvel0};
+  JointPlan first, second;
+  run->planner->Plan(state, &first);
+  // the first plan's end state (Evaluate extrapolates its last knot's tick to the end)
+  const double dt = setup.sim_dt, t1 = first.end_time();
+  Eigen::VectorXd q, qd, qdd;
+  first.Evaluate(t1, &q, &qd, &qdd);
+  SecondPlan out;
+  state.time = t1;
+  for (int i = 0; i < arm.n(); ++i) {
+    state.qpos(arm.qpos[i]) = q(i);
+    state.qvel(arm.dofs[i]) = qd(i);
+  }
+  for (int j = 0; j < 2; ++j) {
+    out.first_end(j) = state.qvel(arm.dofs[j]);
+    state.qvel(arm.dofs[j]) += kKick;
+    out.measured(j) = state.qvel(arm.dofs[j]);
+  }
+  run->planner->Plan(state, &second);
+  out.start.setZero();
+  const double weights[] = {3, -3, 1};
+  for (int k = 1; k <= 3; ++k) {
+    second.Evaluate(t1 + k * dt, &q, &qd, &qdd);  // knot k
+    out.start += weights[k - 1] * qd.head(2);
+  }
+  return out;
+}
+
+// measured: the plan starts from the measured velocity (today's behaviour); planned: from the
+// previous plan's end velocity, the kick taken back in the first tick.
+TEST(LocalSettingsTest, FirstColumnMeasuredAndPlanned) {
+  SecondPlan measured = PlanTwice("measured"), planned = PlanTwice("planned");
+  std::cout << "R f(0): measured " << measured.start.transpose() << " (measured qd_r "
+            << measured.measured.transpose() << "), planned " << planned.start.transpose()
+            << " (previous end " << planned.first_end.transpose() << ")\n";
+  EXPECT_LT((measured.start - measured.measured).norm(), 1e-6);
+  EXPECT_LT((planned.start - planned.first_end).norm(), 1e-6);
+  EXPECT_GT((planned.start - planned.measured).norm(), 0.9 * kKick);
+}
+
+// free: the first column is a variable (two more on example 3), and the optimum leaves the
+// measured velocity: a velocity step at t_i. With acceleration continuity it is rejected.
+TEST(LocalSettingsTest, FirstColumnFreeAllowsAVelocityStep) {
+  SecondPlan free = PlanTwice("free");
+  std::cout << "R f(0): free " << free.start.transpose() << " (measured qd_r "
+            << free.measured.transpose() << ")\n";
+  EXPECT_GT((free.start - free.measured).norm(), 1e-3);
+  EXPECT_NE(InputErrorMessage(3, {"first_column=\"free\"", "continuity=\"acceleration\""})
+                .find("first_column"),
+            std::string::npos);
+  EXPECT_EQ(InputErrorMessage(3, {"first_column=\"planned\"", "continuity=\"acceleration\""}), "");
+  EXPECT_NE(InputErrorMessage(3, {"first_column=\"jump\""}).find("first_column"),
+            std::string::npos);
+}
+
 // Joint limits: on example 1 (at rest_weight, so the run is repeatable) the redundant joint 2
 // swings one way; a range that cuts that swing in half is respected by the plan and the arm,
 // the simulator's own limit constraint disabled so that only the planner enforces it.
@@ -330,6 +406,7 @@ TEST(LocalSettingsTest, DiagnosticColumnsAndInfo) {
   EXPECT_EQ(info["shape_functions"], "3");
   EXPECT_EQ(info["cost"], "end");
   EXPECT_EQ(info["continuity"], "velocity");
+  EXPECT_EQ(info["first_column"], "measured");
 }
 
 }  // namespace

@@ -46,6 +46,9 @@ const EnumNames<LocalContinuity> kContinuityNames = {
     {LocalContinuity::kVelocity, "velocity"}, {LocalContinuity::kAcceleration, "acceleration"}};
 const EnumNames<LocalCost> kCostNames = {{LocalCost::kEnd, "end"},
                                          {LocalCost::kIntegral, "integral"}};
+const EnumNames<LocalFirstColumn> kFirstColumnNames = {{LocalFirstColumn::kMeasured, "measured"},
+                                                       {LocalFirstColumn::kPlanned, "planned"},
+                                                       {LocalFirstColumn::kFree, "free"}};
 
 }  // namespace
 
@@ -68,6 +71,20 @@ const SettingsDeclaration<LocalSettings>& LocalSettings::Declaration() {
                            : "";
               },
               "\"acceleration\" needs shape_functions >= 3")
+          .Enum("first_column", &S::first_column, kFirstColumnNames,
+                "R's first column, qd_r at t_i: measured: the measured qd_r; planned: the previous "
+                "plan's qd_r at its end (measured at the first plan); free: a variable (the "
+                "paper's literal eq. 19, a velocity step at t_i)")
+          .Rule(
+              [](const S& s) -> std::string {
+                return s.first_column == LocalFirstColumn::kFree &&
+                               s.continuity == LocalContinuity::kAcceleration
+                           ? "first_column = \"free\" allows a velocity step at t_i: "
+                             "continuity = \"acceleration\" needs first_column \"measured\" or "
+                             "\"planned\""
+                           : "";
+              },
+              "first_column = \"free\" needs continuity = \"velocity\"")
           .Enum("cost", &S::cost, kCostNames,
                 "end: G at the step end (eq. 21, the paper's); integral: trapezoid of G over the "
                 "step")
@@ -111,6 +128,8 @@ void LocalPlanner::Reset(const PlannerSetup& setup) {
   integral_ = settings_.cost == LocalCost::kIntegral;
   accel_continuity_ = settings_.continuity == LocalContinuity::kAcceleration;
   first_free_ = accel_continuity_ ? 2 : 1;
+  if (settings_.first_column == LocalFirstColumn::kFree) first_free_ = 0;
+  velocity_step_ = settings_.first_column != LocalFirstColumn::kMeasured;
 
   // pinned partition: free joints, no repeats, as many as the redundancy
   partition_ = Partition();
@@ -153,6 +172,7 @@ void LocalPlanner::Reset(const PlannerSetup& setup) {
   objective_ = std::make_unique<optim::ReactionObjective>(setup_, rollout_.get(), redundancy, 0.0);
 
   last_qdd_ = Eigen::VectorXd::Zero(arm.n());  // the arm starts at rest
+  last_qd_ = Eigen::VectorXd::Zero(arm.n());
   have_last_ = false;
   status_ = 0;
   evals_ = 0;
@@ -178,15 +198,26 @@ void LocalPlanner::ChoosePartition(const Eigen::MatrixXd& A) {
   chosen_ = true;
 }
 
+double LocalPlanner::ColumnScale(int c) const {
+  // y_c = R_c dt^(c-1) / (c-1)!: the column's contribution to qdd_r at the step end; a free
+  // first column (a velocity) over the step length, so that it is in rad/s^2 too
+  return c == 0 ? 1 / length_ : std::pow(length_, c - 1) / Factorial(c - 1);
+}
+
 Eigen::MatrixXd LocalPlanner::Coefficients(const double* x) const {
-  // y_c = R_c dt^(c-1) / (c-1)!: the column's contribution to qdd_r at the step end
   Eigen::MatrixXd R = R_;
   const int nr = static_cast<int>(R.rows());
   for (int c = first_free_; c < m_; ++c) {
-    double scale = std::pow(length_, c - 1) / Factorial(c - 1);
+    double scale = ColumnScale(c);
     for (int j = 0; j < nr; ++j) R(j, c) = x[(c - first_free_) * nr + j] / scale;
   }
   return R;
+}
+
+Eigen::VectorXd LocalPlanner::TickAcceleration(const Eigen::MatrixXd& R, int k, double d) const {
+  Eigen::VectorXd qdd_r = R * MeanShapeDerivative(m_, k * d, d);
+  if (velocity_step_ && k == 0) qdd_r += (R.col(0) - qd_r0_) / d;
+  return qdd_r;
 }
 
 Eigen::VectorXd LocalPlanner::Accelerations(const RolloutPoint& point, const Eigen::MatrixXd& R,
@@ -237,8 +268,8 @@ double LocalPlanner::Cost(const Eigen::MatrixXd& R) {
   // are cached per step, and its tick is integrated here (as KinematicRollout::Run does)
   Eigen::VectorXd qpos = qpos0_, qvel = qvel0_;
   {
-    Eigen::VectorXd qdd_a =
-        Accelerations(point0_, R, MeanShapeDerivative(m_, 0, d), point0_.xdd_cmd);
+    Eigen::VectorXd qdd_a = PartitionedAccelerations(partition_, point0_.task.A, point0_.task.h,
+                                                     point0_.xdd_cmd, TickAcceleration(R, 0, d));
     if (integral_) {
       Eigen::VectorXd qdd0 =
           Accelerations(point0_, R, ShapeDerivative(m_, 0), InstantCommand(point0_, d));
@@ -318,7 +349,7 @@ void LocalPlanner::Optimize() {
   // warm start (R_'s free columns), scaled and inside the bounds
   std::vector<double> x(nvar);
   for (int c = first_free_; c < m_; ++c) {
-    double scale = std::pow(length_, c - 1) / Factorial(c - 1);
+    double scale = ColumnScale(c);
     for (int j = 0; j < nr; ++j) {
       x[(c - first_free_) * nr + j] =
           std::clamp(R_(j, c) * scale, -settings_.bound, settings_.bound);
@@ -356,12 +387,16 @@ void LocalPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   ChoosePartition(point0_.task.A);
   const bool same = have_last_ && previous == partition_.redundant;
 
-  // 2. fixed columns (measured velocity; previous end acceleration) and the warm start
+  // 2. fixed columns (measured or planned velocity; previous end acceleration) and the warm
+  // start (a free first column starts from the measured velocity)
   const int nr = static_cast<int>(partition_.redundant.size());
   R_ = Eigen::MatrixXd::Zero(nr, m_);
+  qd_r0_.resize(nr);
+  const bool planned = settings_.first_column == LocalFirstColumn::kPlanned && have_last_;
   for (int j = 0; j < nr; ++j) {
     const int joint = partition_.redundant[j];
-    R_(j, 0) = state.qvel(arm.dofs[joint]);
+    qd_r0_(j) = state.qvel(arm.dofs[joint]);
+    R_(j, 0) = planned ? last_qd_(joint) : qd_r0_(j);
     R_(j, 1) = last_qdd_(joint);
     for (int c = 1; c < m_; ++c) {
       if (same && (c > 1 || !accel_continuity_)) R_(j, c) = last_R_(j, c);
@@ -376,13 +411,14 @@ void LocalPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   Eigen::VectorXd qpos = qpos0_, qvel = qvel0_;
   int k = 0;
   auto law = [&](const RolloutPoint& p) {
-    Eigen::VectorXd qdd =
-        Accelerations(p, R_, MeanShapeDerivative(m_, k * setup_.sim_dt, setup_.sim_dt), p.xdd_cmd);
+    Eigen::VectorXd qdd = PartitionedAccelerations(partition_, p.task.A, p.task.h, p.xdd_cmd,
+                                                   TickAcceleration(R_, k, setup_.sim_dt));
     ++k;
     last_qdd_ = qdd;
     return qdd;
   };
   rollout_->Run(t0_, ticks, law, &qpos, &qvel, plan);
+  for (int i = 0; i < arm.n(); ++i) last_qd_(i) = qvel(arm.dofs[i]);
   Eigen::VectorXd qdd_r_end = R_ * ShapeDerivative(m_, length_);
   for (int j = 0; j < nr; ++j) last_qdd_(partition_.redundant[j]) = qdd_r_end(j);
   last_R_ = R_;
@@ -406,6 +442,7 @@ std::vector<std::pair<std::string, std::string>> LocalPlanner::Info() const {
           {"shape_functions", std::to_string(settings_.shape_functions)},
           {"cost", EnumName(kCostNames, settings_.cost)},
           {"continuity", EnumName(kContinuityNames, settings_.continuity)},
+          {"first_column", EnumName(kFirstColumnNames, settings_.first_column)},
           {"eval_substeps", std::to_string(settings_.eval_substeps)},
           {"max_evals", std::to_string(settings_.max_evals)},
           {"rest_weight", fmt::format("{}", settings_.rest_weight)},

@@ -12,12 +12,22 @@
 // 2. Rayleigh-Ritz shape functions (eqs. 17-19) for the redundant joint velocities in the step:
 //      qd_r(tau) = R f(tau),   f = [1, tau, tau^2/2!, ..., tau^(m-1)/(m-1)!],   0 <= tau <= dt,
 //      qdd_r(tau) = R f'(tau), f' = [0, 1, tau, ..., tau^(m-2)/(m-2)!],
-//    R: n_r x m, m = shape_functions (3: constant jerk, the paper's choice). Decision: the first
-//    column is fixed to the measured qd_r, because a physical arm cannot jump velocity (the
-//    paper's R is free, which would ask the controller for a velocity step at every t_i); with
-//    continuity = "acceleration" the second column is also fixed, to the redundant acceleration
-//    at the end of the previous plan (0 at the first plan, the arm starts at rest), so the
-//    reference acceleration is continuous too. The remaining columns are the variables.
+//    R: n_r x m, m = shape_functions (3: constant jerk, the paper's choice). The first column,
+//    R f(0) = qd_r(t_i), is read one of three ways (setting first_column; docs/local-example3.md):
+//      "measured" (default): the measured qd_r, because a physical arm cannot jump velocity;
+//      "planned": the previous plan's planned qd_r at its end (continuity with the previous plan;
+//                 the measured qd_r at the first plan, the arm starts at rest);
+//      "free":    an optimization variable (the paper's literal eq. 17/19: a velocity step at
+//                 every t_i is allowed).
+//    With "planned" and "free" the plan starts from a qd_r that is not the measured one: the
+//    difference is taken in the first rollout tick (its mean acceleration gets (R f(0) - measured
+//    qd_r) / tick), so from the first knot on the integrated qd_r is R f(tau) as with "measured".
+//    Eq. 21 does not see that tick (G at the step end; "integral" samples knot 0 with the
+//    instantaneous R f'(0) only). With continuity = "acceleration" the second column is also
+//    fixed, to the redundant acceleration at the end of the previous plan (0 at the first plan,
+//    the arm starts at rest), so the reference acceleration is continuous too (a Rule rejects it
+//    with first_column = "free": a velocity step with a continuous acceleration is no reading of
+//    the paper). The remaining columns are the variables.
 //    Non-redundant joints follow the path exactly (eqs. 13-14 at the acceleration level):
 //      qdd_n = A_n^-1 (xdd_cmd - h - A_r qdd_r),   locked joints: qdd = 0,
 //    with the task model xdd = A qdd_a + h and xdd_cmd the path acceleration with feedback
@@ -52,7 +62,8 @@
 //    LN_BOBYQA, LN_NEWUOA_BOUND: derivative-free, Powell-like; NEWUOA_BOUND spends much more
 //    time per evaluation inside NLopt). The variables are the free columns of R
 //    scaled to their contribution to qdd_r at the step end, y_c = R_c dt^(c-1) / (c-1)! (rad/s^2
-//    each, so they are comparable); bounds +-bound on each; warm start from the previous step's
+//    each, so they are comparable; a free first column as y_0 = R_0 / dt, rad/s^2 too, its warm
+//    start the measured qd_r); bounds +-bound on each; warm start from the previous step's
 //    coefficients (re-scaled; after a partition change zeros, except the acceleration column,
 //    which starts from the previous plan's end acceleration). xtol_rel defaults to 1e-4, not
 //    1e-6: on every example with rest_weight the runs' int G and step-sum G are unchanged in
@@ -106,12 +117,14 @@ namespace basereact {
 
 enum class LocalContinuity { kVelocity, kAcceleration };
 enum class LocalCost { kEnd, kIntegral };
+enum class LocalFirstColumn { kMeasured, kPlanned, kFree };
 
 struct LocalSettings {
   std::string algorithm = "LD_LBFGS";  // LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
   int shape_functions = 3;             // m >= 2
-  LocalContinuity continuity = LocalContinuity::kVelocity;  // acceleration needs m >= 3
-  LocalCost cost = LocalCost::kEnd;                         // end (eq. 21) | integral
+  LocalContinuity continuity = LocalContinuity::kVelocity;      // acceleration needs m >= 3
+  LocalCost cost = LocalCost::kEnd;                             // end (eq. 21) | integral
+  LocalFirstColumn first_column = LocalFirstColumn::kMeasured;  // measured | planned | free
   int eval_substeps = 4;    // coarse rollout ticks per step for the cost
   double fd_step = 1e-4;    // forward-difference step, scaled by max(1, |x|)
   double bound = 1e3;       // |y| <= bound (rad/s^2, scaled variables)
@@ -144,8 +157,13 @@ class LocalPlanner : public Planner {
  private:
   // Keeps or re-chooses the partition for the task matrix A at the measured state.
   void ChoosePartition(const Eigen::MatrixXd& A);
+  // Scale of column c's variable: y_c = R_c x scale (dt^(c-1) / (c-1)!; 1 / dt for c = 0).
+  double ColumnScale(int c) const;
   // Coefficients R (n_r x m) from the fixed columns and the variables x.
   Eigen::MatrixXd Coefficients(const double* x) const;
+  // Redundant acceleration of rollout tick k (length d): the tick mean of R f', plus, in tick 0,
+  // the velocity step from the measured qd_r to R f(0) (zero with first_column = "measured").
+  Eigen::VectorXd TickAcceleration(const Eigen::MatrixXd& R, int k, double d) const;
   // Arm accelerations at `point` (tau into the step): qdd_r = R g, qdd_n solving the path.
   Eigen::VectorXd Accelerations(const RolloutPoint& point, const Eigen::MatrixXd& R,
                                 const Eigen::VectorXd& g, const Eigen::VectorXd& xdd) const;
@@ -168,6 +186,7 @@ class LocalPlanner : public Planner {
   std::vector<int> free_, rows_, limited_;  // limited_: arm joints with jnt_limited
   int m_ = 3, first_free_ = 1;              // shape functions; first variable column of R
   bool pinned_ = false, chosen_ = false, integral_ = false, accel_continuity_ = false;
+  bool velocity_step_ = false;  // first_column != measured: R f(0) may differ
   Partition partition_;
   std::unique_ptr<optim::NloptSolver> solver_;           // one for the run (fixed dimension)
   std::unique_ptr<optim::ReactionObjective> objective_;  // the sensors' G at a point
@@ -175,10 +194,12 @@ class LocalPlanner : public Planner {
   // the step being planned
   double t0_ = 0, length_ = 0;
   Eigen::VectorXd qpos0_, qvel0_;
+  Eigen::VectorXd qd_r0_;     // measured redundant velocities at t_i
   RolloutPoint point0_;       // the measured state on the evaluation tick
   ReactionModel reaction0_;   // its affine reaction model (cost = "integral")
   Eigen::MatrixXd R_;         // n_r x m: fixed columns set, variables from the optimizer
   Eigen::VectorXd last_qdd_;  // planned arm accelerations at the end of the previous plan
+  Eigen::VectorXd last_qd_;   // planned arm velocities at the end of the previous plan
   Eigen::MatrixXd last_R_;    // previous step's coefficients (same partition)
   bool have_last_ = false;
 
