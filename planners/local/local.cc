@@ -62,8 +62,8 @@ const SettingsDeclaration<LocalSettings>& LocalSettings::Declaration() {
           .Integer("shape_functions", &S::shape_functions, Closed(2, 8), "",
                    "m, Ritz shape functions per redundant joint (3: constant jerk, the paper's)")
           .Enum("continuity", &S::continuity, kContinuityNames,
-                "velocity: the first column of R is the measured qd_r; acceleration: also the "
-                "second, the previous plan's end acceleration")
+                "velocity: the first column of R is fixed (first_column); acceleration: also "
+                "the second, the previous plan's end acceleration")
           .Rule(
               [](const S& s) -> std::string {
                 return s.continuity == LocalContinuity::kAcceleration && s.shape_functions < 3
@@ -74,7 +74,7 @@ const SettingsDeclaration<LocalSettings>& LocalSettings::Declaration() {
           .Enum("first_column", &S::first_column, kFirstColumnNames,
                 "R's first column, qd_r at t_i: measured: the measured qd_r; planned: the previous "
                 "plan's qd_r at its end (measured at the first plan); free: a variable (the "
-                "paper's literal eq. 19, a velocity step at t_i)")
+                "paper's literal eq. 17, a velocity step at t_i)")
           .Rule(
               [](const S& s) -> std::string {
                 return s.first_column == LocalFirstColumn::kFree &&
