@@ -173,20 +173,28 @@ TEST_F(MujocoTest, LocalExample3StepSumBelowUnoptimized) {
   EXPECT_LT(improved->stats.cost_step_sum(), 0.1 * unoptimized->stats.cost_step_sum());
 }
 
-// Every algorithm, the integral cost, 2-4 shape functions and acceleration continuity run
-// example 1 on the path.
+// Every algorithm, the integral cost, 2-4 shape functions, acceleration continuity and the
+// planned first column (also with acceleration continuity) run example 1 on the path.
 TEST_F(MujocoTest, LocalVariantsRunExample1) {
   const std::vector<std::vector<std::string>> variants = {
-      {"algorithm=\"LD_LBFGS\""},      {"algorithm=\"LD_SLSQP\""},
-      {"algorithm=\"LN_BOBYQA\""},     {"algorithm=\"LN_NEWUOA_BOUND\""},
-      {"cost=\"integral\""},           {"shape_functions=2"},
-      {"shape_functions=3"},           {"shape_functions=4"},
+      {"algorithm=\"LD_LBFGS\""},
+      {"algorithm=\"LD_SLSQP\""},
+      {"algorithm=\"LN_BOBYQA\""},
+      {"algorithm=\"LN_NEWUOA_BOUND\""},
+      {"cost=\"integral\""},
+      {"shape_functions=2"},
+      {"shape_functions=3"},
+      {"shape_functions=4"},
       {"continuity=\"acceleration\""},
+      {"first_column=\"planned\""},
+      {"first_column=\"planned\"", "continuity=\"acceleration\""},
   };
   for (const auto& v : variants) {
-    SCOPED_TRACE(v[0]);
+    std::string label = v[0];
+    for (size_t i = 1; i < v.size(); ++i) label += " " + v[i];
+    SCOPED_TRACE(label);
     auto local = RunExample(1, "local", "mounted", v);
-    std::cout << "example1 mounted  " << Line("local " + v[0], *local) << "\n";
+    std::cout << "example1 mounted  " << Line("local " + label, *local) << "\n";
     ASSERT_TRUE(local->result.ok) << local->result.reason;
     EXPECT_LT(local->stats.max_path_err(), 1e-3);
     const auto& evals = local->recorder.columns["evals"];
