@@ -90,7 +90,9 @@
 // does not look. rest_weight = 100 brings every example, mounted and floating, to rest on the
 // path; its int G stays above the better baseline's, its step-sum G far below theirs on
 // example 3 (the paper's claim, on the paper's metric: the reaction dips at the step ends and
-// peaks in between).
+// peaks in between). Without it no reading reproduces example 3 (every partition x first_column
+// x the rollout's path gains at 1x and 0.1x: never at rest at the end, unoptimized / local
+// step-sum at best 18.7 mounted, 32 floating; docs/local-example3.md).
 //
 // Diagnostics per plan (constant over its knots): nlopt_status (NLopt result code; 0 when there
 // is nothing to optimize), evals (cost rollouts of the step, finite-difference ones included),
