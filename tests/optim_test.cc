@@ -139,7 +139,14 @@ double RosenbrockResiduals(const Eigen::VectorXd& x, Eigen::VectorXd* r) {
 using LeastSquaresFn = LeastSquaresResult (*)(const optim::ResidualFunction&, Eigen::VectorXd*,
                                               const LeastSquaresOptions&);
 
-class LeastSquaresTest : public ::testing::TestWithParam<LeastSquaresFn> {};
+// Parameterized by name ("ours", "eigen"): ctest names a test by its parameter's value, and a
+// function pointer's value is an address that changes from build to build.
+class LeastSquaresTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  LeastSquaresFn Solve() const {
+    return GetParam() == "eigen" ? &optim::EigenLevenbergMarquardt : &optim::LevenbergMarquardt;
+  }
+};
 
 TEST_P(LeastSquaresTest, SolvesALinearProblem) {
   LinearProblem problem;
@@ -149,7 +156,7 @@ TEST_P(LeastSquaresTest, SolvesALinearProblem) {
   options.xtol_rel = 1e-12;
   options.fd.step = 1e-7;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(3);
-  LeastSquaresResult result = GetParam()(problem.Residuals(), &x, options);
+  LeastSquaresResult result = Solve()(problem.Residuals(), &x, options);
   EXPECT_GT(result.status, 0);
   EXPECT_LE(result.evals, options.max_evals);
   EXPECT_LT((x - problem.solution).norm(), 1e-5) << x.transpose();
@@ -164,7 +171,7 @@ TEST_P(LeastSquaresTest, SolvesRosenbrock) {
   options.fd.step = 1e-8;
   Eigen::VectorXd x(2);
   x << -1.2, 1;
-  LeastSquaresResult result = GetParam()(RosenbrockResiduals, &x, options);
+  LeastSquaresResult result = Solve()(RosenbrockResiduals, &x, options);
   EXPECT_GT(result.status, 0);
   EXPECT_NEAR(x(0), 1, 1e-4);
   EXPECT_NEAR(x(1), 1, 2e-4);
@@ -179,7 +186,7 @@ TEST_P(LeastSquaresTest, StaysInTheBudgetAndTheBounds) {
   options.xtol_rel = 1e-15;
   options.bound = 0.1;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(3);
-  LeastSquaresResult result = GetParam()(problem.Residuals(), &x, options);
+  LeastSquaresResult result = Solve()(problem.Residuals(), &x, options);
   EXPECT_LE(result.evals, 9);
   EXPECT_LE(x.cwiseAbs().maxCoeff(), 0.1 + 1e-15);
   EXPECT_LT(result.cost, problem.b.squaredNorm());  // it moved downhill
@@ -188,7 +195,7 @@ TEST_P(LeastSquaresTest, StaysInTheBudgetAndTheBounds) {
 TEST_P(LeastSquaresTest, AFailedStartIsAStatus) {
   LeastSquaresOptions options;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2);
-  LeastSquaresResult result = GetParam()(
+  LeastSquaresResult result = Solve()(
       [](const Eigen::VectorXd&, Eigen::VectorXd* r) {
         *r = Eigen::VectorXd::Zero(2);
         return optim::kFailedEvaluation;
@@ -197,9 +204,8 @@ TEST_P(LeastSquaresTest, AFailedStartIsAStatus) {
   EXPECT_EQ(result.status, optim::kNloptFailure);
 }
 
-INSTANTIATE_TEST_SUITE_P(Ours, LeastSquaresTest, ::testing::Values(&optim::LevenbergMarquardt));
-INSTANTIATE_TEST_SUITE_P(Eigen, LeastSquaresTest,
-                         ::testing::Values(&optim::EigenLevenbergMarquardt));
+INSTANTIATE_TEST_SUITE_P(Ours, LeastSquaresTest, ::testing::Values("ours"));
+INSTANTIATE_TEST_SUITE_P(Eigen, LeastSquaresTest, ::testing::Values("eigen"));
 
 TEST(FiniteDifferenceTest, ForwardJacobianOfAKnownFunction) {
   // r = [x0^2 x1, sin(x1)]: J = [[2 x0 x1, x0^2], [0, cos(x1)]]
