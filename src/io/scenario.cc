@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "core/build_info.h"
@@ -157,17 +158,27 @@ std::any ParseStrategySettings(const Scenario& s, const std::string& name) {
 
 namespace {
 
-// Each [planners.<name>] table must name a strategy and parse against its declaration.
-void CheckPlannerTables(const toml::table* planners, const Scenario& s) {
-  if (!planners) return;
+// Each [planners.<name>] table must name a strategy and parse against its declaration; the
+// parsed settings by strategy name.
+std::map<std::string, std::any> ParsePlannerTables(const toml::table* planners, const Scenario& s) {
+  std::map<std::string, std::any> parsed;
+  if (!planners) return parsed;
   for (const auto& [name, node] : *planners) {
     std::string n(name.str());
     FindStrategySettings(n);
     if (!node.is_table()) {
       throw InputError(s.file.string() + ": [planners." + n + "] must be a table");
     }
-    ParseStrategySettings(s, n);
+    parsed[n] = ParseStrategySettings(s, n);
   }
+  return parsed;
+}
+
+// Strategy `name`'s settings: parsed from its table, or its defaults when it has none.
+std::any SettingsFor(const std::map<std::string, std::any>& parsed, const Scenario& s,
+                     const std::string& name) {
+  auto it = parsed.find(name);
+  return it != parsed.end() ? it->second : ParseStrategySettings(s, name);
 }
 
 // ---- LoadScenario's steps ---------------------------------------------------------------------
@@ -204,8 +215,8 @@ void ParseTopLevel(Params& top, Scenario* s, std::string* model, std::string* pl
 void ParseStrategy(Params& top, Scenario* s) {
   const StrategySettings& strategy = FindStrategySettings(s->planner);
   s->compensated = strategy.compensated;
-  CheckPlannerTables(top.TomlTable("planners"), *s);
-  s->strategy_settings = ParseStrategySettings(*s, s->planner);
+  const std::map<std::string, std::any> parsed = ParsePlannerTables(top.TomlTable("planners"), *s);
+  s->strategy_settings = SettingsFor(parsed, *s, s->planner);
   s->arm_planner = s->planner;
   if (s->compensated) {
     s->arm_planner = strategy.arm_planner(s->strategy_settings);
@@ -215,7 +226,7 @@ void ParseStrategy(Params& top, Scenario* s) {
                        ": thrusters are modelled on floating bases only (MuJoCo applies no "
                        "force from a site actuator on a welded base); use base = \"floating\"");
     }
-    s->arm_planner_settings = ParseStrategySettings(*s, s->arm_planner);
+    s->arm_planner_settings = SettingsFor(parsed, *s, s->arm_planner);
   } else {
     s->arm_planner_settings = s->strategy_settings;
   }
