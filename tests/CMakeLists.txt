@@ -8,8 +8,12 @@ target_compile_definitions(basereact_tests PRIVATE
   BASEREACT_CLI="$<TARGET_FILE:basereact>" BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
 add_dependencies(basereact_tests basereact)
 # Tests run in the build tree so MuJoCo never litters the sources; each test is its own ctest entry.
+# FastestSweepTest (a bench of `fastest` searches, ~2-3 min) is labelled `reproduce` like
+# DocsTablesFresh below: the sanitized suite skips it.
 gtest_discover_tests(basereact_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600)
+  TEST_FILTER "-FastestSweepTest.*" PROPERTIES TIMEOUT 600)
+gtest_discover_tests(basereact_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
+  TEST_FILTER "FastestSweepTest.*" PROPERTIES TIMEOUT 900 LABELS reproduce)
 
 # Every model also loads in MuJoCo's own tool (libmujoco-samples).
 file(GLOB MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models/*.xml)

@@ -523,6 +523,11 @@ int Bench(const BenchArgs& args) {
       args.seeds > 1 ? fmt::format(" ({} seeds)", args.seeds) : "",
       shards > 1 ? fmt::format(" (shard {}/{} of {})", shard, shards, all.size()) : "", jobs,
       out.string());
+  if (args.fastest) {
+    FastestOptions options = args.fastest_options;
+    options.full_logs = args.full_logs;
+    return FastestBench(mine, out, options, jobs);
+  }
   PrintDiskEstimate(args, mine);
 
   // 2. the runs, in parallel; progress as they finish

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "app/fastest.h"
+
 namespace basereact {
 
 struct BenchArgs {
@@ -42,6 +44,9 @@ struct BenchArgs {
   // a Monte Carlo bench logs every kMonteCarloLogEvery-th tick (sim.log_every; a --set of it
   // wins); full_logs: every tick
   bool full_logs = false;
+  // each run a `fastest` search (app/fastest.h) instead: OUT/fastest.csv, OUT/results.md
+  bool fastest = false;
+  FastestOptions fastest_options;
 };
 
 // The log decimation of a Monte Carlo bench: every 10th tick (100 Hz at the default 1 ms tick).

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/bench.h"
+#include "app/fastest.h"
 #include "app/reproduce.h"
 #include "app/visuals.h"
 #include "assembly/prepare_run.h"
@@ -209,6 +210,22 @@ CLI::App* AddCompareCommand(CLI::App* app, CompareArgs* args) {
   return compare;
 }
 
+// The search's options, shared by `fastest` and `bench --fastest`.
+// (bench has its own --full-logs, which serves both.)
+void AddFastestOptions(CLI::App* app, FastestOptions* o, bool full_logs_flag) {
+  app->add_option("--limit", o->limit, "iss (the ISS vibratory and transient limits) | peak_ug=X")
+      ->capture_default_str();
+  app->add_option("--site", o->site, "judge only this accelerometer site (default: every site)");
+  app->add_option("--tol", o->tol, "relative width of the final bracket")->capture_default_str();
+  app->add_option("--check", o->checks,
+                  "after the search, N more probes inside the probed range: is compliance "
+                  "monotone in the duration?")
+      ->capture_default_str();
+  if (full_logs_flag) {
+    app->add_flag("--full-logs", o->full_logs, "probes log every tick (default: every 10th)");
+  }
+}
+
 CLI::App* AddBenchCommand(CLI::App* app, BenchArgs* args) {
   CLI::App* bench = app->add_subcommand(
       "bench",
@@ -241,7 +258,37 @@ CLI::App* AddBenchCommand(CLI::App* app, BenchArgs* args) {
       ->capture_default_str();
   bench->add_option("--merge", args->merge, "merge these shard directories into --out")
       ->expected(1, -1);
+  bench->add_flag("--fastest", args->fastest,
+                  "each run a `fastest` search instead (results.md: the fastest compliant "
+                  "durations and speed-ups over unoptimized)");
+  AddFastestOptions(bench, &args->fastest_options, false);
   return bench;
+}
+
+CLI::App* AddFastestCommand(CLI::App* app, FastestArgs* args) {
+  CLI::App* fastest = app->add_subcommand(
+      "fastest",
+      "the shortest time-scaled maneuver that keeps the station's sites within a limit; "
+      "writes OUT/fastest.json and OUT/probes/");
+  fastest->add_option("scenario", args->scenario, "scenario file, or a built-in name")->required();
+  fastest->add_option("--planner", args->planner, "planner name")->required();
+  fastest->add_option("--base", args->base, "station | mounted (with station.estimate=true)")
+      ->capture_default_str();
+  fastest->add_option("--out", args->out,
+                      "output directory (default runs/fastest-<scenario>-<planner>-<base>)");
+  fastest->add_option("--set", args->sets, "override a scenario key (repeatable)")
+      ->allow_extra_args(false);
+  fastest
+      ->add_option("--min-factor", args->options.min_factor,
+                   "shortest probe, as a fraction of the scenario's duration")
+      ->capture_default_str();
+  fastest
+      ->add_option("--max-factor", args->options.max_factor,
+                   "longest probe, as a multiple of it (at most the 100-s interval)")
+      ->capture_default_str();
+  fastest->add_flag("--quiet", args->quiet, "print only the result line");
+  AddFastestOptions(fastest, &args->options, true);
+  return fastest;
 }
 
 CLI::App* AddReproduceCommand(CLI::App* app, ReproduceOptions* options) {
@@ -305,6 +352,8 @@ int main(int argc, char** argv) {
   CLI::App* bench = AddBenchCommand(&app, &bench_args);
   ReproduceOptions rep;
   CLI::App* reproduce = AddReproduceCommand(&app, &rep);
+  FastestArgs fastest_args;
+  CLI::App* fastest = AddFastestCommand(&app, &fastest_args);
 
   try {
     app.parse(argc, argv);
@@ -323,6 +372,7 @@ int main(int argc, char** argv) {
     if (compare->parsed()) return Compare(cmp);
     if (bench->parsed()) return Bench(bench_args);
     if (reproduce->parsed()) return Reproduce(rep);
+    if (fastest->parsed()) return Fastest(fastest_args);
     if (render->parsed()) return RenderCommand(render_args);
     if (plot->parsed()) return PlotCommand(plot_args);
     return RunCommand(args);

@@ -54,8 +54,10 @@ void BuildNominalAndTruth(PreparedRun* run) {
   run->nominal_arm = IndexArm(run->nominal.get());
   MakeNominal(r, run->arm, run->nominal.get());
 
-  run->truth_xml = TruthModelXml(s.model, run->model.get(), run->arm, r);
-  if (!run->truth_xml.empty()) {
+  const std::string* composed = run->source_xml.empty() ? nullptr : &run->source_xml;
+  std::string truth_xml = TruthModelXml(s.model, composed, run->model.get(), run->arm, r);
+  if (!truth_xml.empty()) {
+    run->truth_xml = std::move(truth_xml);
     run->model = LoadModelFromString(run->truth_xml);
     run->arm = IndexArm(run->model.get());
   }
@@ -69,13 +71,9 @@ void BuildNominalAndTruth(PreparedRun* run) {
 void LoadSimulatedModel(PreparedRun* run) {
   const Scenario& s = run->scenario;
   if (s.base == "station") {
-    if (!s.realism.IsIdeal()) {
-      throw InputError(s.file.string() +
-                       ": base = \"station\" runs with the ideal realism preset only (not yet "
-                       "with sensors, motors or knowledge errors)");
-    }
-    run->truth_xml = StationModelXml(s.model, s.station);
-    run->model = LoadModelFromString(run->truth_xml);
+    run->source_xml = StationModelXml(s.model, s.station);
+    run->truth_xml = run->source_xml;
+    run->model = LoadModelFromString(run->source_xml);
   } else {
     run->model = LoadModel(s.model);
   }

@@ -35,10 +35,12 @@ struct PreparedRun {
   ArmIndex plan_arm;
   // Realism (core/realism.h): `model` is the truth; the nominal model is what the controller,
   // the compensator and (arm planners) the planner compute with: null in the ideal case, where
-  // it is `model` itself. truth_xml: the truth's MJCF when it is not the file as written.
+  // it is `model` itself. truth_xml: the truth's MJCF when it is not the file as written;
+  // source_xml: the MJCF the nominal model was read from when it is not the file (the station
+  // base's composition), else empty.
   ModelPtr nominal;
   ArmIndex nominal_arm;
-  std::string truth_xml;
+  std::string truth_xml, source_xml;
   const mjModel* nominal_model() const { return nominal ? nominal.get() : model.get(); }
   std::unique_ptr<Compensator> compensator;  // Reset by Run
   std::unique_ptr<CartesianPath> path;

@@ -65,17 +65,23 @@ void SaveLastXml(const fs::path& file, const mjModel* m) {
 // controller and the compensator believed (the same model in the ideal case); and the scenario.
 // Each source is parsed once: the file serves both when the truth is the file as written.
 void SaveModelAndScenario(const PreparedRun& run, const fs::path& out) {
+  auto parse_source = [&run] {
+    if (run.source_xml.empty()) {
+      LoadModel(run.scenario.model);
+    } else {
+      LoadModelFromString(run.source_xml);
+    }
+  };
   if (run.truth_xml.empty()) {
-    LoadModel(run.scenario.model);
-    SaveLastXml(out / "model.xml", run.model.get());
+    parse_source();
   } else {
     LoadModelFromString(run.truth_xml);
-    SaveLastXml(out / "model.xml", run.model.get());
-    LoadModel(run.scenario.model);
   }
-  if (!run.nominal && !run.truth_xml.empty()) {  // the truth is the nominal model (station)
+  SaveLastXml(out / "model.xml", run.model.get());
+  if (!run.nominal) {  // ideal: the truth is the nominal model
     fs::copy_file(out / "model.xml", out / "nominal.xml", fs::copy_options::overwrite_existing);
   } else {
+    if (!run.truth_xml.empty() && run.truth_xml != run.source_xml) parse_source();
     SaveLastXml(out / "nominal.xml", run.nominal_model());
   }
   std::ostringstream toml_text;

@@ -277,13 +277,22 @@ std::vector<const MotorSettings*> MotorClasses(const mjModel* m, const ArmIndex&
 
 std::string TruthModelXml(const std::filesystem::path& mjcf, const mjModel* plain,
                           const ArmIndex& arm, const RealismSettings& r) {
+  return TruthModelXml(mjcf, nullptr, plain, arm, r);
+}
+
+std::string TruthModelXml(const std::filesystem::path& mjcf, const std::string* text,
+                          const mjModel* plain, const ArmIndex& arm, const RealismSettings& r) {
   const std::vector<const MotorSettings*> classes = MotorClasses(plain, arm, r);
   if (std::none_of(classes.begin(), classes.end(),
                    [](const MotorSettings* c) { return c && EditsXml(*c); })) {
     return "";
   }
   XMLDocument doc;
-  LoadXml(mjcf, &doc);
+  if (!text) {
+    LoadXml(mjcf, &doc);
+  } else if (doc.Parse(text->c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) {
+    throw InputError(mjcf.string() + " (as composed): " + doc.ErrorStr());
+  }
   const std::filesystem::path dir = std::filesystem::absolute(mjcf).parent_path();
   InlineIncludes(&doc, dir);
   MakeFilesAbsolute(doc.RootElement(), dir);

@@ -63,6 +63,10 @@ std::vector<const MotorSettings*> MotorClasses(const mjModel* m, const ArmIndex&
 // written is the truth). Throws InputError when the file does not read or does not match `plain`.
 std::string TruthModelXml(const std::filesystem::path& mjcf, const mjModel* plain,
                           const ArmIndex& arm, const RealismSettings& r);
+// The same over a model composed from `mjcf` (its MJCF `text`, e.g. core/station.h's), relative
+// paths resolved against mjcf's directory; text = null reads the file.
+std::string TruthModelXml(const std::filesystem::path& mjcf, const std::string* text,
+                          const mjModel* plain, const ArmIndex& arm, const RealismSettings& r);
 
 // The torque-speed envelope: each motor with max_speed > 0 and limit L (its ctrlrange bound on
 // the command's side when limit = 0 and the actuator is ctrllimited; skipped when neither)

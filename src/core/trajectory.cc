@@ -156,6 +156,12 @@ CycloidProfile PathProfile(double distance, double angle, const CartesianPath::L
         std::to_string(limits.angular_accel) + ", duration " + std::to_string(limits.duration) +
         ")");
   }
+  if (limits.time_scaled) {
+    if (!(limits.duration > 0)) {
+      throw std::invalid_argument("CartesianPath: a time-scaled profile needs a duration > 0");
+    }
+    return CycloidProfile(limits.duration, kMinTimeCycloidC);
+  }
   double peak = HUGE_VAL;  // normalized peak s''
   if (distance > kTiny) {
     if (limits.linear_accel <= 0) {

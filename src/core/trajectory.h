@@ -75,13 +75,18 @@ class CartesianPath {
     double linear_accel = 0;   // peak |p''| allowed (m/s^2); > 0 when the path translates
     double angular_accel = 0;  // peak |w'| allowed (rad/s^2); 0 = no angular limit
     double duration = 0;       // total time (s); 0 = the minimum time the limits allow
+    // Time-scaled: the minimum-time shape (c = kMinTimeCycloidC) stretched or compressed to
+    // `duration` (required), the acceleration limits not applied: every duration gives the same
+    // path, uniformly faster or slower (the peak acceleration scales as 1 / duration^2).
+    bool time_scaled = false;
   };
 
   // The binding limit sets the profile: the normalized peak is min(linear_accel / D,
   // angular_accel / Theta) over the limits that apply (D = |p1 - p0|, Theta the rotation
   // angle). With a duration the binding limit is met exactly (CycloidProfile::WithDuration);
-  // without, the minimum-time profile. Throws std::invalid_argument on inconsistent input
-  // (no motion and no duration, non-positive limits, duration too short).
+  // without, the minimum-time profile; time_scaled: the minimum-time shape over the duration.
+  // Throws std::invalid_argument on inconsistent input (no motion and no duration, non-positive
+  // limits, duration too short, time_scaled without a duration).
   CartesianPath(const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0, const Eigen::Vector3d& p1,
                 const Eigen::Matrix3d& R1, const Limits& limits);
 

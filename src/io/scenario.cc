@@ -91,6 +91,12 @@ void ParseTask(Params& p, Scenario* s) {
   s->limits.linear_accel = p.Number("linear_accel", 0);
   s->limits.angular_accel = p.Number("angular_accel", 0);
   s->limits.duration = p.Number("duration", 0);
+  const std::string profile = p.String("profile", "limits");
+  if (profile != "limits" && profile != "time-scaled")
+    p.Fail("profile", "'limits' or 'time-scaled', not '" + profile + "'");
+  s->limits.time_scaled = profile == "time-scaled";
+  if (s->limits.time_scaled && !(s->limits.duration > 0))
+    p.Fail("profile", "'time-scaled' needs a duration > 0 (the minimum-time shape over it)");
   for (const auto& [key, value] :
        {std::pair<const char*, double>{"linear_accel", s->limits.linear_accel},
         {"angular_accel", s->limits.angular_accel},
