@@ -15,5 +15,6 @@ cmake --build "$build" -j"${JOBS:-2}"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# DocsTablesFresh (label reproduce) reruns the whole Section V study: skipped here (see tests/)
-ctest --test-dir "$build" --output-on-failure -j"${JOBS:-2}" -LE reproduce "$@"
+# DocsTablesFresh (label reproduce) reruns the whole Section V study, ReportBrowser (label browser)
+# tests the page's script, not our C++ (ReportTest covers that here): both skipped
+ctest --test-dir "$build" --output-on-failure -j"${JOBS:-2}" -LE "reproduce|browser" "$@"

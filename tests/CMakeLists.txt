@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-add_executable(basereact_tests ${TEST_SOURCES})
+# report.cc: the page's generator, from the app layer (report_test.cc)
+add_executable(basereact_tests ${TEST_SOURCES} ${CMAKE_SOURCE_DIR}/src/app/report.cc)
 target_link_libraries(basereact_tests PRIVATE basereact_render GTest::gtest GTest::gtest_main GTest::gmock)
 target_compile_definitions(basereact_tests PRIVATE
   BASEREACT_CLI="$<TARGET_FILE:basereact>" BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
@@ -31,3 +32,10 @@ add_test(NAME LayeringHolds COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layer
 add_test(NAME DocsTablesFresh
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_tables.sh $<TARGET_FILE:basereact> ${CMAKE_SOURCE_DIR})
 set_tests_properties(DocsTablesFresh PROPERTIES LABELS reproduce TIMEOUT 600)
+
+# report.html in headless Chromium (tests/report_browser.sh: a small bench with figures, then
+# scripts/report-browser.mjs). Labelled `browser`; it fails, not skips, without the browser (CI
+# installs it: scripts/install-deps.sh).
+add_test(NAME ReportBrowser
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:basereact> ${CMAKE_SOURCE_DIR})
+set_tests_properties(ReportBrowser PROPERTIES LABELS browser TIMEOUT 300)

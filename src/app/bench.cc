@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/report.h"
 #include "app/run_matrix.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
@@ -244,6 +245,24 @@ int WriteDistributionFigures(const std::vector<ResultRow>& rows, const fs::path&
   return static_cast<int>(order.size());
 }
 
+// The station base's figures of each ok run (spectra, accelerations, settling: render/
+// station_plot.h; with the run's own plots), as commands drawing them into
+// OUT/figures/<scenario>[-p<k>]-station/station-<planner>/ (PNG only).
+std::vector<std::vector<std::string>> StationFigureCommands(const std::vector<ResultRow>& rows,
+                                                            const std::map<int, fs::path>& dirs,
+                                                            const fs::path& out,
+                                                            const std::string& self) {
+  std::vector<std::vector<std::string>> commands;
+  for (const ResultRow& r : rows) {
+    if (r.status != "ok" || r.base != "station") continue;
+    const fs::path to =
+        out / "figures" / (PointName(r.scenario, r.point) + "-station") / ("station-" + r.planner);
+    commands.push_back(
+        {self, "plot", dirs.at(r.id).string(), "--formats", "png", "--out", to.string()});
+  }
+  return commands;
+}
+
 // Plots per scenario/point/base and a time-lapse per scenario/point, from the rows' run
 // directories (dirs[id]); a Monte Carlo bench's of its first seed, and its distributions.
 void WriteFigures(const std::vector<ResultRow>& all_rows, const std::map<int, fs::path>& dirs,
@@ -295,6 +314,7 @@ void WriteFigures(const std::vector<ResultRow>& all_rows, const std::map<int, fs
         {dir / "timelapse.png",
          out / "figures" / fmt::format("{}-timelapse-{}-{}.png", g, best->planner, first_base)});
   }
+  for (const auto& c : StationFigureCommands(rows, dirs, out, self)) commands.push_back(c);
   fs::create_directories(out / "figures");
   std::mutex mutex;
   ParallelFor(static_cast<int>(commands.size()), jobs, [&](int i) {
@@ -367,6 +387,19 @@ void WriteResults(const std::vector<ResultRow>& rows, const nlohmann::json& mani
   WriteFileAtomically(out / "bench.json", manifest.dump(1) + "\n");
 }
 
+// OUT/report.html (app/report.h): the tables and figures as one page.
+void WriteReportPage(const std::vector<ResultRow>& rows, const std::map<int, fs::path>& dirs,
+                     const fs::path& out) {
+  const ReportFiles f = WriteReport(
+      rows, dirs, out,
+      {"basereact bench",
+       "Per scenario, sweep point and base, the runs ranked by the measured cost integral ∫G dt "
+       "(click a column header to sort); the numbers: results.csv, the same tables as text: "
+       "results.md, every run's files: runs/."});
+  std::cout << fmt::format("report: {} ({:.0f} kB; the {} images it shows: {:.1f} MB)\n",
+                           f.page.string(), f.page_bytes / 1e3, f.images, f.image_bytes / 1e6);
+}
+
 int Merge(const BenchArgs& args) {
   // 1. the shards: one bench (the same list hash), every run exactly once
   std::string hash;
@@ -412,6 +445,7 @@ int Merge(const BenchArgs& args) {
   if (args.figures)
     WriteFigures(all, dirs, args.out,
                  args.jobs > 0 ? args.jobs : std::thread::hardware_concurrency());
+  WriteReportPage(all, dirs, args.out);
   std::cout << fmt::format("merged {} runs from {} shards: {}\n", all.size(), args.merge.size(),
                            (fs::path(args.out) / "results.md").string());
   return std::all_of(all.begin(), all.end(), [](const ResultRow& r) { return r.status == "ok"; })
@@ -531,15 +565,17 @@ int Bench(const BenchArgs& args) {
 
   // 3. tables and figures (none for an interrupted bench: resume it)
   WriteResults(rows, manifest, out);
-  if (int signal = StopSignal()) return ReportInterrupted(signal, rows);
+  std::map<int, fs::path> dirs;
+  for (const RunSpec* r : mine) dirs[r->id] = out / "runs" / r->name;
+  if (int signal = StopSignal()) {
+    WriteReportPage(rows, dirs, out);
+    return ReportInterrupted(signal, rows);
+  }
   if (result.resumed > 0) {
     std::cout << fmt::format("bench: {} runs reused from {}\n", result.resumed, out.string());
   }
-  if (args.figures && shards == 1) {
-    std::map<int, fs::path> dirs;
-    for (const RunSpec* r : mine) dirs[r->id] = out / "runs" / r->name;
-    WriteFigures(rows, dirs, out, jobs);
-  }
+  if (args.figures && shards == 1) WriteFigures(rows, dirs, out, jobs);
+  WriteReportPage(rows, dirs, out);
   const int failed = CountNotOk(rows);
   std::cout << fmt::format(
       "bench: {} runs, {} not ok, {:.1f} s; table: {}\n", rows.size(), failed,

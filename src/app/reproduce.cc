@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/report.h"
 #include "app/run_matrix.h"
 #include "core/errors.h"
 #include "core/interrupt.h"
@@ -399,7 +400,15 @@ int Reproduce(const ReproduceOptions& options) {
   // 3. the report
   const std::string md = Report(options, Results(list, result.rows));
   WriteFileAtomically(out / "report.md", md);
-  std::cout << "\n" << md << "\nreport: " << (out / "report.md").string() << "\n";
+  std::map<int, fs::path> dirs;
+  for (const RunSpec& r : list.runs) dirs[r.id] = out / "runs" / r.name;
+  WriteReport(result.rows, dirs, out,
+              {"basereact reproduce",
+               "Every run of the Section V study, per example and base, ranked by the measured "
+               "cost integral (click a column header to sort); the claims: report.md."});
+  std::cout << "\n"
+            << md << "\nreport: " << (out / "report.md").string() << ", "
+            << (out / "report.html").string() << "\n";
   const bool all_ok = std::all_of(result.rows.begin(), result.rows.end(), Ok);
   return all_ok ? 0 : 1;
 }
