@@ -47,7 +47,8 @@ const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'report-browser-'));
 const browser = spawn(chromium, [
   '--headless=new', '--no-sandbox', '--disable-gpu', '--remote-debugging-pipe',
   `--user-data-dir=${profile}`, '--no-first-run', '--no-default-browser-check',
-  '--disable-extensions', '--hide-scrollbars', '--mute-audio', 'about:blank',
+  '--disable-extensions', '--hide-scrollbars', '--mute-audio', '--disable-dev-shm-usage',
+  'about:blank',
 ], {stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'], detached: true});  // its own group
 const exited = new Promise(resolve => browser.on('exit', resolve));
 // the browser and its helper processes (its process group, which only it is in)
@@ -88,6 +89,13 @@ function once(method, sessionId) {
 }
 const sleep = ms => new Promise(r => setTimeout(r, ms));
 
+// The navigation's DOMContentLoaded and load ends (ms after its start), once load has ended.
+const kLoadTimes = `(async () => {
+  const n = () => performance.getEntriesByType('navigation')[0];
+  while (!(n().loadEventEnd > 0)) await new Promise(r => setTimeout(r, 10));
+  return {dom_content_loaded_ms: n().domContentLoadedEventEnd, load_ms: n().loadEventEnd};
+})()`;
+
 const failures = [];
 const check = (ok, what) => { if (!ok) failures.push(what); return ok; };
 
@@ -121,11 +129,15 @@ async function main() {
   const loaded = once('Page.loadEventFired', s);
   await send('Page.navigate', {url: pathToFileURL(page).href}, s);
   await loaded;
-  const timing = await eval_(`(async () => {
-    const n = () => performance.getEntriesByType('navigation')[0];
-    while (!(n().loadEventEnd > 0)) await new Promise(r => setTimeout(r, 10));
-    return {dom_content_loaded_ms: n().domContentLoadedEventEnd, load_ms: n().loadEventEnd};
-  })()`);
+  const timing = await eval_(kLoadTimes);
+
+  // the same page again, its files now in the browser's cache
+  const reloaded = once('Page.loadEventFired', s);
+  await send('Page.reload', {}, s);
+  await reloaded;
+  const again = await eval_(kLoadTimes);
+  timing.reload_dom_content_loaded_ms = again.dom_content_loaded_ms;
+  timing.reload_load_ms = again.load_ms;
 
   // 2. every image: loaded eagerly (the page loads the ones off screen lazily) and decoded
   const images = await eval_(`(async () => {
@@ -136,7 +148,8 @@ async function main() {
             bad: imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src),
             links: [...document.links].map(a => a.href)};
   })()`);
-  check(images.count > 0, 'the page shows no image');
+  const figuresDir = path.join(path.dirname(page), 'figures');  // a bench without figures: none
+  check(images.count > 0 || !fs.existsSync(figuresDir), 'the page shows none of figures/');
   check(images.bad.length === 0, 'images that do not decode: ' + images.bad.join(', '));
   const linkFiles = images.links.filter(h => h.startsWith('file:')).map(h => fileURLToPath(h.split('#')[0]));
   const missing = linkFiles.filter(f => !fs.existsSync(f));
@@ -182,7 +195,8 @@ async function main() {
   const pageBytes = fs.statSync(page).size;
   let imageBytes = 0;
   for (const src of new Set(await eval_('[...document.images].map(i => i.src)'))) {
-    if (src.startsWith('file:')) imageBytes += fs.statSync(fileURLToPath(src)).size;
+    const file = src.startsWith('file:') ? fileURLToPath(src) : null;
+    if (file && fs.existsSync(file)) imageBytes += fs.statSync(file).size;
   }
   return {page: args[0], page_bytes: pageBytes, images: images.count,
           image_bytes: imageBytes, ...timing, all_images_decoded_ms: images.ms,

@@ -139,6 +139,18 @@ TEST(ReportTest, MonteCarloGroupsHaveDistributionsAndPairedGains) {
   EXPECT_EQ(t[3].back(), "example1-s2-local-mounted");  // no directory given: no link
 }
 
+// reproduce's runs of one scenario differ by their assignments (point 0): one table each.
+TEST(ReportTest, RunsWithOtherAssignmentsAreOtherGroups) {
+  std::vector<ResultRow> rows = {Row(0, "unoptimized", "ok", 10.0), Row(1, "local", "ok", 2.0),
+                                 Row(2, "local", "ok", 3.0)};
+  rows[1].sweep = rows[2].sweep = "plan.steps=40";
+  const json data = PageData(ReportHtml(rows, {}, TempDir("sweeps"), {}));
+  ASSERT_EQ(data["groups"].size(), 2u);
+  EXPECT_EQ(data["groups"][0]["title"], "example1, mounted");
+  EXPECT_EQ(data["groups"][1]["title"], "example1 (plan.steps=40), mounted");
+  EXPECT_EQ(data["groups"][1]["runs"]["rows"].size(), 2u);
+}
+
 TEST(ReportTest, RelativeUrlsArePercentEncoded) {
   EXPECT_EQ(RelativeUrl("/a/b/runs/x y(λ)+z", "/a/b"), "runs/x%20y(%CE%BB)+z");
   EXPECT_EQ(RelativeUrl("/a/c/d.png", "/a/b"), "../c/d.png");

@@ -30,7 +30,7 @@ table{border-collapse:collapse;margin:.3em 0;font-size:.92em}
 th,td{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}
 th{background:#eef;cursor:pointer;user-select:none;position:sticky;top:0}
 th[aria-sort=ascending]::after{content:" \25B2"}th[aria-sort=descending]::after{content:" \25BC"}
-td.n{text-align:right;font-variant-numeric:tabular-nums}
+td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}td.r,td.s{white-space:nowrap}
 td.ok{color:#070}td.bad{color:#b00;font-weight:bold;max-width:40em}tr.notok{background:#fee}
 .figs{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0}figcaption{font-size:.85em;color:#555}
 .figs img{width:300px;height:auto;border:1px solid #ddd}.figs img.wide{width:450px}
@@ -90,8 +90,10 @@ function cell(col, v) {
     td.textContent = v[1] ? v[0] + ': ' + v[1] : v[0];
     td.className = v[0] === 'ok' ? 'ok' : 'bad';
   } else if (col.t === 'r') {
+    td.className = 'r';
     if (Array.isArray(v)) td.append(h('a', {href: v[1]}, v[0])); else td.textContent = v;
   } else {
+    td.className = 's';
     td.textContent = v === null ? '' : v;
   }
   return td;
@@ -143,8 +145,9 @@ D.groups.forEach((g, i) => {
   } else {
     main.append(table(g.runs));
   }
-  if (g.plots.length) main.append(h('h3', null, 'Plots'), figures(g.plots));
-  if (g.lapses.length) main.append(h('h3', null, 'Time-lapse'), figures(g.lapses));
+  const first = g.dist ? ' (the first seed)' : '';
+  if (g.plots.length) main.append(h('h3', null, 'Plots' + first), figures(g.plots));
+  if (g.lapses.length) main.append(h('h3', null, 'Time-lapse' + first), figures(g.lapses));
   if (g.station.length) main.append(h('h3', null, 'Station'), figures(g.station));
 });
 if (D.other.length) {
@@ -249,15 +252,17 @@ class FigureIndex {
     list->push_back(f);
   }
 
-  // Every PNG directly in `dir`, by name; those whose stem starts with one of `prefixes` (all
-  // when empty), captioned "<caption_prefix><stem>".
+  // The PNGs directly in `dir` whose stem starts with one of `prefixes`, in the order of the
+  // prefixes and then by name (all, by name, when `prefixes` is empty), captioned
+  // "<caption_prefix><stem>".
   void AddDirectory(const fs::path& dir, const std::vector<std::string>& prefixes,
                     const std::string& caption_prefix, json* list) {
-    for (const fs::path& f : Pngs(dir)) {
-      const std::string stem = f.stem().string();
-      bool match = prefixes.empty();
-      for (const std::string& p : prefixes) match = match || stem.rfind(p, 0) == 0;
-      if (match) Add(f, caption_prefix + stem, false, list);
+    const std::vector<fs::path> files = Pngs(dir);
+    for (const std::string& p : prefixes.empty() ? std::vector<std::string>{""} : prefixes) {
+      for (const fs::path& f : files) {
+        const std::string stem = f.stem().string();
+        if (stem.rfind(p, 0) == 0) Add(f, caption_prefix + stem, false, list);
+      }
     }
   }
 
@@ -295,7 +300,7 @@ class FigureIndex {
   std::vector<std::string> claimed_;  // directories, with a trailing '/'
 };
 
-// One scenario, sweep point and base: its rows in run-list order.
+// One scenario, sweep point (and assignments) and base: its rows in run-list order.
 struct Group {
   std::string scenario, base, sweep;
   int point = 0;
@@ -306,7 +311,9 @@ std::vector<Group> GroupRows(const std::vector<ResultRow>& rows) {
   std::vector<Group> groups;
   std::map<std::string, size_t> index;
   for (const ResultRow& r : rows) {
-    const std::string key = fmt::format("{}|{}|{}", r.scenario, r.point, r.base);
+    // the sweep too: reproduce's runs of one scenario differ by their assignments, not point
+    const std::string key =
+        fmt::format("{}|{}|{}|{}", r.scenario, r.point, WithoutSeed(r.sweep), r.base);
     if (!index.count(key)) {
       index[key] = groups.size();
       groups.push_back({r.scenario, r.base, WithoutSeed(r.sweep), r.point, {}});
