@@ -151,6 +151,14 @@ TEST(ReportTest, RunsWithOtherAssignmentsAreOtherGroups) {
   EXPECT_EQ(data["groups"][1]["runs"]["rows"].size(), 2u);
 }
 
+// A reason is a child's last output line: invalid UTF-8 in it is replaced, the page still made.
+TEST(ReportTest, InvalidUtf8InAReasonIsReplaced) {
+  std::vector<ResultRow> rows = {Row(0, "unoptimized", "crashed", std::nullopt)};
+  rows[0].reason = "bad \xff byte";
+  const json data = PageData(ReportHtml(rows, {}, TempDir("utf8"), {}));
+  EXPECT_EQ(data["not_ok"]["rows"][0][1][1], "bad \xEF\xBF\xBD byte");  // U+FFFD
+}
+
 TEST(ReportTest, RelativeUrlsArePercentEncoded) {
   EXPECT_EQ(RelativeUrl("/a/b/runs/x y(λ)+z", "/a/b"), "runs/x%20y(%CE%BB)+z");
   EXPECT_EQ(RelativeUrl("/a/c/d.png", "/a/b"), "../c/d.png");

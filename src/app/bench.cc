@@ -390,14 +390,18 @@ void WriteResults(const std::vector<ResultRow>& rows, const nlohmann::json& mani
 // OUT/report.html (app/report.h): the tables and figures as one page.
 void WriteReportPage(const std::vector<ResultRow>& rows, const std::map<int, fs::path>& dirs,
                      const fs::path& out) {
-  const ReportFiles f = WriteReport(
-      rows, dirs, out,
-      {"basereact bench",
-       "Per scenario, sweep point and base, the runs ranked by the measured cost integral ∫G dt "
-       "(click a column header to sort); the numbers: results.csv, the same tables as text: "
-       "results.md, every run's files: runs/."});
-  std::cout << fmt::format("report: {} ({:.0f} kB; the {} images it shows: {:.1f} MB)\n",
-                           f.page.string(), f.page_bytes / 1e3, f.images, f.image_bytes / 1e6);
+  try {
+    const ReportFiles f = WriteReport(
+        rows, dirs, out,
+        {"basereact bench",
+         "Per scenario, sweep point and base, the runs ranked by the measured cost integral ∫G "
+         "dt (click a column header to sort); the numbers: results.csv, the same tables as text: "
+         "results.md, every run's files: runs/."});
+    std::cout << fmt::format("report: {} ({:.0f} kB; the {} images it shows: {:.1f} MB)\n",
+                             f.page.string(), f.page_bytes / 1e3, f.images, f.image_bytes / 1e6);
+  } catch (const std::exception& e) {  // the tables are written: the bench's result stands
+    std::cerr << "bench: report.html failed: " << e.what() << "\n";
+  }
 }
 
 int Merge(const BenchArgs& args) {

@@ -548,7 +548,9 @@ std::string RelativeUrl(const fs::path& path, const fs::path& base) {
 
 std::string ReportHtml(const std::vector<ResultRow>& rows, const std::map<int, fs::path>& dirs,
                        const fs::path& out, const ReportOptions& options, ReportFiles* files) {
-  std::string data = ReportData(rows, dirs, out, files).dump();
+  // invalid UTF-8 (a child's output in a reason) replaced, not thrown on
+  const std::string data =
+      ReportData(rows, dirs, out, files).dump(-1, ' ', false, json::error_handler_t::replace);
   // inside <script>: no '<' at all ("</script>" in a reason must not end the element)
   std::string escaped;
   for (char c : data) escaped += c == '<' ? std::string("\\u003c") : std::string(1, c);

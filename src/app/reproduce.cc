@@ -402,10 +402,15 @@ int Reproduce(const ReproduceOptions& options) {
   WriteFileAtomically(out / "report.md", md);
   std::map<int, fs::path> dirs;
   for (const RunSpec& r : list.runs) dirs[r.id] = out / "runs" / r.name;
-  WriteReport(result.rows, dirs, out,
-              {"basereact reproduce",
-               "Every run of the Section V study, per example and base, ranked by the measured "
-               "cost integral (click a column header to sort); the claims: report.md."});
+  try {
+    WriteReport(result.rows, dirs, out,
+                {"basereact reproduce",
+                 "Every run of the Section V study, per example, base and assignment, ranked by "
+                 "the measured cost integral (click a column header to sort); the claims: "
+                 "report.md."});
+  } catch (const std::exception& e) {  // report.md stands
+    std::cerr << "reproduce: report.html failed: " << e.what() << "\n";
+  }
   std::cout << "\n"
             << md << "\nreport: " << (out / "report.md").string() << ", "
             << (out / "report.html").string() << "\n";
