@@ -17,8 +17,10 @@
 #include "app/visuals.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
+#include "core/build_info.h"
 #include "core/errors.h"
 #include "core/interrupt.h"
+#include "core/robot_model.h"
 #include "io/params.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
@@ -37,6 +39,12 @@ int List() {
   std::cout << "planners:\n";
   for (const PlannerEntry& e : PlannerList()) {
     std::cout << fmt::format("  {:<14} {}\n", e.name, e.summary);
+  }
+  std::cout << "robots (arm = NAME; your own MJCF: [robot], docs/robot.md):\n";
+  for (const std::string& name : ShippedRobots(fs::path(DataDirectory()) / "models")) {
+    ModelPtr m = LoadModel(fs::path(DataDirectory()) / "models" / (name + "_mounted.xml"));
+    std::cout << fmt::format("  {:<14} {} joints, models/{}_{{mounted,floating}}.xml\n", name,
+                             IndexArm(m.get()).n(), name);
   }
   std::cout << "bases:\n"
             << "  mounted        base welded to the station; reaction = wrench on the station\n"

@@ -116,6 +116,12 @@ nlohmann::json Summary(const PreparedRun& run, const RunResult& result) {
   j["scenario"] = s.name;
   j["scenario_file"] = s.file.string();
   j["model"] = s.model.string();
+  if (s.robot) {  // [robot]: what composing the user's MJCF did (core/robot_model.h)
+    j["robot"] = {{"mjcf", s.robot->mjcf.string()},
+                  {"joints", s.composed.joints},
+                  {"locked", s.composed.locked},
+                  {"removed", s.composed.removed}};
+  }
   j["planner"] = s.planner;
   j["base"] = s.base;
   j["status"] = result.ok ? "ok" : (result.interrupted ? "interrupted" : "failed");

@@ -11,6 +11,7 @@
 #include "core/rotation.h"
 #include "core/strategies.h"
 #include "io/params.h"
+#include "sys/files.h"
 
 namespace basereact {
 namespace {
@@ -68,7 +69,12 @@ void ParseInitial(Params& p, Scenario* s) {
   s->q_deg = p.Numbers("q_deg", {});
   s->ik_seed_deg = p.Numbers("ik_seed_deg", {});
   for (long j : p.Integers("locked", {})) s->locked.push_back(static_cast<int>(j));
-  if (s->q_deg.empty() == s->ik_seed_deg.empty()) {
+  if (s->robot && !s->robot->home.empty()) {  // [robot] home: the keyframe's angles
+    if (!s->q_deg.empty() || !s->ik_seed_deg.empty()) {
+      p.Fail("q_deg", "give exactly one of [robot] home, [initial] q_deg and ik_seed_deg");
+    }
+    s->q_deg = s->composed.home_deg;
+  } else if (s->q_deg.empty() == s->ik_seed_deg.empty()) {
     p.Fail("q_deg", "give exactly one of q_deg (angles) and ik_seed_deg (IK to the start pose)");
   }
   p.Finish();
@@ -234,14 +240,70 @@ void ParseStrategy(Params& top, Scenario* s) {
   }
 }
 
+// [robot]: the spec, relative paths from the scenario's directory.
+RobotSpec ParseRobotSpec(const toml::table* table, Scenario* s) {
+  Params p(table, s->file.string() + ": [robot]");
+  RobotSpec r;
+  const std::string mjcf = p.String("mjcf", "");
+  if (mjcf.empty()) p.Fail("mjcf", "the manipulator's MJCF file (relative to the scenario)");
+  r.mjcf =
+      fs::absolute(fs::path(mjcf).is_absolute() ? fs::path(mjcf) : s->file.parent_path() / mjcf)
+          .lexically_normal();
+  r.base = p.String("base", "");
+  if (r.base.empty()) p.Fail("base", "the name of the body the arm is mounted on");
+  r.tip_site = p.String("tip", "");
+  r.tip_body = p.String("tip_body", "");
+  const std::vector<double> offset = p.Numbers("tip_offset", {0, 0, 0});
+  if (offset.size() != 3) p.Fail("tip_offset", "3 numbers (m, in the tip body's frame)");
+  std::copy(offset.begin(), offset.end(), r.tip_offset.begin());
+  if (r.tip_site.empty() == r.tip_body.empty()) {
+    p.Fail("tip", "give exactly one of tip (a site) and tip_body (a body, with tip_offset)");
+  }
+  if (p.Has("joints")) {
+    const toml::array* joints = (*table)["joints"].as_array();
+    if (!joints) p.Fail("joints", "an array of joint names");
+    for (const toml::node& j : *joints) {
+      if (!j.is_string()) p.Fail("joints", "an array of joint names");
+      r.joints.push_back(std::string(*j.value<std::string>()));
+    }
+  }
+  p.Accept("joints");
+  r.home = p.String("home", "");
+  r.contacts = p.Bool("contacts", false);
+  r.floating = s->base == "floating";
+  p.Finish();
+  return r;
+}
+
+// [robot]: the composed model, written once per content under the temporary directory.
+void ComposeRobot(Params& top, const toml::table* table, Scenario* s) {
+  if (!s->arm.empty()) top.Fail("arm", "give exactly one of arm, model and [robot]");
+  if (s->compensated) {
+    throw InputError(s->file.string() + ": [robot]: strategy '" + s->planner +
+                     "' is not yet available for a composed arm (its devices or counter-arm "
+                     "are generated for the shipped arms only); use an arm planner");
+  }
+  s->robot = ParseRobotSpec(table, s);
+  s->composed = ComposeRobotModel(*s->robot);
+  const fs::path dir = fs::temp_directory_path() / "basereact-robot";
+  fs::create_directories(dir);
+  s->model = dir / fmt::format("{:016x}.xml", std::hash<std::string>{}(s->composed.xml));
+  if (!fs::is_regular_file(s->model)) WriteFileAtomically(s->model, s->composed.xml);
+}
+
 // The MJCF run and, for compensated strategies, the planner's model of the arm alone.
 void ResolveModels(Params& top, const std::string& model, const std::string& plan_model,
                    Scenario* s) {
   auto resolve = [&](const std::string& path) {
     return fs::path(path).is_absolute() ? fs::path(path) : s->file.parent_path() / path;
   };
-  if (model.empty()) {
-    if (s->arm.empty()) top.Fail("arm", "give arm (model family) or model (an MJCF path)");
+  if (const toml::table* robot = top.TomlTable("robot")) {
+    if (!model.empty()) top.Fail("model", "give exactly one of arm, model and [robot]");
+    ComposeRobot(top, robot, s);
+  } else if (model.empty()) {
+    if (s->arm.empty()) {
+      top.Fail("arm", "give arm (model family), model (an MJCF path) or [robot] (docs/robot.md)");
+    }
     std::string suffix = s->compensated ? "_" + s->variant : "";
     const std::string base = s->base == "station" ? "mounted" : s->base;  // composed from it
     s->model = DataDir() / "models" / (s->arm + "_" + base + suffix + ".xml");
@@ -315,7 +377,7 @@ void ParseSections(Params& top, Scenario* s) {
     Params p(t, file + ": [" + key + "]");
     parse(p, s);
   };
-  section("initial", ParseInitial, true);
+  section("initial", ParseInitial, !(s->robot && !s->robot->home.empty()));
   section("task", ParseTask, true);
   section("sim", ParseSim, false);
   section("plan", ParsePlan, false);

@@ -21,6 +21,7 @@
 #include "core/model.h"
 #include "core/planner.h"
 #include "core/realism.h"
+#include "core/robot_model.h"
 #include "core/runner.h"
 #include "core/station.h"
 #include "core/trajectory.h"
@@ -45,6 +46,10 @@ struct Scenario {
   // MJCF run (default models/<arm>_<base>[_<variant>].xml; the station base composes its model
   // from models/<arm>_mounted[_<variant>].xml, core/station.h)
   std::filesystem::path model;
+  // [robot] (core/robot_model.h, docs/robot.md): the user's MJCF composed with the project's
+  // names; `model` is then the composed file (a cache under the temporary directory)
+  std::optional<RobotSpec> robot;
+  ComposedRobot composed;
   std::string planner;  // the strategy: an arm planner or a compensated strategy
   // Compensated strategies (planners.h): the arm planner they run, their model variant, and the
   // planner's model of the arm (key plan_model, default models/<arm>_mounted.xml).
