@@ -284,7 +284,11 @@ void ComposeRobot(Params& top, const toml::table* table, Scenario* s) {
                      "are generated for the shipped arms only); use an arm planner");
   }
   s->robot = ParseRobotSpec(table, s);
-  s->composed = ComposeRobotModel(*s->robot);
+  try {
+    s->composed = ComposeRobotModel(*s->robot);
+  } catch (const InputError& e) {
+    throw InputError(s->file.string() + ": " + e.what());
+  }
   const fs::path dir = fs::temp_directory_path() / "basereact-robot";
   fs::create_directories(dir);
   s->model = dir / fmt::format("{:016x}.xml", std::hash<std::string>{}(s->composed.xml));
