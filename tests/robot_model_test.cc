@@ -249,6 +249,31 @@ INSTANTIATE_TEST_SUITE_P(ThirdParty, RobotRunTest, ::testing::ValuesIn(RobotCase
                                   std::get<2>(info.param);
                          });
 
+// base-actuators on the composed arm, its devices made at run time and sized from the arm: the
+// base reaction is cancelled (the measured peak under 1e-6 of the arm planner's: the shipped
+// arms cancel to ~1e-14 N, the floor being the compensator's linear solve) and the path held.
+TEST_F(RobotModelTest, BaseActuatorsCancelOnAnyArm) {
+  const fs::path dir = FreshDir("basereact_robot_", "base_actuators");
+  const std::string file = ThirdPartyScenario(dir).string();
+  for (const auto& [base, devices] : std::vector<std::pair<std::string, std::string>>{
+           {"mounted", "momentum"}, {"floating", "momentum"}, {"floating", "thrusters"}}) {
+    auto arm_only = PrepareRun(LoadScenario(file, {"base=" + base}));
+    SummaryStats plain;
+    ASSERT_TRUE(basereact::Run(arm_only->setup, *arm_only->planner, {&plain}).ok);
+    Scenario s = LoadScenario(file, {"base=" + base, "planner=base-actuators",
+                                     "planners.base-actuators.devices=\"" + devices + "\""});
+    auto run = PrepareRun(s);
+    EXPECT_EQ(run->arm.n(), 7);
+    EXPECT_TRUE(run->arm.compensated());
+    SummaryStats stats;
+    RunResult result = basereact::Run(run->setup, *run->planner, {&stats});
+    ASSERT_TRUE(result.ok) << base << " " << devices << ": " << result.reason;
+    EXPECT_GT(plain.peak_force(), 1.0);
+    EXPECT_LT(stats.peak_force(), 1e-6 * plain.peak_force()) << base << " " << devices;
+    EXPECT_LT(stats.max_path_err(), 1e-3) << base << " " << devices;
+  }
+}
+
 // planar3_mounted.xml stripped to a bare arm (no mount site, sensors or motors) with its own
 // names: composed through [robot], example1 logs the same as with the shipped model.
 TEST_F(RobotModelTest, BareShippedArmLogsAsTheShippedModel) {
@@ -350,8 +375,8 @@ TEST_F(RobotModelTest, BadInputSaysWhy) {
   }
 }
 
-// Exactly one of arm, model and [robot]; exactly one of home, q_deg and ik_seed_deg; the
-// compensated strategies are refused with the reason.
+// Exactly one of arm, model and [robot]; exactly one of home, q_deg and ik_seed_deg;
+// balancing-arm is refused with the reason.
 TEST_F(RobotModelTest, ExactlyOneSource) {
   const fs::path dir = FreshDir("basereact_robot_", "one");
   const std::string file = ThirdPartyScenario(dir).string();
@@ -359,7 +384,7 @@ TEST_F(RobotModelTest, ExactlyOneSource) {
            {"arm=planar3", "exactly one of arm, model and [robot]"},
            {"model=x.xml", "exactly one of arm, model and [robot]"},
            {"initial.q_deg=[0,0,0,0,0,0,0]", "exactly one of [robot] home"},
-           {"planner=base-actuators", "not yet available for a composed arm"}}) {
+           {"planner=balancing-arm", "balancing-arm is not available for a composed arm"}}) {
     try {
       LoadScenario(file, {override_});
       ADD_FAILURE() << override_ << ": no error";

@@ -493,6 +493,170 @@ ComposedRobot ComposeRobotModel(const RobotSpec& spec) {
   return out;
 }
 
+DeviceSizing SizeDevices(const std::string& composed_xml) {
+  ModelPtr m = LoadModelFromString(composed_xml);
+  const ArmIndex arm = IndexArm(m.get());
+  DataPtr d = MakeData(m.get());
+  MujocoGuarded("mj_kinematics", [&] { mj_kinematics(m.get(), d.get()); });
+  DeviceSizing z;
+  for (int b = arm.link1_body; b < m->nbody; ++b) {
+    if (InSubtree(m.get(), b, arm.link1_body)) z.arm_mass += m->body_mass[b];
+  }
+  // the chain's length: joint 1, the tip's ancestors below link1 top down, the tip
+  std::vector<Eigen::Vector3d> points = {Eigen::Vector3d(d->xanchor + 3 * arm.joints[0])};
+  std::vector<int> bodies;
+  for (int b = m->site_bodyid[arm.ee_site]; b > arm.link1_body; b = m->body_parentid[b]) {
+    bodies.insert(bodies.begin(), b);
+  }
+  for (int b : bodies) points.emplace_back(d->xpos + 3 * b);
+  points.emplace_back(d->site_xpos + 3 * arm.ee_site);
+  for (size_t i = 1; i < points.size(); ++i) z.reach += (points[i] - points[i - 1]).norm();
+  const double mass = z.arm_mass / 3.0, length = z.reach / 3.0, inertia = mass * length * length;
+  z.wheel_mass = 2.0 * mass;
+  z.wheel_spin_inertia = 0.1 * inertia;
+  z.wheel_transverse = 0.05 * inertia;
+  z.wheel_max_torque = 40.0 * inertia;
+  z.pm_mass = 10.0 * mass;
+  z.pm_inertia = 0.02 * inertia;
+  z.pm_stroke = 0.3 * length;
+  z.pm_max_force = 150.0 * mass;
+  z.offset = 0.35 * length;
+  z.depth = 0.35 * length;
+  z.thrust_max = 60.0 * mass;
+  z.couple_max = 60.0 * inertia;
+  return z;
+}
+
+namespace {
+
+std::string Num(double x) { return fmt::format("{}", x); }
+
+// Three reaction wheels and three proof masses on the base around `c` (joint 1, base frame).
+void AddDevices(XMLDocument* doc, XMLElement* base, XMLElement* actuators, const DeviceSizing& z,
+                const Eigen::Vector3d& c) {
+  const char* axes[3] = {"1 0 0", "0 1 0", "0 0 1"};
+  const char* names[3] = {"x", "y", "z"};
+  const double wheel_xy[3][2] = {{0, -1}, {-1, 0}, {0, 0}},
+               mass_xy[3][2] = {{0, 1}, {1, 0}, {1, 1}};
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d p =
+        c + Eigen::Vector3d(wheel_xy[k][0] * z.offset, wheel_xy[k][1] * z.offset, -z.depth);
+    XMLElement* body = NewChild(doc, base, "body",
+                                {{"name", fmt::format("wheel_{}", names[k])}, {"pos", Triple(p)}});
+    NewChild(doc, body, "joint",
+             {{"name", fmt::format("rw_{}", names[k])},
+              {"type", "hinge"},
+              {"pos", "0 0 0"},
+              {"axis", axes[k]},
+              {"limited", "false"},
+              {"damping", "0"},
+              {"armature", "0"}});
+    Eigen::Vector3d spin = Eigen::Vector3d::Constant(z.wheel_transverse);
+    spin[k] = z.wheel_spin_inertia;
+    NewChild(doc, body, "inertial",
+             {{"pos", "0 0 0"}, {"mass", Num(z.wheel_mass)}, {"diaginertia", Triple(spin)}});
+    NewChild(doc, actuators, "motor",
+             {{"name", fmt::format("rw_{}_motor", names[k])},
+              {"joint", fmt::format("rw_{}", names[k])},
+              {"gear", "1"},
+              {"ctrllimited", "true"},
+              {"forcelimited", "false"},
+              {"ctrlrange", fmt::format("{} {}", -z.wheel_max_torque, z.wheel_max_torque)}});
+  }
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d p =
+        c + Eigen::Vector3d(mass_xy[k][0] * z.offset, mass_xy[k][1] * z.offset, -z.depth);
+    XMLElement* body = NewChild(doc, base, "body",
+                                {{"name", fmt::format("mass_{}", names[k])}, {"pos", Triple(p)}});
+    NewChild(doc, body, "joint",
+             {{"name", fmt::format("pm_{}", names[k])},
+              {"type", "slide"},
+              {"pos", "0 0 0"},
+              {"axis", axes[k]},
+              {"limited", "true"},
+              {"damping", "0"},
+              {"armature", "0"},
+              {"range", fmt::format("{} {}", -z.pm_stroke, z.pm_stroke)}});
+    NewChild(doc, body, "inertial",
+             {{"pos", "0 0 0"},
+              {"mass", Num(z.pm_mass)},
+              {"diaginertia", Triple(Eigen::Vector3d::Constant(z.pm_inertia))}});
+    NewChild(doc, actuators, "motor",
+             {{"name", fmt::format("pm_{}_motor", names[k])},
+              {"joint", fmt::format("pm_{}", names[k])},
+              {"gear", "1"},
+              {"ctrllimited", "true"},
+              {"forcelimited", "false"},
+              {"ctrlrange", fmt::format("{} {}", -z.pm_max_force, z.pm_max_force)}});
+  }
+}
+
+// Six thruster channels (forces along, couples about the base axes) at `com` (base frame).
+void AddThrusters(XMLDocument* doc, XMLElement* base, XMLElement* actuators, const DeviceSizing& z,
+                  const Eigen::Vector3d& com) {
+  NewChild(doc, base, "site", {{"name", "thrusters"}, {"pos", Triple(com)}, {"size", "0.04"}});
+  const char* channels[6] = {"fx", "fy", "fz", "mx", "my", "mz"};
+  for (int k = 0; k < 6; ++k) {
+    std::string gear = "0 0 0 0 0 0";
+    gear[2 * k] = '1';
+    const double limit = k < 3 ? z.thrust_max : z.couple_max;
+    NewChild(doc, actuators, "general",
+             {{"name", fmt::format("thr_{}", channels[k])},
+              {"site", "thrusters"},
+              {"gear", gear},
+              {"dyntype", "none"},
+              {"gaintype", "fixed"},
+              {"gainprm", "1"},
+              {"biastype", "none"},
+              {"ctrllimited", "true"},
+              {"forcelimited", "false"},
+              {"ctrlrange", fmt::format("{} {}", -limit, limit)}});
+  }
+}
+
+}  // namespace
+
+std::string RobotVariantXml(const std::string& composed_xml, const std::string& variant,
+                            bool floating) {
+  if (variant != "devices" && variant != "thrusters") {
+    throw InputError(
+        "[robot]: balancing-arm is not available for a composed arm: its counter-arm is designed "
+        "from the shipped arms' link geometry (models/generate_variants.py), and a counter-arm for "
+        "any arm is not derived; use base-actuators");
+  }
+  const DeviceSizing z = SizeDevices(composed_xml);
+  const Anchors a = JointOneAnchors(composed_xml);
+  XMLDocument doc;
+  doc.Parse(composed_xml.c_str());
+  XMLElement* root = doc.RootElement();
+  XMLElement* base = Find(root->FirstChildElement("worldbody"), "body", "base");
+  XMLElement* link1 = Find(base, "body", "link1");
+  XMLElement* actuators = root->FirstChildElement("actuator");
+  XMLElement* sensors = root->FirstChildElement("sensor");
+  if (variant == "devices") {
+    AddDevices(&doc, base, actuators, z, a.in_base);
+  } else {
+    AddThrusters(&doc, base, actuators, z, a.in_base);
+  }
+  if (floating) {  // the base IMU at the base's centre of mass (the composed cube's: j1)
+    NewChild(&doc, base, "site",
+             {{"name", "base_com"}, {"pos", Triple(a.in_base)}, {"size", "0.02"}});
+    for (auto [tag, name] : {std::pair{"framelinacc", "base_linacc"},
+                             {"frameangacc", "base_angacc"},
+                             {"frameangvel", "base_angvel"}}) {
+      NewChild(&doc, sensors, tag, {{"name", name}, {"objtype", "site"}, {"objname", "base_com"}});
+    }
+  } else {  // the arm's own reaction on link1 at joint 1
+    NewChild(&doc, link1, "site",
+             {{"name", "arm_mount"}, {"pos", Triple(a.in_link1)}, {"size", "0.02"}});
+    NewChild(&doc, sensors, "force", {{"name", "arm_force"}, {"site", "arm_mount"}});
+    NewChild(&doc, sensors, "torque", {{"name", "arm_torque"}, {"site", "arm_mount"}});
+  }
+  const std::string xml = Print(doc);
+  IndexArm(LoadModelFromString(xml).get());  // the conventions hold (InputError otherwise)
+  return xml;
+}
+
 std::vector<std::string> ShippedRobots(const fs::path& models_dir) {
   std::set<std::string> families;
   std::error_code ec;

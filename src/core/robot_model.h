@@ -57,6 +57,28 @@ struct ComposedRobot {
 // is a ball or free joint, or the project's names clash with the file's.
 ComposedRobot ComposeRobotModel(const RobotSpec& spec);
 
+// The devices of `base-actuators` for a composed arm, scaled from the shipped arms'
+// (models/generate_variants.py, reference: planar3, arm mass 3 kg, reach 3 m) by the arm's mass
+// M (kg, the link1 subtree) and reach L (m, the chain's length from joint 1 to the tip at qpos0):
+// masses and forces x M / 3 kg, lengths x L / 3 m, inertias and torques x M L^2 / 27 kg m^2.
+struct DeviceSizing {
+  double arm_mass = 0, reach = 0;  // kg, m
+  double wheel_mass = 0, wheel_spin_inertia = 0, wheel_transverse = 0, wheel_max_torque = 0;
+  double pm_mass = 0, pm_inertia = 0, pm_stroke = 0, pm_max_force = 0;
+  double offset = 0, depth = 0;           // devices' spacing and depth below joint 1 (m)
+  double thrust_max = 0, couple_max = 0;  // N, N m
+};
+DeviceSizing SizeDevices(const std::string& composed_xml);
+
+// The variant `variant` ("devices": three reaction wheels rw_x/y/z and three proof masses
+// pm_x/y/z on the base; "thrusters": six site actuators thr_* at the base's centre of mass) of
+// a composed model, with the sensors core/arm.h expects: arm_mount/arm_force/arm_torque on link1
+// (mounted), the base IMU base_com/base_linacc/base_angacc/base_angvel (floating). Throws
+// InputError for another variant (the counter-arm of balancing-arm is designed for the shipped
+// arms' link geometry only).
+std::string RobotVariantXml(const std::string& composed_xml, const std::string& variant,
+                            bool floating);
+
 // The shipped robots: the model families of models/ (e.g. "planar3", "spatial7"), sorted.
 std::vector<std::string> ShippedRobots(const std::filesystem::path& models_dir);
 

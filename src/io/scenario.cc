@@ -278,21 +278,26 @@ RobotSpec ParseRobotSpec(const toml::table* table, Scenario* s) {
 // [robot]: the composed model, written once per content under the temporary directory.
 void ComposeRobot(Params& top, const toml::table* table, Scenario* s) {
   if (!s->arm.empty()) top.Fail("arm", "give exactly one of arm, model and [robot]");
-  if (s->compensated) {
-    throw InputError(s->file.string() + ": [robot]: strategy '" + s->planner +
-                     "' is not yet available for a composed arm (its devices or counter-arm "
-                     "are generated for the shipped arms only); use an arm planner");
-  }
   s->robot = ParseRobotSpec(table, s);
+  std::string variant;
   try {
     s->composed = ComposeRobotModel(*s->robot);
+    if (s->compensated) variant = RobotVariantXml(s->composed.xml, s->variant, s->robot->floating);
   } catch (const InputError& e) {
     throw InputError(s->file.string() + ": " + e.what());
   }
   const fs::path dir = fs::temp_directory_path() / "basereact-robot";
   fs::create_directories(dir);
-  s->model = dir / fmt::format("{:016x}.xml", std::hash<std::string>{}(s->composed.xml));
-  if (!fs::is_regular_file(s->model)) WriteFileAtomically(s->model, s->composed.xml);
+  auto cached = [&](const std::string& xml) {
+    const fs::path file = dir / fmt::format("{:016x}.xml", std::hash<std::string>{}(xml));
+    if (!fs::is_regular_file(file)) WriteFileAtomically(file, xml);
+    return file;
+  };
+  s->model = cached(s->composed.xml);
+  if (s->compensated) {  // the planner's model is the arm alone
+    s->plan_model = s->model;
+    s->model = cached(variant);
+  }
 }
 
 // The MJCF run and, for compensated strategies, the planner's model of the arm alone.
@@ -314,7 +319,9 @@ void ResolveModels(Params& top, const std::string& model, const std::string& pla
   } else {
     s->model = resolve(model);
   }
-  if (s->compensated) {
+  if (s->compensated && s->robot) {
+    if (!plan_model.empty()) top.Fail("plan_model", "[robot] composes the arm alone itself");
+  } else if (s->compensated) {
     if (!plan_model.empty()) {
       s->plan_model = resolve(plan_model);
     } else if (!s->arm.empty()) {
