@@ -273,6 +273,7 @@ void RemoveReferring(XMLElement* root, std::set<std::string> gone,
         if (std::string(section) == "tendon") gone.insert(NameOf(e));
         s->DeleteChild(e);
       }
+      if (!s->FirstChildElement()) root->DeleteChild(s);  // nothing left in the section
     }
   }
 }
