@@ -186,6 +186,41 @@ TEST_F(RobotModelTest, MountSiteAtJointOne) {
   }
 }
 
+// The tip as a body and an offset, a subset of the chain's joints, a nested base, the station
+// base: each composes where the file puts it (the tip's world position at the home angles as in
+// the file as written, 1e-12 m: the same kinematics through re-expressed frames).
+TEST_F(RobotModelTest, TableOptionsKeepTheKinematics) {
+  const fs::path dir = FreshDir("basereact_robot_", "options");
+  const std::string file = ThirdPartyScenario(dir).string();
+  ModelPtr original = LoadModel(dir / "tp7.xml");
+  DataPtr od = MakeData(original.get());
+  mju_copy(od->qpos, original->key_qpos, original->nq);
+  mj_kinematics(original.get(), od.get());
+  const Eigen::Vector3d flange(od->site_xpos +
+                               3 * mj_name2id(original.get(), mjOBJ_SITE, "flange"));
+  auto tip = [&](const Scenario& s) {
+    ModelPtr m = LoadModel(s.model);
+    ArmIndex arm = IndexArm(m.get());
+    DataPtr d = MakeData(m.get());
+    for (int i = 0; i < arm.n(); ++i) d->qpos[arm.qpos[i]] = s.q_deg[i] * M_PI / 180;
+    mj_kinematics(m.get(), d.get());
+    return Eigen::Vector3d(d->site_xpos + 3 * arm.ee_site);
+  };
+  Scenario by_body = LoadScenario(
+      file, {"robot.tip=\"\"", "robot.tip_body=\"wrist\"", "robot.tip_offset=[0, 0, 0.1]"});
+  EXPECT_LT((tip(by_body) - flange).norm(), 1e-12);
+  Scenario nested = LoadScenario(file, {"robot.base=\"plinth\""});
+  EXPECT_LT((tip(nested) - flange).norm(), 1e-12);
+  Scenario six =
+      LoadScenario(file, {"robot.joints=[\"turn\", \"lift\", \"bend\", \"w1\", \"w2\", \"w3\"]",
+                          "robot.home=\"\"", "initial.q_deg=[0, 30, 60, 0, 30, 0]"});
+  EXPECT_EQ(IndexArm(LoadModel(six.model).get()).n(), 6);
+  EXPECT_EQ(six.composed.locked, (std::vector<std::string>{"twist", "fa", "fb"}));
+  auto station = PrepareRun(LoadScenario(file, {"base=station"}));
+  EXPECT_TRUE(station->arm.station());
+  EXPECT_EQ(station->arm.n(), 7);
+}
+
 // Records the measured reaction against momentum balance.
 class ReactionCheck : public RunObserver {
  public:

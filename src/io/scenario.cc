@@ -279,6 +279,8 @@ RobotSpec ParseRobotSpec(const toml::table* table, Scenario* s) {
 void ComposeRobot(Params& top, const toml::table* table, Scenario* s) {
   if (!s->arm.empty()) top.Fail("arm", "give exactly one of arm, model and [robot]");
   s->robot = ParseRobotSpec(table, s);
+  // the run directory's scenario.toml then runs from anywhere
+  s->table["robot"].as_table()->insert_or_assign("mjcf", s->robot->mjcf.string());
   std::string variant;
   try {
     s->composed = ComposeRobotModel(*s->robot);
