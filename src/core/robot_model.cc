@@ -115,8 +115,7 @@ ModelPtr CompileAsWritten(const fs::path& mjcf) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     std::string hint;
-    for (const char* s : {"unrecognized attribute", "unrecognized element", "invalid keyword",
-                          "Schema violation", "unknown"}) {
+    for (const char* s : {"unrecognized attribute", "unrecognized element", "invalid keyword"}) {
       if (what.find(s) != std::string::npos) {
         hint = "\nhint: MuJoCo " + MujocoVersion() +
                " does not know this: the file was written for MuJoCo >= 2.3; change or remove "
