@@ -451,6 +451,18 @@ TEST_F(RobotModelTest, BadInputSaysWhy) {
   }
 }
 
+// `run --robot FILE.xml` swaps the scenario's MJCF (here a copy of the docs' arm elsewhere).
+TEST_F(RobotModelTest, RunRobotOption) {
+  const fs::path dir = FreshDir("basereact_robot_", "option");
+  fs::copy_file(SourcePath("models/thirdparty/acme_a7.xml"), dir / "my_arm.xml");
+  const CliResult cli =
+      RunCli("run " + SourcePath("examples/acme_a7.toml").string() + " --robot " +
+             (dir / "my_arm.xml").string() + " --out " + (dir / "run").string() + " --quiet");
+  ASSERT_EQ(cli.status, 0) << cli.output;
+  const std::string summary = ReadText(dir / "run" / "summary.json");
+  EXPECT_NE(summary.find((dir / "my_arm.xml").string()), std::string::npos);
+}
+
 // Exactly one of arm, model and [robot]; exactly one of home, q_deg and ik_seed_deg;
 // balancing-arm is refused with the reason.
 TEST_F(RobotModelTest, ExactlyOneSource) {

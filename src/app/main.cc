@@ -102,7 +102,7 @@ int Compare(const CompareArgs& args) {
 }
 
 struct RunArgs {
-  std::string scenario, planner, base, out;
+  std::string scenario, planner, base, out, robot;
   std::vector<std::string> sets;
   bool quiet = false;
   VisualArgs visuals;
@@ -112,6 +112,11 @@ int RunCommand(const RunArgs& args) {
   std::vector<std::string> overrides;
   if (!args.planner.empty()) overrides.push_back("planner=" + args.planner);
   if (!args.base.empty()) overrides.push_back("base=" + args.base);
+  if (!args.robot.empty()) {  // a TOML literal string, or the text as is
+    const std::string path = fs::absolute(args.robot).string();
+    overrides.push_back("robot.mjcf=" +
+                        (path.find('\'') == std::string::npos ? "'" + path + "'" : path));
+  }
   overrides.insert(overrides.end(), args.sets.begin(), args.sets.end());
   ValidateVisualArgs(args.visuals);
   VisualArgs visuals = args.visuals;
@@ -167,6 +172,9 @@ void AddRunCommand(CLI::App* app, RunArgs* args) {
       ->required();
   run->add_option("--planner", args->planner, "planner name (see `basereact list`)");
   run->add_option("--base", args->base, "mounted | floating");
+  run->add_option("--robot", args->robot,
+                  "your own arm's MJCF for the scenario's [robot] table (sets robot.mjcf; "
+                  "docs/robot.md)");
   run->add_option("--out", args->out,
                   "output directory (default runs/<scenario>-<planner>-<base>)");
   run->add_option("--set", args->sets,
