@@ -351,7 +351,8 @@ TEST_F(RobotModelTest, BaseActuatorsCancelOnAnyArm) {
 }
 
 // planar3_mounted.xml stripped to a bare arm (no mount site, sensors or motors) with its own
-// names: composed through [robot], example1 logs the same as with the shipped model.
+// names: composed through [robot], example1 logs the same as with the shipped model, mounted and
+// floating.
 TEST_F(RobotModelTest, BareShippedArmLogsAsTheShippedModel) {
   const fs::path dir = FreshDir("basereact_robot_", "bare");
   tinyxml2::XMLDocument doc;
@@ -384,13 +385,17 @@ TEST_F(RobotModelTest, BareShippedArmLogsAsTheShippedModel) {
   toml.replace(toml.find("arm = \"planar3\""), 15, "");
   toml += "\n[robot]\nmjcf = \"bare.xml\"\nbase = \"pedestal\"\ntip = \"tool\"\n";
   Write(dir / "bare.toml", toml);
-  RunOutcome shipped = RunScenario(LoadScenario("example1"), dir / "shipped");
-  RunOutcome composed = RunScenario(LoadScenario((dir / "bare.toml").string()), dir / "composed");
-  ASSERT_TRUE(shipped.ok) << shipped.reason;
-  ASSERT_TRUE(composed.ok) << composed.reason;
-  const std::string a = ReadText(dir / "shipped" / "log.csv");
-  EXPECT_FALSE(a.empty());
-  EXPECT_EQ(a, ReadText(dir / "composed" / "log.csv"));  // byte-identical
+  // floating: the composed base is the shipped floating arms' (100 kg cube centred at joint 1)
+  for (const std::string base : {"mounted", "floating"}) {
+    RunOutcome shipped = RunScenario(LoadScenario("example1", {"base=" + base}), dir / base);
+    RunOutcome composed = RunScenario(LoadScenario((dir / "bare.toml").string(), {"base=" + base}),
+                                      dir / ("composed_" + base));
+    ASSERT_TRUE(shipped.ok) << shipped.reason;
+    ASSERT_TRUE(composed.ok) << composed.reason;
+    const std::string a = ReadText(dir / base / "log.csv");
+    EXPECT_FALSE(a.empty());
+    EXPECT_EQ(a, ReadText(dir / ("composed_" + base) / "log.csv")) << base;  // byte-identical
+  }
 }
 
 // Bad input: LoadScenario's message, and the CLI exits 2 with it, nothing run.
