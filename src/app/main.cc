@@ -18,8 +18,10 @@
 #include "app/visuals.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
+#include "core/build_info.h"
 #include "core/errors.h"
 #include "core/interrupt.h"
+#include "core/robot_model.h"
 #include "io/params.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
@@ -38,6 +40,12 @@ int List() {
   std::cout << "planners:\n";
   for (const PlannerEntry& e : PlannerList()) {
     std::cout << fmt::format("  {:<14} {}\n", e.name, e.summary);
+  }
+  std::cout << "robots (arm = NAME; your own MJCF: [robot], docs/robot.md):\n";
+  for (const std::string& name : ShippedRobots(fs::path(DataDirectory()) / "models")) {
+    ModelPtr m = LoadModel(fs::path(DataDirectory()) / "models" / (name + "_mounted.xml"));
+    std::cout << fmt::format("  {:<14} {} joints, models/{}_{{mounted,floating}}.xml\n", name,
+                             IndexArm(m.get()).n(), name);
   }
   std::cout << "bases:\n"
             << "  mounted        base welded to the station; reaction = wrench on the station\n"
@@ -95,7 +103,7 @@ int Compare(const CompareArgs& args) {
 }
 
 struct RunArgs {
-  std::string scenario, planner, base, out;
+  std::string scenario, planner, base, out, robot;
   std::vector<std::string> sets;
   bool quiet = false;
   VisualArgs visuals;
@@ -105,6 +113,11 @@ int RunCommand(const RunArgs& args) {
   std::vector<std::string> overrides;
   if (!args.planner.empty()) overrides.push_back("planner=" + args.planner);
   if (!args.base.empty()) overrides.push_back("base=" + args.base);
+  if (!args.robot.empty()) {  // a TOML literal string, or the text as is
+    const std::string path = fs::absolute(args.robot).string();
+    overrides.push_back("robot.mjcf=" +
+                        (path.find('\'') == std::string::npos ? "'" + path + "'" : path));
+  }
   overrides.insert(overrides.end(), args.sets.begin(), args.sets.end());
   ValidateVisualArgs(args.visuals);
   VisualArgs visuals = args.visuals;
@@ -160,6 +173,9 @@ void AddRunCommand(CLI::App* app, RunArgs* args) {
       ->required();
   run->add_option("--planner", args->planner, "planner name (see `basereact list`)");
   run->add_option("--base", args->base, "mounted | floating");
+  run->add_option("--robot", args->robot,
+                  "your own arm's MJCF for the scenario's [robot] table (sets robot.mjcf; "
+                  "docs/robot.md)");
   run->add_option("--out", args->out,
                   "output directory (default runs/<scenario>-<planner>-<base>)");
   run->add_option("--set", args->sets,
