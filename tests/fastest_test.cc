@@ -79,13 +79,16 @@ TEST(FastestSearchTest, ChecksFindNonMonotoneCompliance) {
   ASSERT_TRUE(plain.fastest);
   EXPECT_NEAR(*plain.fastest, 0.5, 0.01);
   EXPECT_FALSE(plain.monotone) << "unknown without checks";
-  o.checks = 3;  // at 0.25 x 4^(i/4): 0.354, 0.5, 0.707
+  o.checks = 3;  // the first in the widest gap, between 0.5 and 1: at 0.707
   const SearchResult checked = FindFastest(o, holed);
   ASSERT_TRUE(checked.monotone);
   EXPECT_FALSE(*checked.monotone);
   ASSERT_EQ(checked.probes.size(), plain.probes.size() + 3);
   EXPECT_TRUE(checked.probes.back().check);
-  EXPECT_NEAR(checked.probes.back().duration, 0.25 * std::pow(4.0, 0.75), 1e-12);
+  const Probe& first_check = checked.probes[plain.probes.size()];
+  EXPECT_TRUE(first_check.check);
+  EXPECT_NEAR(first_check.duration, std::sqrt(0.5), 1e-12);
+  EXPECT_FALSE(first_check.verdict.compliant);
   EXPECT_DOUBLE_EQ(*checked.fastest, *plain.fastest) << "checks do not move the answer";
 
   const SearchResult step = FindFastest(o, [](double t, bool) { return Verdict(t >= 0.5); });

@@ -301,7 +301,9 @@ TEST_P(RobotRunTest, TracksPathAndMeasuresReaction) {
   EXPECT_GT(check.peak, 0.1);
   EXPECT_LT(check.mismatch, 1e-6 * check.peak);
   RecordProperty("max_path_err", std::to_string(stats.max_path_err()));
-  if (planner != "local") EXPECT_LT(stats.max_path_err(), 1e-3);
+  if (planner != "local") {
+    EXPECT_LT(stats.max_path_err(), 1e-3);
+  }
   // the gripper is passive: no actuator but the seven motors, no finger joint
   EXPECT_EQ(run->model->nu, 7);
   EXPECT_EQ(mj_name2id(run->model.get(), mjOBJ_JOINT, "fb"), -1);

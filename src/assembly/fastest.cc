@@ -152,6 +152,21 @@ bool Monotone(const std::vector<Probe>& probes) {
   return longest_bad < shortest_ok;
 }
 
+// The geometric midpoint of the widest gap (by ratio) between consecutive probed durations.
+double WidestGapMidpoint(const std::vector<Probe>& probes) {
+  std::vector<double> t;
+  for (const Probe& p : probes) t.push_back(p.duration);
+  std::sort(t.begin(), t.end());
+  double best = t.front(), ratio = 1;
+  for (size_t i = 1; i < t.size(); ++i) {
+    if (t[i] / t[i - 1] > ratio) {
+      ratio = t[i] / t[i - 1];
+      best = std::sqrt(t[i] * t[i - 1]);
+    }
+  }
+  return best;
+}
+
 // Brackets and bisects (the header's steps 1-3) into r; false when interrupted.
 bool Bisect(const SearchOptions& o, const std::function<bool(double)>& run,
             const std::function<bool()>& ok, SearchResult* r) {
@@ -204,16 +219,9 @@ SearchResult FindFastest(const SearchOptions& o,
   };
   auto ok = [&] { return r.probes.back().verdict.compliant; };
   if (!Bisect(o, run, ok, &r) || o.checks == 0) return r;
-  double shortest = HUGE_VAL, longest = 0;
-  for (const Probe& p : r.probes) {
-    shortest = std::min(shortest, p.duration);
-    longest = std::max(longest, p.duration);
-  }
   checking = true;
-  for (int i = 1; i <= o.checks && longest > shortest; ++i) {
-    if (!run(shortest * std::pow(longest / shortest, static_cast<double>(i) / (o.checks + 1)))) {
-      return r;
-    }
+  for (int i = 0; i < o.checks; ++i) {
+    if (!run(WidestGapMidpoint(r.probes))) return r;
   }
   r.monotone = Monotone(r.probes);
   return r;

@@ -14,8 +14,9 @@
 // It gives up at max_duration (no compliant probe: `fastest` is empty, the last non-compliant
 // duration is reported) and stops at min_duration when even that complies (`at_min`).
 // Bisection assumes compliance is monotone in the duration (every probe it makes agrees with
-// that by construction); `checks` extra probes, log-uniform strictly inside the probed range,
-// test the assumption: `monotone` says whether every probe, checks included, does.
+// that by construction); `checks` extra probes inside the probed range, each at the geometric
+// midpoint of the widest gap between the durations probed so far, test the assumption:
+// `monotone` says whether every probe, checks included, does.
 #ifndef BASEREACT_ASSEMBLY_FASTEST_H_
 #define BASEREACT_ASSEMBLY_FASTEST_H_
 
