@@ -72,7 +72,7 @@ target_link_libraries(basereact_render PUBLIC basereact_lib PkgConfig::OSMESA ${
 # ---- command-line tool ----------------------------------------------------------
 add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
   ${CMAKE_SOURCE_DIR}/src/app/visuals.cc ${CMAKE_SOURCE_DIR}/src/app/bench.cc
-  ${CMAKE_SOURCE_DIR}/src/app/run_matrix.cc)
+  ${CMAKE_SOURCE_DIR}/src/app/run_matrix.cc ${CMAKE_SOURCE_DIR}/src/app/progress.cc)
 target_link_libraries(basereact PRIVATE basereact_render CLI11::CLI11)
 
 # libFuzzer target (clang only; scripts/fuzz.sh): -DBASEREACT_FUZZ=ON with

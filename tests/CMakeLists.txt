@@ -3,7 +3,8 @@ include(GoogleTest)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(basereact_tests ${TEST_SOURCES})
-target_link_libraries(basereact_tests PRIVATE basereact_render GTest::gtest GTest::gtest_main GTest::gmock)
+target_link_libraries(basereact_tests PRIVATE basereact_render GTest::gtest GTest::gtest_main GTest::gmock
+  util)  # util: forkpty (long_runs_test.cc)
 target_compile_definitions(basereact_tests PRIVATE
   BASEREACT_CLI="$<TARGET_FILE:basereact>" BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
 add_dependencies(basereact_tests basereact)

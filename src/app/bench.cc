@@ -298,8 +298,10 @@ void WriteFigures(const std::vector<ResultRow>& all_rows, const std::map<int, fs
   fs::create_directories(out / "figures");
   std::mutex mutex;
   ParallelFor(static_cast<int>(commands.size()), jobs, [&](int i) {
-    ProgramResult p = RunProgram(commands[i], 600);
-    if (!p.ok()) {
+    if (StopSignal()) return;  // stopped: no more figures
+    ProgramResult p = RunProgram(
+        commands[i], 600, [] { return StopSignal() != 0; }, /*own_group=*/true);
+    if (!p.ok() && !p.cancelled) {
       std::lock_guard<std::mutex> lock(mutex);
       std::cerr << "bench: figure failed: " << LastLine(p.output) << "\n";
     }
@@ -402,7 +404,7 @@ int Merge(const BenchArgs& args) {
   // 2. the table of the whole bench
   std::vector<ResultRow> all;
   for (auto& [id, r] : rows) all.push_back(r);
-  fs::create_directories(args.out);
+  DirectoryLock lock(args.out);  // creates it
   nlohmann::json manifest = {{"list_hash", hash},
                              {"total", total},
                              {"shard", "merged"},
@@ -469,9 +471,17 @@ std::string Megabytes(double bytes) {
                       : fmt::format("{:.0f} MB", bytes / 1e6);
 }
 
-// Prints the estimated disk use of `runs` (and what the log decimation saves).
-void PrintDiskEstimate(const BenchArgs& args, const std::vector<const RunSpec*>& runs) {
+// Prints the estimated disk use of `runs` (and what the log decimation saves); throws
+// InputError (exit 2, before anything is written) when it exceeds --max-log-mb.
+void CheckDiskEstimate(const BenchArgs& args, const std::vector<const RunSpec*>& runs) {
   const double bytes = EstimateDiskBytes(runs);
+  if (args.max_log_mb > 0 && bytes > args.max_log_mb * 1e6) {
+    throw InputError(fmt::format(
+        "the bench's {} runs would write about {} (estimated from ticks x log columns), more "
+        "than --max-log-mb {:g}: log fewer ticks with --set sim.log_every=N (every N-th tick), "
+        "run fewer runs, or raise --max-log-mb",
+        runs.size(), Megabytes(bytes), args.max_log_mb));
+  }
   std::string logs = "full logs";
   if (args.seeds > 1 && !args.full_logs) {
     logs = fmt::format("logs of every {}th tick (sim.log_every; --full-logs: every tick)",
@@ -515,6 +525,8 @@ int Bench(const BenchArgs& args) {
   }
   const fs::path out = args.out;
   const nlohmann::json manifest = Manifest(all, shard, shards);
+  CheckDiskEstimate(args, mine);  // prints it; refuses before anything is written
+  DirectoryLock lock(out);        // one bench per directory (its runs lock their own)
   if (args.resume) CheckResumable(out, manifest);
   fs::create_directories(out / "runs");
   WriteFileAtomically(out / "bench.json", manifest.dump(1) + "\n");  // before any run: resumable
@@ -523,10 +535,12 @@ int Bench(const BenchArgs& args) {
       args.seeds > 1 ? fmt::format(" ({} seeds)", args.seeds) : "",
       shards > 1 ? fmt::format(" (shard {}/{} of {})", shard, shards, all.size()) : "", jobs,
       out.string());
-  PrintDiskEstimate(args, mine);
 
   // 2. the runs, in parallel; progress as they finish
-  const MatrixResult result = ExecuteRuns(mine, out, {jobs, args.timeout, args.resume});
+  MatrixOptions options{jobs, args.timeout, args.resume};
+  options.progress = !args.quiet;
+  options.max_log_mb = args.max_log_mb;
+  const MatrixResult result = ExecuteRuns(mine, out, options);
   const std::vector<ResultRow>& rows = result.rows;
 
   // 3. tables and figures (none for an interrupted bench: resume it)
@@ -539,6 +553,7 @@ int Bench(const BenchArgs& args) {
     std::map<int, fs::path> dirs;
     for (const RunSpec* r : mine) dirs[r->id] = out / "runs" / r->name;
     WriteFigures(rows, dirs, out, jobs);
+    if (int signal = StopSignal()) return ReportInterrupted(signal, rows);
   }
   const int failed = CountNotOk(rows);
   std::cout << fmt::format(

@@ -42,6 +42,8 @@ struct BenchArgs {
   // a Monte Carlo bench logs every kMonteCarloLogEvery-th tick (sim.log_every; a --set of it
   // wins); full_logs: every tick
   bool full_logs = false;
+  bool quiet = false;        // no progress line on stderr (app/progress.h)
+  double max_log_mb = 1024;  // refuse a bench whose disk estimate exceeds it (MB; 0: none)
 };
 
 // The log decimation of a Monte Carlo bench: every 10th tick (100 Hz at the default 1 ms tick).

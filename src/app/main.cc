@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 
 #include <filesystem>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "app/bench.h"
+#include "app/progress.h"
 #include "app/reproduce.h"
 #include "app/visuals.h"
 #include "assembly/prepare_run.h"
@@ -22,6 +24,7 @@
 #include "io/params.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
+#include "sys/files.h"
 
 namespace {
 
@@ -97,6 +100,7 @@ struct RunArgs {
   std::string scenario, planner, base, out;
   std::vector<std::string> sets;
   bool quiet = false;
+  double max_log_mb = kDefaultMaxLogMb;
   VisualArgs visuals;
 };
 
@@ -113,11 +117,24 @@ int RunCommand(const RunArgs& args) {
                                                                    scenario.planner, scenario.base)
                                   : fs::path(args.out);
   std::unique_ptr<PreparedRun> run = PrepareRun(scenario);
+  ThrowIfStopped();  // stopped while preparing: nothing written
   CheckCamera(args.visuals, run->scenario.model);
+  CheckRunSize(*run, args.max_log_mb);  // before anything is written
+  DirectoryLock lock(out);              // one writer per directory (sys/files.h)
+  SimClock clock;                       // progress on stderr (app/progress.h)
+  const double duration = run->setup.duration;
+  const auto started = std::chrono::steady_clock::now();
+  auto reporter = std::make_unique<ProgressReporter>(
+      [&] {
+        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - started;
+        return RunStatus(clock.t(), duration, elapsed.count());
+      },
+      !args.quiet);
   std::unique_ptr<FrameRecorder> frames = MakeFrameObserver(args.visuals, out);
-  std::vector<RunObserver*> observers;
+  std::vector<RunObserver*> observers = {&clock};
   if (frames) observers.push_back(frames.get());
   RunOutcome outcome = RunPrepared(run.get(), out, observers);
+  reporter.reset();  // stopped, its line erased, before the result
   if (!args.quiet) std::cout << outcome.line << "\n";
   if (outcome.interrupted) {
     std::cerr << "basereact: " << outcome.reason << "; the outputs in " << out.string()
@@ -164,7 +181,10 @@ void AddRunCommand(CLI::App* app, RunArgs* args) {
   run->add_option("--set", args->sets,
                   "override a scenario key, e.g. --set plan.steps=40 (repeatable)")
       ->allow_extra_args(false);
-  run->add_flag("--quiet", args->quiet, "print nothing on success");
+  run->add_flag("--quiet", args->quiet, "print nothing on success (and no progress)");
+  run->add_option("--max-log-mb", args->max_log_mb,
+                  "refuse a run whose estimated disk use exceeds this many MB (0: no limit)")
+      ->capture_default_str();
   AddVisualOptions(run, &args->visuals);
 }
 
@@ -241,6 +261,11 @@ CLI::App* AddBenchCommand(CLI::App* app, BenchArgs* args) {
       ->capture_default_str();
   bench->add_option("--merge", args->merge, "merge these shard directories into --out")
       ->expected(1, -1);
+  bench->add_flag("--quiet", args->quiet, "no progress line on stderr");
+  bench
+      ->add_option("--max-log-mb", args->max_log_mb,
+                   "refuse a bench whose estimated disk use exceeds this many MB (0: no limit)")
+      ->capture_default_str();
   return bench;
 }
 

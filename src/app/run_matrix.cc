@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/progress.h"
 #include "core/build_info.h"
 #include "core/errors.h"
 #include "core/interrupt.h"
@@ -53,7 +54,7 @@ ResultRow RowFromSummary(const RunSpec& r, const nlohmann::json& summary) {
 
 // The command line of run `r`: `basereact run FILE --planner P --base B --out DIR --quiet
 // --set ...`.
-std::vector<std::string> RunCommandLine(const RunSpec& r, const fs::path& dir) {
+std::vector<std::string> RunCommandLine(const RunSpec& r, const fs::path& dir, double max_log_mb) {
   std::vector<std::string> argv = {fs::read_symlink("/proc/self/exe").string(),
                                    "run",
                                    r.file,
@@ -63,7 +64,9 @@ std::vector<std::string> RunCommandLine(const RunSpec& r, const fs::path& dir) {
                                    r.base,
                                    "--out",
                                    dir.string(),
-                                   "--quiet"};
+                                   "--quiet",
+                                   "--max-log-mb",
+                                   fmt::format("{}", max_log_mb)};
   for (const std::string& o : r.overrides) {
     argv.push_back("--set");
     argv.push_back(o);
@@ -72,12 +75,14 @@ std::vector<std::string> RunCommandLine(const RunSpec& r, const fs::path& dir) {
 }
 
 // Executes one run as a child process and reads its summary into a row.
-ResultRow Execute(const RunSpec& r, const fs::path& out, double timeout) {
+ResultRow Execute(const RunSpec& r, const fs::path& out, const MatrixOptions& options) {
   ResultRow row = RowFor(r);
+  const double timeout = options.timeout;
   const fs::path dir = out / "runs" / r.name;
   fs::remove(dir / "summary.json");
-  ProgramResult child =
-      RunProgram(RunCommandLine(r, dir), timeout, [] { return StopSignal() != 0; });
+  ProgramResult child = RunProgram(
+      RunCommandLine(r, dir, options.max_log_mb), timeout, [] { return StopSignal() != 0; },
+      /*own_group=*/true);
   const bool finished = child.exit_code == 0 || child.exit_code == 1 ||
                         child.exit_code == InterruptedExitStatus(SIGINT) ||
                         child.exit_code == InterruptedExitStatus(SIGTERM);
@@ -125,7 +130,7 @@ ResultRow RowOf(const RunSpec& r, const fs::path& out, const MatrixOptions& opti
     return row;
   }
   try {
-    return Execute(r, out, options.timeout);
+    return Execute(r, out, options);
   } catch (const std::exception& e) {  // e.g. an unreadable summary: this run's problem only
     row.status = "crashed";
     row.reason = e.what();
@@ -212,6 +217,15 @@ void ParallelFor(int n, int jobs, const std::function<void(int)>& work) {
 
 namespace {
 
+// The matrix's progress line: "bench: 12 of 96 runs done · 1 not ok · 2 min 10 s elapsed · ETA
+// 15 min" (the ETA from the mean wall time of the runs done so far).
+std::string MatrixStatus(int done, int not_ok, int total, double elapsed) {
+  const std::string eta =
+      done > 0 ? Duration(elapsed / done * (total - done)) : std::string("after the first run");
+  return fmt::format("bench: {} of {} runs done · {} not ok · {} elapsed · ETA {}", done, total,
+                     not_ok, Duration(elapsed), eta);
+}
+
 // Counts, per seed of seeded runs, the runs still to finish: "seeds K/N done" of the progress
 // line (empty without seeds).
 class SeedProgress {
@@ -243,6 +257,14 @@ MatrixResult ExecuteRuns(const std::vector<const RunSpec*>& runs, const fs::path
   int done = 0;
   SeedProgress seeds(runs);
   const int width = static_cast<int>(std::to_string(runs.size()).size());
+  std::atomic<int> finished{0}, not_ok{0};
+  const auto start = std::chrono::steady_clock::now();
+  ProgressReporter progress(
+      [&] {
+        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+        return MatrixStatus(finished, not_ok, static_cast<int>(runs.size()), elapsed.count());
+      },
+      options.progress);
   ParallelFor(static_cast<int>(runs.size()), options.jobs, [&](int i) {
     const auto t0 = std::chrono::steady_clock::now();
     bool resumed = false;
@@ -252,13 +274,18 @@ MatrixResult ExecuteRuns(const std::vector<const RunSpec*>& runs, const fs::path
     std::lock_guard<std::mutex> lock(mutex);
     result.rows[i] = row;
     if (resumed) ++result.resumed;
+    ++finished;
+    if (row.status != "ok") ++not_ok;
     const std::string seed_count = seeds.Finished(row.seed);
     if (row.status == "interrupted" && row.reason.rfind("not started", 0) == 0) return;
     const std::optional<double> g = row.Value("cost_integral");
-    std::cout << fmt::format("[{:>{}}/{}] {:<40} {:<8} {} ({}){}\n", ++done, width, runs.size(),
-                             row.name, row.status, g ? fmt::format("int G {:.4g}", *g) : row.reason,
-                             resumed ? "resumed" : fmt::format("{:.2f} s", wall), seed_count)
-              << std::flush;
+    progress.Print([&] {
+      std::cout << fmt::format("[{:>{}}/{}] {:<40} {:<8} {} ({}){}\n", ++done, width, runs.size(),
+                               row.name, row.status,
+                               g ? fmt::format("int G {:.4g}", *g) : row.reason,
+                               resumed ? "resumed" : fmt::format("{:.2f} s", wall), seed_count)
+                << std::flush;
+    });
   });
   return result;
 }

@@ -58,9 +58,11 @@ std::string LastLine(const std::string& text);
 void ParallelFor(int n, int jobs, const std::function<void(int)>& work);
 
 struct MatrixOptions {
-  int jobs = 1;          // runs at a time
-  double timeout = 600;  // wall seconds per run before it is killed; 0: none
-  bool resume = false;   // reuse the runs an earlier matrix into the same directory finished
+  int jobs = 1;              // runs at a time
+  double timeout = 600;      // wall seconds per run before it is killed; 0: none
+  bool resume = false;       // reuse the runs an earlier matrix into the same directory finished
+  bool progress = true;      // a progress line on stderr (runs done, not ok, ETA; app/progress.h)
+  double max_log_mb = 1024;  // every run's --max-log-mb (MB; 0: no limit)
 };
 
 struct MatrixResult {
@@ -69,7 +71,8 @@ struct MatrixResult {
 };
 
 // Executes `runs` into OUT/runs/<name>/ in parallel, printing a progress line as each finishes
-// (with seeded runs, also how many seeds have all their runs done).
+// (with seeded runs, also how many seeds have all their runs done). Every run is a child in a
+// process group of its own (sys/process.h: killed with the bench on a second signal).
 // A stop request (interrupt.h) starts no new run; the running ones are asked to stop, the rows
 // of the others say "interrupted". With `resume`, a run whose summary says ok or failed, from
 // this build (git sha), is reused.

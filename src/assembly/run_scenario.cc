@@ -9,6 +9,7 @@
 #include "assembly/station_monitor.h"
 #include "core/build_info.h"
 #include "core/errors.h"
+#include "core/interrupt.h"
 #include "core/microgravity_limits.h"
 #include "core/model.h"
 #include "io/run_log.h"
@@ -94,6 +95,10 @@ RunResult RunRecorded(PreparedRun* run, const std::vector<RunObserver*>& observe
     result = Run(run->setup, *run->planner, observers);
   } catch (const InputError&) {
     throw;
+  } catch (const Interrupted& e) {
+    result.ok = false;
+    result.interrupted = e.signal;
+    result.reason = e.what();
   } catch (const std::exception& e) {
     result.ok = false;
     result.reason = e.what();
@@ -260,6 +265,22 @@ RunSizeEstimate EstimateRunSize(const PreparedRun& run) {
   e.bytes = e.log_bytes + kRunFileBytes + (ec ? 0 : 2 * model_bytes) +
             static_cast<double>(run.truth_xml.size());
   return e;
+}
+
+void CheckRunSize(const PreparedRun& run, double max_mb) {
+  const RunSizeEstimate e = EstimateRunSize(run);
+  if (max_mb <= 0 || e.bytes <= max_mb * 1e6) return;
+  const int every = run.scenario.log_every;
+  const double fixed = e.bytes - e.log_bytes;
+  // the log_every that brings the log under what the limit leaves it
+  const double room = std::max(1.0, max_mb * 1e6 - fixed);
+  const long fits = static_cast<long>(std::ceil(every * e.log_bytes / room));
+  throw InputError(fmt::format(
+      "{}: the run would write about {:.0f} MB ({} ticks of sim.dt = {:g} s, {} log rows x {} "
+      "columns), more than --max-log-mb {:g}: log fewer ticks with --set sim.log_every={} (now "
+      "{}), or raise --max-log-mb",
+      run.scenario.file.string(), e.bytes / 1e6, e.ticks, run.scenario.dt, e.log_rows,
+      e.log_columns, max_mb, std::max<long>(fits, every + 1), every));
 }
 
 RunOutcome RunScenario(const Scenario& scenario, const fs::path& out,

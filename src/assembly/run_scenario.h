@@ -59,6 +59,14 @@ inline constexpr double kRunFileBytes = 16e3;
 // Estimates the run directory of a prepared run (before it runs).
 RunSizeEstimate EstimateRunSize(const PreparedRun& run);
 
+// The default of --max-log-mb: the disk (MB = 1e6 bytes) a run or bench may take.
+inline constexpr double kDefaultMaxLogMb = 1024;
+
+// Throws InputError (exit 2) when the run directory's estimate exceeds `max_mb` MB (0: no
+// limit), naming sim.log_every as the remedy with a value that fits. Call before anything is
+// written: the estimate needs no plan (ticks x columns).
+void CheckRunSize(const PreparedRun& run, double max_mb);
+
 // PrepareRun, then RunPrepared.
 RunOutcome RunScenario(const Scenario& scenario, const std::filesystem::path& out,
                        const std::vector<RunObserver*>& extra_observers = {});

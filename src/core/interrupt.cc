@@ -4,6 +4,8 @@
 #include <csignal>
 #include <cstring>
 
+#include "sys/process.h"
+
 namespace basereact {
 namespace {
 
@@ -11,10 +13,14 @@ std::atomic<int> g_stop_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the handler needs a lock-free flag");
 
 extern "C" void OnStopSignal(int signal) {
-  // async-signal-safe: one atomic store; the next signal of either kind kills as usual
-  g_stop_signal.store(signal);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  // async-signal-safe: atomics, kill, waitpid, signal, raise
+  int expected = 0;
+  if (g_stop_signal.compare_exchange_strong(expected, signal)) return;  // the first: a stop
+  // the second of either kind: the children's process groups are killed and reaped, then this
+  // process dies of the signal as it would without the handler
+  KillChildGroups();
+  std::signal(signal, SIG_DFL);
+  raise(signal);
 }
 
 }  // namespace

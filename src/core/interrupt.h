@@ -1,8 +1,9 @@
 // Stop requests by signal: SIGINT (Ctrl-C) and SIGTERM (kill, Slurm's time limit) end a run
 // cleanly instead of killing it. The handler only records the signal; the run loop checks it
 // every tick and ends the run as "interrupted" with its outputs complete, and a bench stops
-// launching runs and asks the running ones to stop. A second signal of either kind gets the
-// default action (the process dies at once).
+// launching runs and asks the running ones to stop. A second signal of either kind kills the
+// process groups of the children started with their own (sys/process.h: bench's runs), reaps
+// them, and gets the default action (the process dies at once, leaving no child running).
 #ifndef BASEREACT_CORE_INTERRUPT_H_
 #define BASEREACT_CORE_INTERRUPT_H_
 

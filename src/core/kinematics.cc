@@ -1,10 +1,12 @@
 #include "core/kinematics.h"
+
 #include "core/model.h"
 
 #include <Eigen/SVD>
 
 #include <Eigen/QR>
 
+#include "core/interrupt.h"
 #include "core/rotation.h"
 
 namespace basereact {
@@ -167,6 +169,7 @@ PathKinematics CheckPathKinematics(const mjModel* m, mjData* d, const ArmIndex& 
   evaluate(path.Evaluate(0), &e, &A);
   out.start_sigma = out.min_sigma = sigma_min(A);
   for (int k = 0; k <= samples; ++k) {
+    ThrowIfStopped();  // a stop request ends the check (interrupt.h)
     const double t = path.duration() * k / samples;
     const PoseSample target = path.Evaluate(t);
     // Newton on the free joints from the previous instant's solution (at most 50 steps); e and

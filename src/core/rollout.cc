@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/errors.h"
+#include "core/interrupt.h"
 
 namespace basereact {
 
@@ -58,6 +59,8 @@ void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eig
   if (plan && dt != setup_.sim_dt)
     throw std::logic_error("plans are sampled on the simulation tick");
   for (int k = 0; k < ticks; ++k) {
+    // a stop request (interrupt.h) ends a long rollout within a few thousand ticks (~ms)
+    if ((k & 1023) == 1023) ThrowIfStopped();
     // the law's accelerations; locked joints stay still
     const RolloutPoint& point = Evaluate(t0 + k * dt, *qpos, *qvel, dt);
     Eigen::VectorXd qdd_a = law(point);

@@ -198,7 +198,18 @@ RunResult RunLoop::Execute() {
   if (plan_arm.n() != arm_.n()) throw InputError("the planner's model has a different arm");
   if (plan_arm.compensated()) throw InputError("the planner's model must be the arm alone");
   InitialState();
-  ResetPlanner();
+  try {
+    ResetPlanner();                 // a planner may plan the whole maneuver here
+  } catch (const Interrupted& e) {  // the observers still start and finish: a valid, empty log
+    result_.ok = false;
+    result_.interrupted = e.signal;
+    result_.reason = fmt::format("interrupted by {} while the planner was reset (t = 0 s)",
+                                 SignalName(e.signal));
+    Start();
+    result_.wall_s = Seconds(Clock::now() - run_start);
+    for (RunObserver* o : observers_) o->OnFinish(result_);
+    return result_;
+  }
   Start();
   if (setup_.realism) {
     hardware_ = std::make_unique<Hardware>(m_, arm_, nominal_, nominal_arm_, *setup_.realism, dt_);
@@ -220,6 +231,11 @@ RunResult RunLoop::Execute() {
     while (Tick(k)) ++k;
   } catch (const InputError&) {
     throw;
+  } catch (const Interrupted& e) {  // a stop inside a planning call (rollouts check it)
+    result_.ok = false;
+    result_.interrupted = e.signal;
+    result_.reason =
+        fmt::format("interrupted by {} at t = {:.4f} s (planning)", SignalName(e.signal), d_->time);
   } catch (const std::exception& e) {  // RunError, or anything a planner let escape
     result_.ok = false;
     result_.reason = e.what();

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/interrupt.h"
 
 namespace basereact {
 
@@ -58,7 +59,7 @@ RunLog ReadRunLog(const std::filesystem::path& path) {
   long number = 1;
   bool complete = true;  // whether the line just read ended with a newline
   while (std::getline(in, line)) {
-    ++number;
+    if ((++number & 4095) == 0) ThrowIfStopped();  // a stop request ends a long read
     complete = !in.eof();
     if (line.empty()) continue;
     if (!complete) break;  // a last line without its newline was cut short: dropped

@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "core/errors.h"
+#include "core/interrupt.h"
 #include "render/overlay.h"
 #include "sys/process.h"
 
@@ -151,6 +152,7 @@ int RenderFramesFromLog(const RunReplay& run, const FrameOptions& options, const
   const double end = run.log().rows.back()[0];
   int k = 0;
   for (; k / options.fps <= end + 1e-9; ++k) {
+    ThrowIfStopped();  // a stop request ends the rendering (interrupt.h)
     run.SetState(run.RowAt(k / options.fps), state.get());
     WritePng(FramePath(dir, k), renderer.Render(state.get(), path), PngCompression::kFast);
   }
@@ -183,7 +185,8 @@ VideoResult MakeVideo(const fs::path& frames_dir, double fps, const fs::path& ou
     argv.push_back("split[a][b];[a]palettegen[p];[b][p]paletteuse");
   }
   argv.push_back(out.string());
-  ProgramResult run = RunProgram(argv);
+  ProgramResult run = RunProgram(argv, 0, [] { return StopSignal() != 0; });
+  ThrowIfStopped();
   if (!run.ok()) {
     result.message =
         fmt::format("video failed: {} exited with {}: {}", program, run.exit_code, run.output);

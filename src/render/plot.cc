@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
+#include "core/interrupt.h"
 #include "io/log_reader.h"
 #include "render/plot_internal.h"
 #include "sys/files.h"
@@ -541,7 +542,9 @@ Figure EeAccelFigure(const std::vector<RunData>& runs, const PlotOptions& option
 // user's init file). Throws std::runtime_error when gnuplot is missing or fails (with its output).
 void RunGnuplot(const std::string& gnuplot, const fs::path& script, const fs::path& outbase) {
   ProgramResult run =
-      RunProgram({gnuplot, "-d", "-e", "outbase = " + Quote(outbase.string()), script.string()});
+      RunProgram({gnuplot, "-d", "-e", "outbase = " + Quote(outbase.string()), script.string()}, 0,
+                 [] { return StopSignal() != 0; });
+  ThrowIfStopped();  // stopped: gnuplot was asked to end
   if (!run.found) {
     throw std::runtime_error("gnuplot is missing: '" + gnuplot +
                              "' not found (install it: apt-get install gnuplot-nox)");

@@ -14,6 +14,27 @@ namespace basereact {
 // \param[in] text its whole contents
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
+// The lock file of a directory in use (DirectoryLock).
+inline constexpr const char* kLockFileName = ".basereact.lock";
+
+// One writer per directory: an advisory lock (flock, exclusive) on DIR/.basereact.lock, held
+// while the object lives (the kernel releases it when the process dies, however it dies), the
+// holder's pid written into the file. The file stays behind (unlocked) when the holder ends.
+// Only the directory itself is locked: a run directory inside a locked bench directory has a
+// lock of its own.
+class DirectoryLock {
+ public:
+  // Creates `dir` if needed and locks it. Throws InputError naming the directory and the
+  // holder's pid when another process holds it (or when it cannot be created or locked).
+  explicit DirectoryLock(const std::filesystem::path& dir);
+  ~DirectoryLock();
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace basereact
 
 #endif  // BASEREACT_SYS_FILES_H_

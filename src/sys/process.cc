@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -17,6 +19,48 @@
 extern char** environ;
 
 namespace basereact {
+namespace {
+
+// The running own-group children, for KillChildGroups (a signal handler): a fixed table of
+// lock-free slots (0: free). More children at once than slots are not tracked (none of our
+// commands runs that many).
+constexpr int kChildSlots = 256;
+std::array<std::atomic<pid_t>, kChildSlots> g_child_groups{};
+static_assert(std::atomic<pid_t>::is_always_lock_free, "the handler needs lock-free slots");
+
+int RegisterChild(pid_t pid) {
+  for (int i = 0; i < kChildSlots; ++i) {
+    pid_t expected = 0;
+    if (g_child_groups[i].compare_exchange_strong(expected, pid)) return i;
+  }
+  return -1;
+}
+
+void UnregisterChild(int slot) {
+  if (slot >= 0) g_child_groups[slot].store(0);
+}
+
+}  // namespace
+
+void KillChildGroups() {
+  for (std::atomic<pid_t>& slot : g_child_groups) {
+    if (pid_t pid = slot.load()) kill(-pid, SIGKILL);
+  }
+  for (std::atomic<pid_t>& slot : g_child_groups) {
+    if (pid_t pid = slot.load()) {
+      while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+    }
+  }
+}
+
+std::vector<int> RunningChildGroups() {
+  std::vector<int> pids;
+  for (std::atomic<pid_t>& slot : g_child_groups) {
+    if (pid_t pid = slot.load()) pids.push_back(pid);
+  }
+  return pids;
+}
 
 bool ProgramAvailable(const std::string& program) {
   if (program.empty()) return false;
@@ -35,7 +79,7 @@ bool ProgramAvailable(const std::string& program) {
 }
 
 ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s,
-                         const std::function<bool()>& cancel) {
+                         const std::function<bool()>& cancel, bool own_group) {
   ProgramResult result;
   if (argv.empty() || !ProgramAvailable(argv[0])) return result;
   result.found = true;
@@ -57,15 +101,23 @@ ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s,
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  if (own_group) {
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);  // its pid is its group's id
+  }
   pid_t pid = 0;
-  int error = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  int error = posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   close(pipe_fd[1]);
   if (error != 0) {
     close(pipe_fd[0]);
     result.found = false;
     return result;
   }
+  const int slot = own_group ? RegisterChild(pid) : -1;
 
   // 3. collect its output until it closes the pipe or the time limit passes, then its status
   //    (a cancelled child: SIGTERM, then SIGKILL when the grace period passes)
@@ -85,7 +137,7 @@ ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s,
     if (limited) {
       auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
       if (left.count() <= 0) {
-        kill(pid, SIGKILL);
+        kill(own_group ? -pid : pid, SIGKILL);
         result.timed_out = !result.cancelled;
         break;
       }
@@ -104,6 +156,7 @@ ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s,
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  UnregisterChild(slot);
   if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
   return result;
 }
