@@ -244,11 +244,12 @@ TEST(LongRunsTest, ASecondWriterOfADirectoryIsRefused) {
 TEST(LongRunsTest, ABenchKilledTwiceLeavesNoChildRunning) {
   const fs::path dir = TempDir("orphans");
   const fs::path out = dir / "bench";
-  // two runs at once, each holding 300 s after its maneuver: they run until killed
-  pid_t bench =
-      Spawn({"bench", "example1", "example2", "--planners", "pseudoinverse", "--bases", "mounted",
-             "--jobs", "2", "--no-figures", "--set", "sim.hold=300", "--out", out.string()},
-            dir / "bench.txt", dir / "bench.txt");
+  // two runs at once, each holding 3000 s after its maneuver (3 million ticks, minutes of wall
+  // time): they run until killed
+  pid_t bench = Spawn({"bench", "example1", "example2", "--planners", "pseudoinverse", "--bases",
+                       "mounted", "--jobs", "2", "--no-figures", "--set", "sim.hold=3000", "--set",
+                       "sim.log_every=1000", "--out", out.string()},
+                      dir / "bench.txt", dir / "bench.txt");
   for (const char* run : {"example1-pseudoinverse-mounted", "example2-pseudoinverse-mounted"}) {
     ASSERT_TRUE(WaitUntil([&] { return fs::exists(out / "runs" / run / "log.csv"); }, 60))
         << ReadText(dir / "bench.txt");
@@ -256,12 +257,14 @@ TEST(LongRunsTest, ABenchKilledTwiceLeavesNoChildRunning) {
   const std::vector<pid_t> children = ChildrenOf(bench);
   ASSERT_EQ(children.size(), 2u) << ReadText(dir / "bench.txt");
   for (pid_t child : children) EXPECT_EQ(getpgid(child), child);  // a group of its own
-  // two signals back to back: the second kills at once, before the first's stop is relayed
+  // two signals back to back (of two kinds: a second SIGTERM still pending would merge with the
+  // first): the second kills at once, before the first's stop is relayed to the runs
   kill(bench, SIGTERM);
-  kill(bench, SIGTERM);
-  EXPECT_EQ(WaitExit(bench), -SIGTERM) << ReadText(dir / "bench.txt");
+  kill(bench, SIGINT);
+  const int status = WaitExit(bench);  // killed by whichever came second
+  EXPECT_TRUE(status == -SIGINT || status == -SIGTERM) << status << ReadText(dir / "bench.txt");
   for (pid_t child : children) {
-    // gone, or a zombie waiting for init: not running (a run left going would hold for 300 s)
+    // gone, or a zombie waiting for init: not running (a run left going would hold for minutes)
     EXPECT_TRUE(WaitUntil(
         [&] {
           const char state = ProcessState(child);
