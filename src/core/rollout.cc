@@ -59,8 +59,9 @@ void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eig
   if (plan && dt != setup_.sim_dt)
     throw std::logic_error("plans are sampled on the simulation tick");
   for (int k = 0; k < ticks; ++k) {
-    // a stop request (interrupt.h) ends a long rollout within a few thousand ticks (~ms)
-    if ((k & 1023) == 1023) ThrowIfStopped();
+    // a stop request (interrupt.h) ends a long rollout at the next tick (one atomic load per
+    // tick; many callers roll out a few ticks at a time, so no tick may be skipped)
+    ThrowIfStopped();
     // the law's accelerations; locked joints stay still
     const RolloutPoint& point = Evaluate(t0 + k * dt, *qpos, *qvel, dt);
     Eigen::VectorXd qdd_a = law(point);

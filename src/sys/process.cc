@@ -40,6 +40,41 @@ void UnregisterChild(int slot) {
   if (slot >= 0) g_child_groups[slot].store(0);
 }
 
+// Spawns argv with stdin from /dev/null and stdout + stderr into a pipe whose read end is left
+// in pipe_fd[0] (its write end closed here); in a new process group when `own_group`. Returns
+// the pid, -1 when no pipe could be made, -2 when the spawn failed.
+pid_t SpawnPiped(const std::vector<std::string>& argv, bool own_group, int pipe_fd[2]) {
+  // close-on-exec: a child spawned meanwhile by another thread must not inherit this pipe
+  // (it would hold its write end open); the dup2 actions below clear the flag on 1 and 2
+  if (pipe2(pipe_fd, O_CLOEXEC) != 0) return -1;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 2);
+  posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
+  posix_spawn_file_actions_addclose(&actions, pipe_fd[1]);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  if (own_group) {
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);  // its pid is its group's id
+  }
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int error = posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  close(pipe_fd[1]);
+  if (error != 0) {
+    close(pipe_fd[0]);
+    return -2;
+  }
+  return pid;
+}
+
 }  // namespace
 
 void KillChildGroups() {
@@ -84,42 +119,16 @@ ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s,
   if (argv.empty() || !ProgramAvailable(argv[0])) return result;
   result.found = true;
 
-  // 1. a pipe for the child's stdout + stderr, /dev/null for its stdin
-  // close-on-exec: a child spawned meanwhile by another thread must not inherit this pipe
-  // (it would hold its write end open); the dup2 actions below clear the flag on 1 and 2
+  // 1. spawn it, its stdout + stderr into a pipe
   int pipe_fd[2];
-  if (pipe2(pipe_fd, O_CLOEXEC) != 0) return result;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 2);
-  posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
-  posix_spawn_file_actions_addclose(&actions, pipe_fd[1]);
-
-  // 2. spawn
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  if (own_group) {
-    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attributes, 0);  // its pid is its group's id
-  }
-  pid_t pid = 0;
-  int error = posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attributes);
-  close(pipe_fd[1]);
-  if (error != 0) {
-    close(pipe_fd[0]);
-    result.found = false;
+  const pid_t pid = SpawnPiped(argv, own_group, pipe_fd);
+  if (pid < 0) {
+    result.found = pid != -2;
     return result;
   }
   const int slot = own_group ? RegisterChild(pid) : -1;
 
-  // 3. collect its output until it closes the pipe or the time limit passes, then its status
+  // 2. collect its output until it closes the pipe or the time limit passes, then its status
   //    (a cancelled child: SIGTERM, then SIGKILL when the grace period passes)
   using Clock = std::chrono::steady_clock;
   auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
