@@ -471,9 +471,9 @@ std::string Megabytes(double bytes) {
                       : fmt::format("{:.0f} MB", bytes / 1e6);
 }
 
-// Prints the estimated disk use of `runs` (and what the log decimation saves); throws
+// The line of the estimated disk use of `runs` (and what the log decimation saves); throws
 // InputError (exit 2, before anything is written) when it exceeds --max-log-mb.
-void CheckDiskEstimate(const BenchArgs& args, const std::vector<const RunSpec*>& runs) {
+std::string CheckDiskEstimate(const BenchArgs& args, const std::vector<const RunSpec*>& runs) {
   const double bytes = EstimateDiskBytes(runs);
   if (args.max_log_mb > 0 && bytes > args.max_log_mb * 1e6) {
     throw InputError(fmt::format(
@@ -487,7 +487,7 @@ void CheckDiskEstimate(const BenchArgs& args, const std::vector<const RunSpec*>&
     logs = fmt::format("logs of every {}th tick (sim.log_every; --full-logs: every tick)",
                        kMonteCarloLogEvery);
   }
-  std::cout << fmt::format("bench: estimated disk use {} ({})\n", Megabytes(bytes), logs);
+  return fmt::format("bench: estimated disk use {} ({})\n", Megabytes(bytes), logs);
 }
 
 // An interrupted bench: what is left, and the exit status 128 + signal.
@@ -525,8 +525,8 @@ int Bench(const BenchArgs& args) {
   }
   const fs::path out = args.out;
   const nlohmann::json manifest = Manifest(all, shard, shards);
-  CheckDiskEstimate(args, mine);  // prints it; refuses before anything is written
-  DirectoryLock lock(out);        // one bench per directory (its runs lock their own)
+  const std::string disk = CheckDiskEstimate(args, mine);  // refuses before anything is written
+  DirectoryLock lock(out);  // one bench per directory (its runs lock their own)
   if (args.resume) CheckResumable(out, manifest);
   fs::create_directories(out / "runs");
   WriteFileAtomically(out / "bench.json", manifest.dump(1) + "\n");  // before any run: resumable
@@ -535,6 +535,7 @@ int Bench(const BenchArgs& args) {
       args.seeds > 1 ? fmt::format(" ({} seeds)", args.seeds) : "",
       shards > 1 ? fmt::format(" (shard {}/{} of {})", shard, shards, all.size()) : "", jobs,
       out.string());
+  std::cout << disk;
 
   // 2. the runs, in parallel; progress as they finish
   MatrixOptions options{jobs, args.timeout, args.resume};

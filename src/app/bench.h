@@ -43,7 +43,7 @@ struct BenchArgs {
   // wins); full_logs: every tick
   bool full_logs = false;
   bool quiet = false;        // no progress line on stderr (app/progress.h)
-  double max_log_mb = 1024;  // refuse a bench whose disk estimate exceeds it (MB; 0: none)
+  double max_log_mb = 1024;  // refuse beyond this disk estimate (MB; 0: none); kDefaultMaxLogMb
 };
 
 // The log decimation of a Monte Carlo bench: every 10th tick (100 Hz at the default 1 ms tick).

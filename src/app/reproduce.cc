@@ -382,6 +382,7 @@ int Reproduce(const ReproduceOptions& options) {
   RunList list = ReproduceRuns(options.sets);
   CheckUniqueNames(list.runs);
   for (RunSpec& r : list.runs) CheckRun(&r);
+  DirectoryLock lock(out);  // one writer per directory (sys/files.h)
   fs::create_directories(out / "runs");
   std::cout << fmt::format("reproduce: {} runs on {} jobs into {}\n", list.runs.size(), jobs,
                            out.string());
