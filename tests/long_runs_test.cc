@@ -32,10 +32,11 @@ fs::path TempDir(const std::string& name) { return FreshDir("basereact_long_runs
 
 nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(ReadText(path)); }
 
-// A run that takes well over a minute on any machine: example1's 0.76-s maneuver at a 1-us tick
-// (~760k ticks; the planner's 20 plans of 38k knots each), its log decimated to stay small.
-const std::vector<std::string> kLongRun = {"run",         "example1", "--set",
-                                           "sim.dt=1e-6", "--set",    "sim.log_every=1000"};
+// A run that takes minutes on any machine: example1's 0.76-s maneuver and a 10-s hold at a 1-us
+// tick (10.8 million ticks; the planner's plans of 38k knots each), its log decimated to stay
+// small (11k rows). The tests stop it.
+const std::vector<std::string> kLongRun = {"run",   "example1",    "--set", "sim.dt=1e-6",
+                                           "--set", "sim.hold=10", "--set", "sim.log_every=1000"};
 
 std::vector<std::string> With(std::vector<std::string> args, const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
