@@ -30,6 +30,8 @@ struct FastestOptions {
   double min_factor = 1.0 / 16;  // the shortest probe: T_ref x min_factor
   double max_factor = 16;        // the longest: min(T_ref x max_factor, the 100-s interval)
   bool full_logs = false;        // probes log every tick
+  bool keep_logs = false;        // keep every probe's log.csv (default: the answer's and the
+                                 // last non-compliant probe's; the others keep their summary)
   int checks = 0;                // monotonicity checks after the search (SearchOptions::checks)
 };
 
@@ -47,9 +49,14 @@ int Fastest(const FastestArgs& args);
 // `bench --fastest`: one `basereact fastest` child per run of `runs` (N at a time), into
 // OUT/runs/<name>/; writes OUT/fastest.csv (a row per search) and OUT/results.md (per base and
 // sweep point: each strategy's fastest compliant duration and its speed-up over unoptimized's).
+// Refuses (InputError) before anything runs when the estimated disk use (two kept probe logs per
+// search, kSearchProbes probes' other files) exceeds max_log_mb (MB; 0: no limit).
 // Returns the exit status: 0 every search found a duration, 1 otherwise, 128 + signal.
 int FastestBench(const std::vector<const RunSpec*>& runs, const std::filesystem::path& out,
-                 const FastestOptions& options, int jobs);
+                 const FastestOptions& options, int jobs, double max_log_mb);
+
+// Probes of a typical search, for the disk estimate (bracket and bisection to 2 %).
+inline constexpr int kSearchProbes = 8;
 
 }  // namespace basereact
 
