@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """The fastest-compliant-duration tables of docs/fastest.md from `bench --fastest` directories.
 
-  python3 scripts/fastest-report.py IDEAL_HARD IDEAL_ISOLATED FLIGHT_HARD FLIGHT_ISOLATED
+  python3 scripts/fastest-report.py IDEAL_HARD IDEAL_ISOLATED [FLIGHT_HARD FLIGHT_ISOLATED]
 
 Each argument is a `bench --fastest --bases station` output directory (its fastest.csv). Prints,
-per rack, a Markdown table strategy x example whose cells read "ideal / flight": the fastest
-compliant duration (s) and, in parentheses, the speed-up over unoptimized's on the same example,
-rack and realism.
+per rack, a Markdown table strategy x example whose cells read "ideal / flight" (or "ideal"
+alone): the fastest compliant duration (s) and, in parentheses, the speed-up over unoptimized's
+on the same example, rack and realism.
 """
 import csv
 import pathlib
@@ -36,9 +36,9 @@ def cell(r):
     return text
 
 
-def table(ideal, flight):
+def table(ideal, flight=None):
     strategies, scenarios = [], []
-    for (st, sc) in list(ideal) + list(flight):
+    for (st, sc) in list(ideal) + list(flight or {}):
         if st not in strategies:
             strategies.append(st)
         if sc not in scenarios:
@@ -46,19 +46,21 @@ def table(ideal, flight):
     lines = ["| strategy | " + " | ".join(scenarios) + " |",
              "|---|" + "---|" * len(scenarios)]
     for st in strategies:
-        cells = [f"{cell(ideal.get((st, sc)))} / {cell(flight.get((st, sc)))}" for sc in scenarios]
+        cells = [cell(ideal.get((st, sc))) + (f" / {cell(flight.get((st, sc)))}" if flight else "")
+                 for sc in scenarios]
         lines.append(f"| {st} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
 def main(argv):
-    if len(argv) != 5:
+    if len(argv) not in (3, 5):
         sys.exit(__doc__)
-    ih, ii, fh, fi = (load(d) for d in argv[1:])
-    print("### rack: hard — ideal / flight\n")
-    print(table(ih, fh))
-    print("\n### rack: isolated — ideal / flight\n")
-    print(table(ii, fi))
+    dirs = [load(d) for d in argv[1:]]
+    flight = len(dirs) == 5 - 1
+    what = "ideal / flight" if flight else "ideal"
+    for k, rack in enumerate(["hard", "isolated"]):
+        print(f"{chr(10) if k else ''}### rack: {rack} — {what}\n")
+        print(table(dirs[k], dirs[k + 2] if flight else None))
 
 
 if __name__ == "__main__":

@@ -358,7 +358,9 @@ void WriteFastestMarkdown(const std::vector<FastestRow>& rows, const FastestOpti
   for (const auto& [group, members] : groups) {
     md += "\n## " + group + "\n\n| strategy |";
     for (const std::string& s : scenarios) md += " " + s + " |";
-    md += "\n|---|" + std::string(3 * scenarios.size(), '-') + "\n";
+    md += "\n|---|";
+    for (size_t k = 0; k < scenarios.size(); ++k) md += "---|";
+    md += "\n";
     std::vector<std::string> strategies;
     for (const FastestRow* row : members) {
       const std::string st = row->run->strategy.empty() ? row->run->planner : row->run->strategy;
