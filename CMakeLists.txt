@@ -51,7 +51,8 @@ file(GLOB BASEREACT_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/planners/*/*.cc)
 configure_file(${CMAKE_SOURCE_DIR}/src/core/build_info.cc.in ${CMAKE_BINARY_DIR}/generated/build_info.cc @ONLY)
 add_library(basereact_lib STATIC ${BASEREACT_SOURCES} ${CMAKE_BINARY_DIR}/generated/build_info.cc)
-target_include_directories(basereact_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+target_include_directories(basereact_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>)
 target_link_libraries(basereact_lib PUBLIC
   mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json
   NLopt::nlopt tinyxml2::tinyxml2)
@@ -65,16 +66,21 @@ find_library(LODEPNG_LIBRARY lodepng REQUIRED)
 find_path(LODEPNG_INCLUDE_DIR lodepng.h REQUIRED)
 file(GLOB BASEREACT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/render/*.cc)
 add_library(basereact_render STATIC ${BASEREACT_RENDER_SOURCES})
-target_include_directories(basereact_render PUBLIC ${LODEPNG_INCLUDE_DIR})
+target_include_directories(basereact_render PUBLIC $<BUILD_INTERFACE:${LODEPNG_INCLUDE_DIR}>)
 find_package(ZLIB REQUIRED)
 target_link_libraries(basereact_render PUBLIC basereact_lib PkgConfig::OSMESA ${LODEPNG_LIBRARY} ZLIB::ZLIB)
 
-# ---- command-line tool ----------------------------------------------------------
-add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
+# ---- command-line tool: the front end basereact::Main (app/main.h) and its executable ------
+add_library(basereact_cli STATIC ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
   ${CMAKE_SOURCE_DIR}/src/app/visuals.cc ${CMAKE_SOURCE_DIR}/src/app/bench.cc
   ${CMAKE_SOURCE_DIR}/src/app/run_matrix.cc ${CMAKE_SOURCE_DIR}/src/app/report.cc
   ${CMAKE_SOURCE_DIR}/src/app/fastest.cc)
-target_link_libraries(basereact PRIVATE basereact_render CLI11::CLI11)
+target_link_libraries(basereact_cli PUBLIC basereact_render PRIVATE CLI11::CLI11)
+add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/cli_main.cc)
+target_link_libraries(basereact PRIVATE basereact_cli)
+
+# `cmake --install build --prefix P` and find_package(basereact) (cmake/install.cmake).
+include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)
 
 # libFuzzer target (clang only; scripts/fuzz.sh): -DBASEREACT_FUZZ=ON with
 # BASEREACT_SANITIZE=address,undefined,fuzzer-no-link.

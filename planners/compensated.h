@@ -1,6 +1,7 @@
-// Settings every compensated strategy shares (paper Sec. III): `base-actuators` and
-// `balancing-arm`. Such a strategy is an arm planner for the arm plus a compensator
-// (compensator.h) for what else is on the base, run on a model variant with that hardware.
+/// \file
+/// Settings every compensated strategy shares (paper Sec. III): `base-actuators` and
+/// `balancing-arm`. Such a strategy is an arm planner for the arm plus a compensator
+/// (compensator.h) for what else is on the base, run on a model variant with that hardware.
 #ifndef BASEREACT_PLANNERS_COMPENSATED_H_
 #define BASEREACT_PLANNERS_COMPENSATED_H_
 
@@ -13,20 +14,21 @@
 
 namespace basereact {
 
+/// The settings every compensated strategy has (its table's shared keys).
 struct CompensatedSettings {
-  std::string arm_planner = "unoptimized";  // any arm planner (planners.h), by name
-  bool stop_on_saturation = false;          // on_saturation = "stop" | "continue"
-  CancellationSettings cancel;              // feedback_gain
+  std::string arm_planner = "unoptimized";  ///< any arm planner (planners.h), by name
+  bool stop_on_saturation = false;          ///< on_saturation = "stop" | "continue"
+  CancellationSettings cancel;              ///< feedback_gain
 
-  // arm_planner, on_saturation and feedback_gain.
+  /// arm_planner, on_saturation and feedback_gain.
   static const SettingsDeclaration<CompensatedSettings>& Declaration();
 };
 
-// A compensated strategy built from its settings.
+/// A compensated strategy built from its settings.
 struct CompensatedStrategy {
-  std::unique_ptr<Compensator> compensator;
-  CompensatedSettings common;
-  std::string variant;  // model variant: models/<arm>_<base>_<variant>.xml
+  std::unique_ptr<Compensator> compensator;  ///< drives what else is on the base
+  CompensatedSettings common;                ///< its shared settings
+  std::string variant;                       ///< model variant: models/ARM_BASE_VARIANT.xml
 };
 
 }  // namespace basereact

@@ -53,10 +53,9 @@ PlannerEntry Compensated(const char* name, const char* summary, std::string (*va
   return e;
 }
 
-}  // namespace
-
-const std::vector<PlannerEntry>& PlannerList() {
-  static const std::vector<PlannerEntry> list = {
+// The built-in strategies.
+std::deque<PlannerEntry> BuiltinPlanners() {
+  return {
       ArmPlanner<UnoptimizedPlanner, UnoptimizedSettings>(
           "unoptimized",
           "paper's non-optimal comparison: redundant joints held, the rest solve the path"),
@@ -87,7 +86,39 @@ const std::vector<PlannerEntry>& PlannerList() {
           "paper Sec. III, Fig. 1: a counter-arm on the base cancels the arm's reaction",
           [](const BalancingArmSettings&) { return std::string("balancing"); }),
   };
+}
+
+// The built-in strategies, then the registered ones.
+std::deque<PlannerEntry>& MutablePlannerList() {
+  static std::deque<PlannerEntry> list = BuiltinPlanners();
   return list;
+}
+
+// How many of the list's entries are built in (the registered ones follow).
+size_t BuiltinCount() {
+  static const size_t count = BuiltinPlanners().size();
+  return count;
+}
+
+}  // namespace
+
+const std::deque<PlannerEntry>& PlannerList() { return MutablePlannerList(); }
+
+void RegisterPlanner(PlannerEntry entry) {
+  if (entry.name.empty()) throw InputError("RegisterPlanner: empty planner name");
+  for (const PlannerEntry& e : PlannerList()) {
+    if (e.name == entry.name) {
+      throw InputError("RegisterPlanner: planner '" + entry.name + "' exists already");
+    }
+  }
+  if (!entry.declaration) {
+    throw InputError("RegisterPlanner: '" + entry.name + "' has no settings declaration");
+  }
+  if (!entry.make && !(entry.make_compensated && entry.common && entry.variant)) {
+    throw InputError("RegisterPlanner: '" + entry.name +
+                     "' sets neither make nor make_compensated, common and variant");
+  }
+  MutablePlannerList().push_back(std::move(entry));
 }
 
 const PlannerEntry& FindPlanner(const std::string& name) {
@@ -100,21 +131,21 @@ const PlannerEntry& FindPlanner(const std::string& name) {
 }
 
 const StrategySettings& FindStrategySettings(const std::string& name) {
-  static const std::vector<StrategySettings> list = [] {
-    std::vector<StrategySettings> out;
-    for (const PlannerEntry& e : PlannerList()) {
-      StrategySettings s;
-      s.name = e.name;
-      s.schema = &e.settings();
-      s.compensated = e.compensated();
-      if (e.compensated()) {
-        s.arm_planner = [common = e.common](const std::any& a) { return common(a).arm_planner; };
-        s.variant = e.variant;
-      }
-      out.push_back(std::move(s));
+  // One StrategySettings per entry, in list order; extended when planners were registered.
+  static std::deque<StrategySettings> list;
+  const std::deque<PlannerEntry>& entries = PlannerList();
+  for (size_t i = list.size(); i < entries.size(); ++i) {
+    const PlannerEntry& e = entries[i];
+    StrategySettings s;
+    s.name = e.name;
+    s.schema = &e.settings();
+    s.compensated = e.compensated();
+    if (e.compensated()) {
+      s.arm_planner = [common = e.common](const std::any& a) { return common(a).arm_planner; };
+      s.variant = e.variant;
     }
-    return out;
-  }();
+    list.push_back(std::move(s));
+  }
   const PlannerEntry& entry = FindPlanner(name);  // the error listing the known names
   for (const StrategySettings& s : list) {
     if (s.name == entry.name) return s;
@@ -130,7 +161,8 @@ std::string SettingsDocument() {
       "`[planners.<name>]` (or `--set planners.<name>.<key>=<value>`); unknown keys and values "
       "out of range are errors that name the key and its range. A range rule that names "
       "another key is checked after that key.\n";
-  for (const PlannerEntry& e : PlannerList()) {
+  for (size_t i = 0; i < BuiltinCount(); ++i) {
+    const PlannerEntry& e = PlannerList()[i];
     out += "\n## " + e.name + "\n\n" + e.summary + ".\n\n";
     if (e.settings().Info().empty()) {
       out += "No settings.\n";

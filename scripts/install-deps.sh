@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox fonts-dejavu-core                  # plots (pngcairo, svg); one fixed font
   python3                                        # tests: the generated models are up to date
   clang-format-14 clang-tidy-14                  # style checks (scripts/check-format.sh, check-tidy.sh)
+  doxygen                                        # the public headers' docs (scripts/check-docs.sh)
   chromium nodejs                                # tests: report.html in a headless browser (ReportBrowser)
 )
 

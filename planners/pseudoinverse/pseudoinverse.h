@@ -1,10 +1,11 @@
-// Planner `pseudoinverse`: minimum-norm joint motion, the choice of a user without reaction
-// control. Moore-Penrose at the acceleration level over the free (unlocked) joints:
-//   qdd = A^+ (xdd_cmd - h) - null_damping (I - A^+ A) qd,
-// with A, h the task acceleration model (rows x n; base eliminated on a floating base) and
-// xdd_cmd the path acceleration with feedback. The second term damps self-motion, the null-space
-// velocity that pure acceleration-level resolution lets drift; null_damping = 0 is the pure
-// minimum-norm acceleration. Plans one paper planner step at a time from the measured state.
+/// \file
+/// Planner `pseudoinverse`: minimum-norm joint motion, the choice of a user without reaction
+/// control. Moore-Penrose at the acceleration level over the free (unlocked) joints:
+///   qdd = A^+ (xdd_cmd - h) - null_damping (I - A^+ A) qd,
+/// with A, h the task acceleration model (rows x n; base eliminated on a floating base) and
+/// xdd_cmd the path acceleration with feedback. The second term damps self-motion, the null-space
+/// velocity that pure acceleration-level resolution lets drift; null_damping = 0 is the pure
+/// minimum-norm acceleration. Plans one paper planner step at a time from the measured state.
 #ifndef BASEREACT_PLANNERS_PSEUDOINVERSE_PSEUDOINVERSE_H_
 #define BASEREACT_PLANNERS_PSEUDOINVERSE_PSEUDOINVERSE_H_
 
@@ -18,19 +19,23 @@
 
 namespace basereact {
 
+/// The settings of `pseudoinverse` ([planners.pseudoinverse]).
 struct PseudoinverseSettings {
-  double null_damping = 20;  // 1/s
+  double null_damping = 20;  ///< 1/s
 
+  /// Their declaration (keys, ranges, units, docs).
   static const SettingsDeclaration<PseudoinverseSettings>& Declaration();
 };
 
-// The law above for one rollout point: accelerations of all n arm joints (zero off `free`);
-// *sigma_min, when given, receives the smallest singular value of the free task matrix.
+/// The law above for one rollout point: accelerations of all n arm joints (zero off `free`);
+/// *sigma_min, when given, receives the smallest singular value of the free task matrix.
 Eigen::VectorXd MinimumNormAcceleration(const RolloutPoint& point, const std::vector<int>& free,
                                         double null_damping, double* sigma_min = nullptr);
 
+/// The planner `pseudoinverse` (the law above).
 class PseudoinversePlanner : public Planner {
  public:
+  /// \param[in] settings  its parsed settings
   explicit PseudoinversePlanner(PseudoinverseSettings settings) : settings_(settings) {}
 
   void Reset(const PlannerSetup& setup) override;
@@ -45,7 +50,7 @@ class PseudoinversePlanner : public Planner {
   PlannerSetup setup_;
   std::unique_ptr<KinematicRollout> rollout_;
   std::vector<int> free_;
-  KnotSeries sigma_min_;  // smallest singular value of the inverted matrix, per knot
+  KnotSeries sigma_min_;  ///< smallest singular value of the inverted matrix, per knot
 };
 
 }  // namespace basereact

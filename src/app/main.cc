@@ -14,6 +14,7 @@
 
 #include "app/bench.h"
 #include "app/fastest.h"
+#include "app/main.h"
 #include "app/reproduce.h"
 #include "app/visuals.h"
 #include "assembly/prepare_run.h"
@@ -342,7 +343,7 @@ int ExitStatusOf(const std::exception_ptr& error) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int basereact::Main(int argc, char** argv) {
   CLI::App app{"basereact: base reactions of space robots, measured in MuJoCo"};
   app.require_subcommand(1);
   RunArgs args;

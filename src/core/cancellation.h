@@ -1,20 +1,22 @@
-// Reaction cancellation, the computation shared by the compensators (compensator.h): the
-// feed-forward from the arm's predicted base reaction plus feedback on the measured one.
-//
-// At the state (q, qd), with the base held still, the wrench on the base is affine in the arm's
-// accelerations, the auxiliary joints' accelerations a and the thrusts u (reaction_model.h):
-//   w = B_arm qdd_arm + B_aux a + T u + w0.
-// The canceller's own model (a copy of the nominal one: core/realism.h, with the run's knowledge
-// errors)
-// predicts r = B_arm qdd_arm + w0 (the feed-forward) and adds the correction c learned from the
-// measured residual (the feedback); it then commands
-//   x = [a; u] = argmin |W (A x + r + c)|^2 + (x - x_pref)' diag(mu) (x - x_pref),   A = [B_aux T],
-// W = diag(sqrt W_F I3, sqrt W_M I3): the weighted least-squares cancellation, regularized
-// towards a preferred motion (a counter-arm's return to its home pose; zero thrust):
-//   (A' W^2 A + diag(mu)) x = -A' W^2 (r + c) + diag(mu) x_pref.
-// Feedback, once per tick from the measured residual w_meas = (e - c) (e: the feed-forward's
-// error): c <- c + k w_meas, a discrete integrator (pole 1 - k) that converges to e; frozen while
-// a device saturates (anti-windup).
+/// \file
+/// Reaction cancellation, the computation shared by the compensators (compensator.h): the
+/// feed-forward from the arm's predicted base reaction plus feedback on the measured one.
+///
+/// At the state (q, qd), with the base held still, the wrench on the base is affine in the arm's
+/// accelerations, the auxiliary joints' accelerations a and the thrusts u (reaction_model.h):
+///   w = B_arm qdd_arm + B_aux a + T u + w0.
+/// The canceller's own model (a copy of the nominal one: core/realism.h, with the run's knowledge
+/// errors)
+/// predicts r = B_arm qdd_arm + w0 (the feed-forward) and adds the correction c learned from the
+/// measured residual (the feedback); it then commands
+///   x = [a; u] = argmin |W (A x + r + c)|^2 + (x - x_pref)' diag(mu) (x - x_pref),   A = [B_aux
+///   T],
+/// W = diag(sqrt W_F I3, sqrt W_M I3): the weighted least-squares cancellation, regularized
+/// towards a preferred motion (a counter-arm's return to its home pose; zero thrust):
+///   (A' W^2 A + diag(mu)) x = -A' W^2 (r + c) + diag(mu) x_pref.
+/// Feedback, once per tick from the measured residual w_meas = (e - c) (e: the feed-forward's
+/// error): c <- c + k w_meas, a discrete integrator (pole 1 - k) that converges to e; frozen while
+/// a device saturates (anti-windup).
 #ifndef BASEREACT_CORE_CANCELLATION_H_
 #define BASEREACT_CORE_CANCELLATION_H_
 
@@ -32,41 +34,49 @@
 
 namespace basereact {
 
+/// Settings of the reaction cancellation (the compensators' shared solver).
 struct CancellationSettings {
-  double feedback_gain = 0.5;  // k per tick, in [0, 1]; 0 = feed-forward only
-  // preference for the auxiliary joints: a_pref = home_kp (home - q) - home_kd qd, with weight
-  // mu = pref_weight * (mean diagonal of B_aux' W^2 B_aux); 0 = pure cancellation
+  double feedback_gain = 0.5;  ///< k per tick, in [0, 1]; 0 = feed-forward only
+  /// preference for the auxiliary joints: a_pref = home_kp (home - q) - home_kd qd, with weight
+  /// mu = pref_weight * (mean diagonal of B_aux' W^2 B_aux); 0 = pure cancellation
   double pref_weight = 0;
-  double home_kp = 0, home_kd = 0;  // 1/s^2, 1/s
-  Eigen::VectorXd home;             // n_aux (empty: zeros)
-  double thrust_weight = 1e-9;      // mu of the thrusts, relative like pref_weight
+  double home_kp = 0;           ///< 1/s^2
+  double home_kd = 0;           ///< 1/s
+  Eigen::VectorXd home;         ///< n_aux (empty: zeros)
+  double thrust_weight = 1e-9;  ///< mu of the thrusts, relative like pref_weight
 
-  // The key a scenario sets (feedback_gain); the compensators set the rest.
+  /// The key a scenario sets (feedback_gain); the compensators set the rest.
   static const SettingsDeclaration<CancellationSettings>& Declaration();
 };
 
+/// Commands of the auxiliary joints and thrusters that cancel the arm's predicted base
+/// reaction (weighted least squares on the nominal model), with a feedback correction.
 class ReactionCanceller {
  public:
-  // Copies the (nominal) model. Throws InputError on bad settings.
+  /// Copies the (nominal) model. Throws InputError on bad settings.
   void Reset(const CompensatorSetup& setup, const CancellationSettings& settings);
 
-  // Fills out->qdd_aux and out->thrust for the state and the arm's commanded accelerations.
+  /// Fills out->qdd_aux and out->thrust for the state and the arm's commanded accelerations.
   void Solve(const double* qpos, const double* qvel, const Eigen::VectorXd& qdd_arm,
              CompensatorCommand* out);
 
-  // The feedback update (see above).
+  /// The feedback update (see above).
   void Observe(const Wrench& measured, bool saturated);
 
+  /// The feedback correction of the wrench to cancel (N, N m; world frame, about O).
   const Eigen::Matrix<double, 6, 1>& correction() const { return correction_; }
-  // Diagnostic columns of the correction (corr_fx .. corr_mz), their values appended to
-  // `values`, and the settings every compensator reports (feedback_gain).
+  /// Diagnostic columns of the correction (corr_fx .. corr_mz), their values appended to
+  /// `values`, and the settings every compensator reports (feedback_gain).
   static std::vector<std::string> CorrectionNames();
+  /// Appends the correction's 6 values (N, N m) to `values`.
   void AppendCorrection(std::vector<double>* values) const;
+  /// The settings every compensator reports, as (key, value) text.
   std::vector<std::pair<std::string, std::string>> Info() const;
-  // Smallest singular value of W [B_aux T] at the last Solve (N or N m per unit command).
+  /// Smallest singular value of W [B_aux T] at the last Solve (N or N m per unit command).
   double sigma_min() const { return sigma_min_; }
-  // The predicted arm reaction r at the last Solve (world frame, about O).
+  /// The predicted arm reaction r at the last Solve (world frame, about O).
   const Eigen::Matrix<double, 6, 1>& predicted() const { return predicted_; }
+  /// The nominal model copied at Reset.
   const mjModel* model() const { return model_.get(); }
 
  private:

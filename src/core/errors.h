@@ -1,4 +1,5 @@
-// Error kinds that the command line maps to exit statuses.
+/// \file
+/// Error kinds that the command line maps to exit statuses.
 #ifndef BASEREACT_CORE_ERRORS_H_
 #define BASEREACT_CORE_ERRORS_H_
 
@@ -7,14 +8,14 @@
 
 namespace basereact {
 
-// Bad input: unknown scenario, planner or key, malformed MJCF or scenario (exit status 2).
-// The message names the file (when there is one) and the problem.
+/// Bad input: unknown scenario, planner or key, malformed MJCF or scenario (exit status 2).
+/// The message names the file (when there is one) and the problem.
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-// A run that started and failed: MuJoCo warning, NaN, planner failure (exit status 1).
+/// A run that started and failed: MuJoCo warning, NaN, planner failure (exit status 1).
 class RunError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

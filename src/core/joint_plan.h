@@ -1,6 +1,7 @@
-// A planned arm-joint reference: knots every `dt` with constant acceleration in between, so
-//   q(t_k + tau) = q_k + tau qd_k + tau^2 / 2 qdd_k,  qd(t_k + tau) = qd_k + tau qdd_k,
-// exact for the kinematic rollouts the planners integrate. Units: rad, rad/s, rad/s^2.
+/// \file
+/// A planned arm-joint reference: knots every `dt` with constant acceleration in between, so
+///   q(t_k + tau) = q_k + tau qd_k + tau^2 / 2 qdd_k,  qd(t_k + tau) = qd_k + tau qdd_k,
+/// exact for the kinematic rollouts the planners integrate. Units: rad, rad/s, rad/s^2.
 #ifndef BASEREACT_CORE_JOINT_PLAN_H_
 #define BASEREACT_CORE_JOINT_PLAN_H_
 
@@ -8,27 +9,29 @@
 
 namespace basereact {
 
+/// An arm-joint reference: knots (q, qd, qdd) of n joints spaced dt from start_time, the
+/// acceleration constant over each knot's interval (rad, rad/s, rad/s^2).
 class JointPlan {
  public:
-  // Empties the plan: knots will start at t0, spaced dt, for n joints.
+  /// Empties the plan: knots will start at t0, spaced dt, for n joints.
   void Reset(double t0, double dt, int n);
 
-  // Appends the knot at t0 + size() * dt.
+  /// Appends the knot at t0 + size() * dt.
   void Append(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd);
 
-  int size() const { return size_; }
-  int joints() const { return static_cast<int>(q_.rows()); }
-  double start_time() const { return t0_; }
-  // The plan covers [start_time, end_time): its last knot's interval ends there.
+  int size() const { return size_; }                          ///< number of knots
+  int joints() const { return static_cast<int>(q_.rows()); }  ///< n
+  double start_time() const { return t0_; }                   ///< the first knot's time (s)
+  /// The plan covers [start_time, end_time): its last knot's interval ends there.
   double end_time() const { return t0_ + size_ * dt_; }
 
-  // Reference at time t from the knot at or before t (the first or last knot outside the range).
+  /// Reference at time t from the knot at or before t (the first or last knot outside the range).
   void Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd, Eigen::VectorXd* qdd) const;
 
  private:
   double t0_ = 0, dt_ = 0;
   int size_ = 0;
-  Eigen::MatrixXd q_, qd_, qdd_;  // n x capacity
+  Eigen::MatrixXd q_, qd_, qdd_;  ///< n x capacity
 };
 
 }  // namespace basereact

@@ -1,7 +1,8 @@
-// End-effector kinematics and the task-space acceleration model.
-//
-// 6-vectors are ordered [linear; angular] = [x y z rx ry rz], world frame. A task selects rows
-// of them (planar tasks: x, y and possibly rz).
+/// \file
+/// End-effector kinematics and the task-space acceleration model.
+///
+/// 6-vectors are ordered [linear; angular] = [x y z rx ry rz], world frame. A task selects rows
+/// of them (planar tasks: x, y and possibly rz).
 #ifndef BASEREACT_CORE_KINEMATICS_H_
 #define BASEREACT_CORE_KINEMATICS_H_
 
@@ -18,44 +19,49 @@
 
 namespace basereact {
 
+/// A 6-vector, e.g. [linear; angular] (a twist, a wrench, a pose error).
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-// Which end-effector coordinates the path prescribes.
+/// Which end-effector coordinates the path prescribes.
 enum class TaskSpace {
-  kPosition2d,  // x, y
-  kPose2d,      // x, y, rz
-  kPosition3d,  // x, y, z
-  kPose3d,      // x, y, z, rx, ry, rz
+  kPosition2d,  ///< x, y
+  kPose2d,      ///< x, y, rz
+  kPosition3d,  ///< x, y, z
+  kPose3d,      ///< x, y, z, rx, ry, rz
 };
+/// The space named `name` ("position2d", "pose2d", "position3d", "pose3d"); empty otherwise.
 std::optional<TaskSpace> ParseTaskSpace(const std::string& name);
-std::vector<int> TaskRows(TaskSpace space);  // indices into [x y z rx ry rz]
+std::vector<int> TaskRows(TaskSpace space);  ///< indices into [x y z rx ry rz]
+/// Whether the space prescribes an orientation (pose2d, pose3d).
 bool HasOrientation(TaskSpace space);
 
-// End-effector (site `ee`) quantities at the state in `d`; requires ComputePosVel.
+/// End-effector (site `ee`) quantities at the state in `d`; requires ComputePosVel.
 struct EndEffector {
-  Eigen::Vector3d p;  // position (m)
-  Eigen::Matrix3d R;  // orientation, world from site
-  Vector6d vel;       // [v; w] (m/s, rad/s)
-  Eigen::MatrixXd J;  // 6 x nv, [jacp; jacr]
-  Vector6d drift;     // [a; alpha] at qacc = 0, i.e. Jdot qdot
+  Eigen::Vector3d p;  ///< position (m)
+  Eigen::Matrix3d R;  ///< orientation, world from site
+  Vector6d vel;       ///< [v; w] (m/s, rad/s)
+  Eigen::MatrixXd J;  ///< 6 x nv, [jacp; jacr]
+  Vector6d drift;     ///< [a; alpha] at qacc = 0, i.e. Jdot qdot
 };
 
-// Fills `ee`. Computing the drift writes qacc = 0 and runs mj_rnePostConstraint on `d`, which
-// must therefore be scratch data.
+/// Fills `ee`. Computing the drift writes qacc = 0 and runs mj_rnePostConstraint on `d`, which
+/// must therefore be scratch data.
 void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee);
 
-// End-effector position and orientation only (requires mj_kinematics or later on `d`).
+/// End-effector position and orientation only (requires mj_kinematics or later on `d`).
 void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p, Eigen::Matrix3d* R);
 
-// Pose error e = [p_d - p; log(R_d R^T)] (world frame, m and rad).
+/// Pose error e = [p_d - p; log(R_d R^T)] (world frame, m and rad).
 Vector6d PoseError(const PoseSample& desired, const Eigen::Vector3d& p, const Eigen::Matrix3d& R);
 
-// Task acceleration model on the task rows, the base eliminated through `coupling`:
-//   xdd_task = A qdd_a + h,   A = S (J_a + J_b G)  (rows x n),   h = S (Jdot qdot + J_b g).
+/// Task acceleration model on the task rows, the base eliminated through `coupling`:
+///   xdd_task = A qdd_a + h,   A = S (J_a + J_b G)  (rows x n),   h = S (Jdot qdot + J_b g).
 struct TaskModel {
-  Eigen::MatrixXd A;
-  Eigen::VectorXd h;
+  Eigen::MatrixXd A;  ///< rows x n (m/rad; rad/rad on orientation rows)
+  Eigen::VectorXd h;  ///< rows (m/s^2; rad/s^2 on orientation rows)
 };
+/// The model on the task rows `rows` (TaskRows) at the end-effector state `ee`, the base
+/// eliminated through `coupling` (empty when mounted).
 TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
                            const std::vector<int>& rows);
 
@@ -63,26 +69,27 @@ TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const Bas
 
 namespace basereact {
 
-// Inverse kinematics on the task rows: Newton iterations q <- q + A^+ e on the arm joints (the
-// base, if floating, stays where qpos puts it) from the seed in `qpos`, minimum-norm steps, so
-// the solution stays near the seed. `d` is scratch. Returns the final task error norm.
+/// Inverse kinematics on the task rows: Newton iterations q <- q + A^+ e on the arm joints (the
+/// base, if floating, stays where qpos puts it) from the seed in `qpos`, minimum-norm steps, so
+/// the solution stays near the seed. `d` is scratch. Returns the final task error norm.
 double SolveInverseKinematics(const mjModel* m, mjData* d, const ArmIndex& arm, TaskSpace space,
                               const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                               Eigen::VectorXd* qpos, int max_iterations = 100);
 
-// The path's kinematic feasibility, checked before a run: at `samples` + 1 instants evenly over
-// the maneuver, inverse kinematics on the task rows with the free joints only (`locked` per arm
-// joint; Newton steps q <- q + A_f^+ e, each instant seeded by the previous solution, the first
-// by qpos; a floating base held where qpos puts it) and the smallest singular value of the task
-// matrix A_f (rows x free joints, m/rad or rad/rad) there. `d` is scratch.
+/// The path's kinematic feasibility, checked before a run: at `samples` + 1 instants evenly over
+/// the maneuver, inverse kinematics on the task rows with the free joints only (`locked` per arm
+/// joint; Newton steps q <- q + A_f^+ e, each instant seeded by the previous solution, the first
+/// by qpos; a floating base held where qpos puts it) and the smallest singular value of the task
+/// matrix A_f (rows x free joints, m/rad or rad/rad) there. `d` is scratch.
 struct PathKinematics {
-  double start_sigma = 0;    // sigma_min of A_f at qpos itself
-  double min_sigma = 0;      // smallest sigma_min along the path (at the IK solutions)
-  double t_min_sigma = 0;    // where (s)
-  double max_error = 0;      // largest IK residual (m or rad, task norm)
-  double t_first_miss = -1;  // first instant whose residual exceeds `tolerance` (s), else -1
-  double first_miss = 0;     // its residual
+  double start_sigma = 0;    ///< sigma_min of A_f at qpos itself
+  double min_sigma = 0;      ///< smallest sigma_min along the path (at the IK solutions)
+  double t_min_sigma = 0;    ///< where (s)
+  double max_error = 0;      ///< largest IK residual (m or rad, task norm)
+  double t_first_miss = -1;  ///< first instant whose residual exceeds `tolerance` (s), else -1
+  double first_miss = 0;     ///< its residual
 };
+/// The check described at PathKinematics; `tolerance` in m or rad (task norm).
 PathKinematics CheckPathKinematics(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    TaskSpace space, const CartesianPath& path,
                                    const std::vector<bool>& locked, const Eigen::VectorXd& qpos,

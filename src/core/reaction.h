@@ -1,8 +1,9 @@
-// Base reactions: what the arm does to what it is mounted on.
-//
-// Convention (docs/concepts.md, "Conventions"): the wrench the robot exerts ON the station (mounted
-// base) or the arm exerts ON the base body (floating base), in the world frame, moment about the
-// mount point: joint 1's origin, site `mount`. N and N m.
+/// \file
+/// Base reactions: what the arm does to what it is mounted on.
+///
+/// Convention (docs/concepts.md, "Conventions"): the wrench the robot exerts ON the station
+/// (mounted base) or the arm exerts ON the base body (floating base), in the world frame, moment
+/// about the mount point: joint 1's origin, site `mount`. N and N m.
 #ifndef BASEREACT_CORE_REACTION_H_
 #define BASEREACT_CORE_REACTION_H_
 
@@ -14,49 +15,50 @@
 
 namespace basereact {
 
+/// A wrench: the base reaction, world frame, moment about the mount point O.
 struct Wrench {
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< force (N)
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  ///< moment (N m)
 };
 
-// Measured reaction from the mount sensors after mj_forward (or mj_step) on `d`. The sensors read
-// the force and torque that the mount's parent exerts on the site's body subtree, in the site
-// frame; the reaction is its negative rotated to the world frame.
+/// Measured reaction from the mount sensors after mj_forward (or mj_step) on `d`. The sensors read
+/// the force and torque that the mount's parent exerts on the site's body subtree, in the site
+/// frame; the reaction is its negative rotated to the world frame.
 Wrench MeasuredReaction(const mjData* d, const ArmIndex& arm);
 
-// The measured base reaction of any model (the run loop's measurement): the mount sensors, or on
-// a floating base with an IMU (compensated models) the net wrench that everything attached to
-// the base (arms, devices, thrusters) exerts on it, from the base's measured motion:
-//   F = m a_c,   M_O = I_w alpha + w x I_w w + (c - O) x F,
-// with a_c, alpha, w the IMU readings at the base COM c (world frame), I_w the base's inertia
-// in the world frame, O the mount point. Without devices both give the same wrench.
+/// The measured base reaction of any model (the run loop's measurement): the mount sensors, or on
+/// a floating base with an IMU (compensated models) the net wrench that everything attached to
+/// the base (arms, devices, thrusters) exerts on it, from the base's measured motion:
+///   F = m a_c,   M_O = I_w alpha + w x I_w w + (c - O) x F,
+/// with a_c, alpha, w the IMU readings at the base COM c (world frame), I_w the base's inertia
+/// in the world frame, O the mount point. Without devices both give the same wrench.
 Wrench MeasuredBaseReaction(const mjModel* m, const mjData* d, const ArmIndex& arm);
 
-// The arm's own measured reaction: sensors arm_force/arm_torque when the model has them
-// (mounted compensated models), the mount sensors otherwise.
+/// The arm's own measured reaction: sensors arm_force/arm_torque when the model has them
+/// (mounted compensated models), the mount sensors otherwise.
 Wrench MeasuredArmReaction(const mjData* d, const ArmIndex& arm);
 
-// Eq. 4 with scalar weights: G = w_force |F|^2 + w_moment |M|^2.
+/// Eq. 4 with scalar weights: G = w_force |F|^2 + w_moment |M|^2.
 double ReactionCost(const Wrench& w, double w_force, double w_moment);
 
-// The same reaction computed independently, from the momentum of the moving arm (the `link1`
-// subtree) and its rate of change, without MuJoCo's force recursion:
-//   F = -dP/dt,   M = -(dL_O/dt + v_O x P),
-// with P the arm's linear momentum, L_O its angular momentum about the mount point O moving
-// with velocity v_O. P and L_O are linear in qvel, so d/dt = (d/dq) qvel + (.)(qvel -> qacc);
-// the q-derivative is a central difference of step `eps` along qvel. Uses `scratch` freely.
+/// The same reaction computed independently, from the momentum of the moving arm (the `link1`
+/// subtree) and its rate of change, without MuJoCo's force recursion:
+///   F = -dP/dt,   M = -(dL_O/dt + v_O x P),
+/// with P the arm's linear momentum, L_O its angular momentum about the mount point O moving
+/// with velocity v_O. P and L_O are linear in qvel, so d/dt = (d/dq) qvel + (.)(qvel -> qacc);
+/// the q-derivative is a central difference of step `eps` along qvel. Uses `scratch` freely.
 Wrench ReactionFromMomentum(const mjModel* m, mjData* scratch, const ArmIndex& arm,
                             const double* qpos, const double* qvel, const double* qacc,
                             double eps = 1e-6);
 
-// Floating base motion relative to its start pose (p0, R0), world frame.
+/// Floating base motion relative to its start pose (p0, R0), world frame.
 struct BaseMotion {
-  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  // m
-  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();      // rotation vector log(R R0^T), rad
-  Eigen::Vector3d lin_acc = Eigen::Vector3d::Zero();       // m/s^2 of the base origin
-  Eigen::Vector3d ang_acc = Eigen::Vector3d::Zero();       // rad/s^2
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();      ///< rotation vector log(R R0^T), rad
+  Eigen::Vector3d lin_acc = Eigen::Vector3d::Zero();       ///< m/s^2 of the base origin
+  Eigen::Vector3d ang_acc = Eigen::Vector3d::Zero();       ///< rad/s^2
 };
-// Requires mj_forward on `d` (qacc); arm.floating.
+/// Requires mj_forward on `d` (qacc); arm.floating.
 BaseMotion MeasureBaseMotion(const mjData* d, const ArmIndex& arm, const Eigen::Vector3d& p0,
                              const Eigen::Matrix3d& R0);
 

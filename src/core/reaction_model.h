@@ -1,16 +1,17 @@
-// The base reaction as an affine function of the arm accelerations at a given state.
-//
-// At fixed (q, qd) the measured wrench (reaction.h convention: on the station or base, world
-// frame, moment about the mount point) is affine in the arm accelerations,
-//   w = [F; M] = B qdd_a + w0,   B: 6 x n,   w0: 6,
-// because MuJoCo's force recursion is linear in qacc and, on a floating base, the base
-// acceleration is affine in qdd_a (dynamics.h). B is the (negated) base-arm coupling block of
-// the floating-base mass matrix; on a mounted base its null space is the reaction null space.
-// w0 comes from the same pipeline as the sensors (mj_sensorAcc on scratch data); B from body COM
-// Jacobians as the acceleration part of -[dP/dt; dL_O/dt] of the arm (P, L_O its momentum about
-// the mount point O), B = -[sum m J_c; sum (c - O) x m J_c + I J_w] (J_c, J_w: 3 x nv, base
-// columns folded in through the coupling). Tests check predictions against the simulation to
-// 1e-8 and B against finite differences.
+/// \file
+/// The base reaction as an affine function of the arm accelerations at a given state.
+///
+/// At fixed (q, qd) the measured wrench (reaction.h convention: on the station or base, world
+/// frame, moment about the mount point) is affine in the arm accelerations,
+///   w = [F; M] = B qdd_a + w0,   B: 6 x n,   w0: 6,
+/// because MuJoCo's force recursion is linear in qacc and, on a floating base, the base
+/// acceleration is affine in qdd_a (dynamics.h). B is the (negated) base-arm coupling block of
+/// the floating-base mass matrix; on a mounted base its null space is the reaction null space.
+/// w0 comes from the same pipeline as the sensors (mj_sensorAcc on scratch data); B from body COM
+/// Jacobians as the acceleration part of -[dP/dt; dL_O/dt] of the arm (P, L_O its momentum about
+/// the mount point O), B = -[sum m J_c; sum (c - O) x m J_c + I J_w] (J_c, J_w: 3 x nv, base
+/// columns folded in through the coupling). Tests check predictions against the simulation to
+/// 1e-8 and B against finite differences.
 #ifndef BASEREACT_CORE_REACTION_MODEL_H_
 #define BASEREACT_CORE_REACTION_MODEL_H_
 
@@ -24,42 +25,46 @@
 
 namespace basereact {
 
+/// The base reaction as an affine function of the arm accelerations: w = B qdd_a + w0 (world
+/// frame, moment about the mount point O).
 struct ReactionModel {
-  Eigen::Matrix<double, 6, Eigen::Dynamic> B;  // 6 x n, [N; N m] per rad/s^2
-  Eigen::Matrix<double, 6, 1> w0;              // wrench at qdd_a = 0
+  Eigen::Matrix<double, 6, Eigen::Dynamic> B;  ///< 6 x n, [N; N m] per rad/s^2
+  Eigen::Matrix<double, 6, 1> w0;              ///< wrench at qdd_a = 0
 
-  // Predicted wrench for arm accelerations qdd_a (n).
+  /// Predicted wrench for arm accelerations qdd_a (n).
   Wrench Predict(const Eigen::VectorXd& qdd_a) const;
 };
 
-// The affine model at the state in `d` (scratch; requires ComputePosVel; qacc and the
-// acceleration-stage fields of `d` are overwritten). `coupling` from ComputeBaseCoupling.
+/// The affine model at the state in `d` (scratch; requires ComputePosVel; qacc and the
+/// acceleration-stage fields of `d` are overwritten). `coupling` from ComputeBaseCoupling.
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    const BaseCoupling& coupling);
 
-// The wrench the sensors would measure at the state in `d` with generalized accelerations qacc
-// (nv); requires ComputePosVel; overwrites qacc and the acceleration stage of `d`.
+/// The wrench the sensors would measure at the state in `d` with generalized accelerations qacc
+/// (nv); requires ComputePosVel; overwrites qacc and the acceleration stage of `d`.
 Wrench ReactionAt(const mjModel* m, mjData* d, const ArmIndex& arm, const Eigen::VectorXd& qacc);
 
-// Compensated models (arm.h): the wrench that everything on the base (arm, devices, counter-arm,
-// thrusters) exerts on it when the base is held still (zero base acceleration, which is what a
-// compensator aims for), affine in the joint accelerations and the thrusts u:
-//   w = B_arm qdd_arm + B_aux qdd_aux + T u + w0,   6 x n, 6 x n_aux, 6 x n_thrusters, 6,
-// world frame, moment about the mount point O. B_* are columns of -[sum m J_c; sum (c - O) x
-// m J_c + I J_w] over every body on the base; w0 comes from MuJoCo's force recursion at
-// qacc = 0 (the base's children's cfrc_int); column k of T is the wrench of thruster k per unit
-// ctrl. On a mounted base w is what the mount sensors measure.
+/// Compensated models (arm.h): the wrench that everything on the base (arm, devices, counter-arm,
+/// thrusters) exerts on it when the base is held still (zero base acceleration, which is what a
+/// compensator aims for), affine in the joint accelerations and the thrusts u:
+///   w = B_arm qdd_arm + B_aux qdd_aux + T u + w0,   6 x n, 6 x n_aux, 6 x n_thrusters, 6,
+/// world frame, moment about the mount point O. B_* are columns of -[sum m J_c; sum (c - O) x
+/// m J_c + I J_w] over every body on the base; w0 comes from MuJoCo's force recursion at
+/// qacc = 0 (the base's children's cfrc_int); column k of T is the wrench of thruster k per unit
+/// ctrl. On a mounted base w is what the mount sensors measure.
 struct BaseWrenchModel {
-  Eigen::Matrix<double, 6, Eigen::Dynamic> B_arm, B_aux, T;
-  Eigen::Matrix<double, 6, 1> w0;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> B_arm;  ///< 6 x n ([N; N m] per rad/s^2)
+  Eigen::Matrix<double, 6, Eigen::Dynamic> B_aux;  ///< 6 x n_aux (per rad/s^2 or m/s^2)
+  Eigen::Matrix<double, 6, Eigen::Dynamic> T;      ///< 6 x n_thrusters (per unit ctrl)
+  Eigen::Matrix<double, 6, 1> w0;                  ///< the wrench at zero accelerations, no thrust
 };
 
-// The model at the state in `d` (scratch; requires ComputePosVel, with or without inertia;
-// overwrites qacc and the acceleration stage of `d`).
+/// The model at the state in `d` (scratch; requires ComputePosVel, with or without inertia;
+/// overwrites qacc and the acceleration stage of `d`).
 BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmIndex& arm);
 
-// Force (N) and torque (N m) per unit ctrl of thruster `actuator` (a site actuator), world
-// frame, applied at its site: R gear[0:3] and R gear[3:6], R the site's orientation.
+/// Force (N) and torque (N m) per unit ctrl of thruster `actuator` (a site actuator), world
+/// frame, applied at its site: R gear[0:3] and R gear[3:6], R the site's orientation.
 void ThrusterUnitWrench(const mjModel* m, const mjData* d, int actuator, Eigen::Vector3d* force,
                         Eigen::Vector3d* torque);
 

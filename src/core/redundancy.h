@@ -1,6 +1,7 @@
-// Partition of the free arm joints into non-redundant and redundant ones (paper eq. 11):
-// A qdd = [A_n A_r] [qdd_n; qdd_r], with A_n square (task rows x task rows) and invertible, so
-// qdd_n = A_n^-1 (xdd - h - A_r qdd_r) (eqs. 13-14 at the acceleration level).
+/// \file
+/// Partition of the free arm joints into non-redundant and redundant ones (paper eq. 11):
+/// A qdd = [A_n A_r] [qdd_n; qdd_r], with A_n square (task rows x task rows) and invertible, so
+/// qdd_n = A_n^-1 (xdd - h - A_r qdd_r) (eqs. 13-14 at the acceleration level).
 #ifndef BASEREACT_CORE_REDUNDANCY_H_
 #define BASEREACT_CORE_REDUNDANCY_H_
 
@@ -9,34 +10,35 @@
 
 namespace basereact {
 
+/// Free arm joints split into non-redundant ones (solving the task) and redundant ones.
 struct Partition {
-  std::vector<int> nonredundant;  // arm joint indices (0-based), |rows| of them
-  std::vector<int> redundant;     // the other free joints
-  double sigma_min = 0;           // smallest singular value of A_n
+  std::vector<int> nonredundant;  ///< arm joint indices (0-based), |rows| of them
+  std::vector<int> redundant;     ///< the other free joints
+  double sigma_min = 0;           ///< smallest singular value of A_n
 };
 
-// Every size-r subset of `items`, in lexicographic order (candidate redundant sets).
+/// Every size-r subset of `items`, in lexicographic order (candidate redundant sets).
 std::vector<std::vector<int>> Subsets(const std::vector<int>& items, int r);
 
-// The partition of `free` whose A_n (columns of the task matrix A, rows x n) has the largest
-// smallest singular value. Requires |free| >= rows.
+/// The partition of `free` whose A_n (columns of the task matrix A, rows x n) has the largest
+/// smallest singular value. Requires |free| >= rows.
 Partition BestPartition(const Eigen::MatrixXd& A, const std::vector<int>& free);
 
-// The partition with the given redundant joints (a subset of `free`), scored on A.
+/// The partition with the given redundant joints (a subset of `free`), scored on A.
 Partition PartitionWithRedundant(const Eigen::MatrixXd& A, const std::vector<int>& free,
                                  const std::vector<int>& redundant);
 
-// Columns `cols` of A.
+/// Columns `cols` of A.
 Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& cols);
 
-// Arm accelerations (n) with the redundant joints' set to qdd_r (|redundant|) and the
-// non-redundant ones solving the task, qdd_n = A_n^-1 (xdd - h - A_r qdd_r) (A: rows x n, h and
-// xdd: rows; rad/s^2, task units /s^2); joints in neither set (locked) get zero.
+/// Arm accelerations (n) with the redundant joints' set to qdd_r (|redundant|) and the
+/// non-redundant ones solving the task, qdd_n = A_n^-1 (xdd - h - A_r qdd_r) (A: rows x n, h and
+/// xdd: rows; rad/s^2, task units /s^2); joints in neither set (locked) get zero.
 Eigen::VectorXd PartitionedAccelerations(const Partition& partition, const Eigen::MatrixXd& A,
                                          const Eigen::VectorXd& h, const Eigen::VectorXd& xdd,
                                          const Eigen::VectorXd& qdd_r);
 
-// 1-based joint numbers of 0-based indices (for messages and summaries).
+/// 1-based joint numbers of 0-based indices (for messages and summaries).
 std::vector<int> OneBased(const std::vector<int>& joints);
 
 }  // namespace basereact

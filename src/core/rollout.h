@@ -1,11 +1,12 @@
-// Kinematic rollout of a planner's acceleration law on scratch data.
-//
-// Planners that resolve the path at the acceleration level (the baselines, and any planner that
-// shapes redundant motion) integrate their law tick by tick from the measured state:
-//   qdd_a = law(point),  qdd_b = G qdd_a + g (floating base),
-//   qd(t + dt) = qd + dt qdd,  q(t + dt) = q (+) dt (qd + dt/2 qdd),
-// exact for piecewise-constant acceleration, which is what JointPlan stores. The law sees the
-// task model xdd = A qdd_a + h and the commanded task acceleration with path feedback.
+/// \file
+/// Kinematic rollout of a planner's acceleration law on scratch data.
+///
+/// Planners that resolve the path at the acceleration level (the baselines, and any planner that
+/// shapes redundant motion) integrate their law tick by tick from the measured state:
+///   qdd_a = law(point),  qdd_b = G qdd_a + g (floating base),
+///   qd(t + dt) = qd + dt qdd,  q(t + dt) = q (+) dt (qd + dt/2 qdd),
+/// exact for piecewise-constant acceleration, which is what JointPlan stores. The law sees the
+/// task model xdd = A qdd_a + h and the commanded task acceleration with path feedback.
 #ifndef BASEREACT_CORE_ROLLOUT_H_
 #define BASEREACT_CORE_ROLLOUT_H_
 
@@ -23,41 +24,43 @@
 
 namespace basereact {
 
-// The state of a rollout at one tick, as an acceleration law sees it.
+/// The state of a rollout at one tick, as an acceleration law sees it.
 struct RolloutPoint {
-  double t = 0;
-  Eigen::VectorXd qd_a;     // arm joint velocities (n)
-  EndEffector ee;           // pose, velocity, Jacobian, drift
-  BaseCoupling coupling;    // base acceleration model (floating)
-  TaskModel task;           // xdd_task = A qdd_a + h   (rows x n)
-  Vector6d error;           // pose error [p_d - p; log(R_d R^T)]
-  Eigen::VectorXd xdd_cmd;  // commanded task acceleration (rows), with feedback
+  double t = 0;             ///< time (s)
+  Eigen::VectorXd qd_a;     ///< arm joint velocities (n)
+  EndEffector ee;           ///< pose, velocity, Jacobian, drift
+  BaseCoupling coupling;    ///< base acceleration model (floating)
+  TaskModel task;           ///< xdd_task = A qdd_a + h   (rows x n)
+  Vector6d error;           ///< pose error [p_d - p; log(R_d R^T)]
+  Eigen::VectorXd xdd_cmd;  ///< commanded task acceleration (rows), with feedback
 };
 
-// Arm joint accelerations (n) for a point; must be zero on locked joints.
+/// Arm joint accelerations (n) for a point; must be zero on locked joints.
 using AccelerationLaw = std::function<Eigen::VectorXd(const RolloutPoint&)>;
 
+/// Integrates an acceleration law from a state on scratch data (the formulas above).
 class KinematicRollout {
  public:
+  /// \param[in] setup  the run's setup; must outlive the rollout (it is referenced)
   explicit KinematicRollout(const PlannerSetup& setup);
 
-  // Evaluates the point at time t for the state (qpos, qvel); the feedforward is the path's mean
-  // acceleration over [t, t + dt] (dt = 0: the simulation tick).
+  /// Evaluates the point at time t for the state (qpos, qvel); the feedforward is the path's mean
+  /// acceleration over [t, t + dt] (dt = 0: the simulation tick).
   const RolloutPoint& Evaluate(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
                                double dt = 0);
 
-  // Integrates the law from state (qpos, qvel) at t0 for `ticks` ticks of `dt` (0: the
-  // simulation tick setup.sim_dt). Knots are appended to `plan` when it is not null (plans are on
-  // the simulation tick, so then dt must be 0). On return qpos, qvel hold the final state.
-  // Optimizing planners evaluate candidates with coarser ticks.
+  /// Integrates the law from state (qpos, qvel) at t0 for `ticks` ticks of `dt` (0: the
+  /// simulation tick setup.sim_dt). Knots are appended to `plan` when it is not null (plans are on
+  /// the simulation tick, so then dt must be 0). On return qpos, qvel hold the final state.
+  /// Optimizing planners evaluate candidates with coarser ticks.
   void Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,
            Eigen::VectorXd* qvel, JointPlan* plan, double dt = 0);
 
-  // Scratch data at the last evaluated point (positions, velocities, M and the end-effector
-  // computed), for laws that need more quantities there, e.g. the reaction model.
+  /// Scratch data at the last evaluated point (positions, velocities, M and the end-effector
+  /// computed), for laws that need more quantities there, e.g. the reaction model.
   mjData* scratch() { return scratch_.get(); }
 
-  // Arm joint angles (n) out of a full qpos.
+  /// Arm joint angles (n) out of a full qpos.
   Eigen::VectorXd ArmPositions(const Eigen::VectorXd& qpos) const;
 
  private:
@@ -67,25 +70,27 @@ class KinematicRollout {
   RolloutPoint point_;
 };
 
-// Plans from the measured state up to the next paper planner step boundary with `law`: the
-// replanning pattern of the step-wise planners.
+/// Plans from the measured state up to the next paper planner step boundary with `law`: the
+/// replanning pattern of the step-wise planners.
 void PlanToNextStep(const PlannerSetup& setup, KinematicRollout* rollout, const PlannerState& state,
                     const AccelerationLaw& law, JointPlan* plan);
 
-// The motion `planner` would make if its plans were followed exactly (no tracking error): from
-// the setup's initial state it plans, the plan's accelerations are integrated at the simulation
-// tick (Run above), and it plans again from the state reached, until t_end. Returns the arm
-// joint velocities at the ticks k sim_dt, k = 0..TicksUntil(0, t_end, sim_dt) (n x (ticks + 1),
-// rad/s). `planner` must have been Reset with `setup`; its RunErrors propagate.
+/// The motion `planner` would make if its plans were followed exactly (no tracking error): from
+/// the setup's initial state it plans, the plan's accelerations are integrated at the simulation
+/// tick (Run above), and it plans again from the state reached, until t_end. Returns the arm
+/// joint velocities at the ticks k sim_dt, k = 0..TicksUntil(0, t_end, sim_dt) (n x (ticks + 1),
+/// rad/s). `planner` must have been Reset with `setup`; its RunErrors propagate.
 Eigen::MatrixXd PredictArmVelocities(Planner& planner, const PlannerSetup& setup,
                                      KinematicRollout* rollout, double t_end);
 
-// One value per knot of the current plan (a planner diagnostic), looked up by time.
+/// One value per knot of the current plan (a planner diagnostic), looked up by time.
 class KnotSeries {
  public:
+  /// Empties the series: knots will start at t0 (s), spaced dt (s).
   void Reset(double t0, double dt);
+  /// Appends the next knot's value.
   void Push(double value) { values_.push_back(value); }
-  // Value of the knot at or before t (0 when empty).
+  /// Value of the knot at or before t (0 when empty).
   double At(double t) const;
 
  private:
@@ -93,25 +98,25 @@ class KnotSeries {
   std::vector<double> values_;
 };
 
-// The partition a whole-maneuver planner keeps (redundancy.h) at the task matrix A of the
-// initial state: BestPartition over the free joints, or the one with the 1-based redundant
-// joints `pinned`. `choice` receives how it was chosen. InputErrors prefixed "<planner>: " when
-// the task leaves no redundancy, a pinned joint is not free, given twice or of the wrong count,
-// or A_n is singular.
+/// The partition a whole-maneuver planner keeps (redundancy.h) at the task matrix A of the
+/// initial state: BestPartition over the free joints, or the one with the 1-based redundant
+/// joints `pinned`. `choice` receives how it was chosen. InputErrors prefixed "<planner>: " when
+/// the task leaves no redundancy, a pinned joint is not free, given twice or of the wrong count,
+/// or A_n is singular.
 Partition StartPartition(const PlannerSetup& setup, const Eigen::MatrixXd& A,
                          const std::vector<int>& pinned, const std::string& planner,
                          std::string* choice);
 
-// Indices of the arm joints that are not locked.
+/// Indices of the arm joints that are not locked.
 std::vector<int> FreeJoints(const PlannerSetup& setup);
 
-// Moore-Penrose pseudo-inverse via complete orthogonal decomposition.
+/// Moore-Penrose pseudo-inverse via complete orthogonal decomposition.
 Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& A);
 
-// Smallest singular value of A (0 for an empty matrix).
+/// Smallest singular value of A (0 for an empty matrix).
 double MinSingularValue(const Eigen::MatrixXd& A);
 
-// Number of ticks of `dt` from t0 to reach t1 (at least 1).
+/// Number of ticks of `dt` from t0 to reach t1 (at least 1).
 int TicksUntil(double t0, double t1, double dt);
 
 }  // namespace basereact

@@ -1,13 +1,14 @@
-// Settings declared once: every setting of a planner or compensator is one entry of its
-// declaration, with key, type, default (the settings struct's own), range, unit and a one-line
-// doc. Parsing, validation and the error messages come from the declaration, and so do
-// `basereact list --settings` and docs/settings.md. No file format here: a SettingsSource
-// (io/params.h reads TOML) supplies the values.
-//
-// Rules that involve more than one key are attached to the later key and see every key declared
-// before it: a range that depends on another key (DependentRange), a check (Rule), a nested
-// table whose schema depends on another key (Table). Keys are read, range-checked and ruled in
-// declaration order, so the first bad key in that order is the one reported.
+/// \file
+/// Settings declared once: every setting of a planner or compensator is one entry of its
+/// declaration, with key, type, default (the settings struct's own), range, unit and a one-line
+/// doc. Parsing, validation and the error messages come from the declaration, and so do
+/// `basereact list --settings` and docs/settings.md. No file format here: a SettingsSource
+/// (io/params.h reads TOML) supplies the values.
+///
+/// Rules that involve more than one key are attached to the later key and see every key declared
+/// before it: a range that depends on another key (DependentRange), a check (Rule), a nested
+/// table whose schema depends on another key (Table). Keys are read, range-checked and ruled in
+/// declaration order, so the first bad key in that order is the one reported.
 #ifndef BASEREACT_CORE_SETTINGS_H_
 #define BASEREACT_CORE_SETTINGS_H_
 
@@ -24,33 +25,41 @@
 
 namespace basereact {
 
-// Where settings come from: one table of key = value. Getters are called for present keys only
-// and throw InputError naming the key on a value of the wrong type.
+/// Where settings come from: one table of key = value. Getters are called for present keys only
+/// and throw InputError naming the key on a value of the wrong type.
 class SettingsSource {
  public:
   virtual ~SettingsSource() = default;
-  // Prefix of messages, e.g. "scenarios/example1.toml: [planners.local]".
+  /// Prefix of messages, e.g. "scenarios/example1.toml: [planners.local]".
   virtual const std::string& context() const = 0;
+  /// Whether the table sets `key`.
   virtual bool Has(const std::string& key) const = 0;
-  virtual double Number(const std::string& key) = 0;  // an integer or a finite float
+  /// The number at `key`: an integer or a finite float (the setting's unit).
+  virtual double Number(const std::string& key) = 0;
+  /// The integer at `key`.
   virtual long Integer(const std::string& key) = 0;
+  /// The boolean at `key`.
   virtual bool Bool(const std::string& key) = 0;
+  /// The string at `key`.
   virtual std::string String(const std::string& key) = 0;
+  /// The array of numbers at `key` (any length).
   virtual std::vector<double> Numbers(const std::string& key) = 0;
+  /// The array of integers at `key` (any length).
   virtual std::vector<long> Integers(const std::string& key) = 0;
-  // The sub-table `key` (error when it is not a table); context "<context> <key>".
+  /// The sub-table `key` (error when it is not a table); context "<context> <key>".
   virtual std::unique_ptr<SettingsSource> Table(const std::string& key) = 0;
-  // Marks `key` as known without reading it.
+  /// Marks `key` as known without reading it.
   virtual void Accept(const std::string& key) = 0;
-  // Throws InputError listing the keys nothing read or accepted.
+  /// Throws InputError listing the keys nothing read or accepted.
   virtual void Finish() const = 0;
-  // Throws InputError "<context>: key '<key>': <problem>".
+  /// Throws InputError "<context>: key '<key>': <problem>".
   [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;
 };
 
-// A source with every key absent: the defaults.
+/// A source with every key absent: the defaults.
 class NoSettings : public SettingsSource {
  public:
+  /// \param[in] context  prefix of its messages (see SettingsSource::context)
   explicit NoSettings(std::string context) : context_(std::move(context)) {}
   const std::string& context() const override { return context_; }
   bool Has(const std::string&) const override { return false; }
@@ -69,53 +78,62 @@ class NoSettings : public SettingsSource {
   std::string context_;
 };
 
-// A closed, open or half-open interval of numbers; infinite ends are unbounded.
+/// A closed, open or half-open interval of numbers; infinite ends are unbounded.
 struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false, hi_open = false;
+  double lo = -std::numeric_limits<double>::infinity();  ///< lower end (the setting's unit)
+  double hi = std::numeric_limits<double>::infinity();   ///< upper end (the setting's unit)
+  bool lo_open = false;                                  ///< lo itself excluded
+  bool hi_open = false;                                  ///< hi itself excluded
 
+  /// Whether `v` lies in the interval.
   bool Contains(double v) const;
-  // "[0, 1]", "(-1, 10)", ">= 0", "> 0", "<= 5", "any".
+  /// "[0, 1]", "(-1, 10)", ">= 0", "> 0", "<= 5", "any".
   std::string Text() const;
 };
+/// [lo, infinity): `>= lo`.
 inline Range AtLeast(double lo) {
   return {lo, std::numeric_limits<double>::infinity(), false, false};
 }
+/// (lo, infinity): `> lo`.
 inline Range Above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
+/// [lo, hi].
 inline Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
+/// (lo, hi).
 inline Range Open(double lo, double hi) { return {lo, hi, true, true}; }
+/// Every number.
 inline Range Any() { return {}; }
 
-// One row of a declaration, as listed and documented.
+/// One row of a declaration, as listed and documented.
 struct SettingInfo {
-  std::string key;
-  std::string type;           // number, integer, bool, enum, string, list of numbers, ..., table
-  std::string default_value;  // the struct's default as TOML text, or a note (model-dependent)
-  bool default_is_note = false;
-  std::string range;  // interval, choices, and the rules attached to the key
-  std::string unit;
-  std::string doc;
+  std::string key;            ///< e.g. "null_damping"
+  std::string type;           ///< number, integer, bool, enum, string, list of numbers, ..., table
+  std::string default_value;  ///< the struct's default as TOML text, or a note (model-dependent)
+  bool default_is_note = false;  ///< default_value is a note, not a TOML value
+  std::string range;             ///< interval, choices, and the rules attached to the key
+  std::string unit;              ///< e.g. "1/s" ("" when unitless)
+  std::string doc;               ///< one line
 };
 
-// The type-free face of a declaration: what the registry, `list` and the docs use.
+/// The type-free face of a declaration: what the registry, `list` and the docs use.
 class SettingsSchema {
  public:
   virtual ~SettingsSchema() = default;
+  /// The table's name, e.g. "pseudoinverse" ([planners.pseudoinverse]).
   virtual const std::string& name() const = 0;
+  /// Every listed key, in declaration order, with the struct's defaults.
   virtual std::vector<SettingInfo> Info() const = 0;
-  // Reads every declared key of `source`, checks ranges and rules, rejects unknown keys; the
-  // settings struct, in a std::any. Throws InputError naming the key and its range.
+  /// Reads every declared key of `source`, checks ranges and rules, rejects unknown keys; the
+  /// settings struct, in a std::any. Throws InputError naming the key and its range.
   virtual std::any Parse(SettingsSource& source) const = 0;
-  // Parse of an empty table.
+  /// Parse of an empty table.
   std::any Defaults() const;
 };
 
-// The names of an enum's values, as settings write them.
+/// The names of an enum's values, as settings write them.
 template <class E>
 using EnumNames = std::vector<std::pair<E, std::string>>;
 
-// The name of `value` in `names` ("?" when absent).
+/// The name of `value` in `names` ("?" when absent).
 template <class E>
 std::string EnumName(const EnumNames<E>& names, E value) {
   for (const auto& [v, name] : names) {
@@ -124,22 +142,30 @@ std::string EnumName(const EnumNames<E>& names, E value) {
   return "?";
 }
 
-// Why `value` is outside `range` ("must be >= 0", "must be an integer in [2, 8]"), or "".
+/// Why `value` is outside `range` ("must be >= 0", "must be an integer in [2, 8]"), or "".
 std::string RangeProblem(const Range& range, double value, bool integer);
 
-// The settings table of one schema: markdown (docs/settings.md) or plain text (`list`).
+/// The settings table of one schema: markdown (docs/settings.md) or plain text (`list`).
 std::string SettingsTable(const SettingsSchema& schema, bool markdown);
+/// The settings table of these rows: markdown (docs/settings.md) or plain text (`list`).
 std::string SettingsTable(const std::vector<SettingInfo>& info, bool markdown);
 
-// A declaration for the settings struct S, built by chaining one call per key; modifiers
-// (Default, Rule, DependentRange) apply to the key declared last.
+/// A declaration for the settings struct S, built by chaining one call per key; modifiers
+/// (Default, Rule, DependentRange) apply to the key declared last.
 template <class S>
 class SettingsDeclaration : public SettingsSchema {
  public:
-  using Check = std::function<std::string(const S&)>;  // "" when fine, else the problem
+  using Check = std::function<std::string(const S&)>;  ///< "" when fine, else the problem
 
+  /// \param[in] name  the table's name, e.g. "pseudoinverse"
   explicit SettingsDeclaration(std::string name) : name_(std::move(name)) {}
 
+  /// A number key: TOML integer or float, checked against `range`.
+  /// \param[in] key  the TOML key
+  /// \param[in] member  the struct's field
+  /// \param[in] range  allowed values (in `unit`)
+  /// \param[in] unit  e.g. "1/s", "" when unitless
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
   SettingsDeclaration& Number(const char* key, double S::*member, Range range, const char* unit,
                               const char* doc) {
     Add(
@@ -151,6 +177,7 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
+  /// An integer key, checked against `range` (parameters as in Number).
   SettingsDeclaration& Integer(const char* key, int S::*member, Range range, const char* unit,
                                const char* doc) {
     Add(
@@ -166,6 +193,7 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
+  /// A boolean key (parameters as in Number).
   SettingsDeclaration& Bool(const char* key, bool S::*member, const char* doc) {
     Add(
         key, "bool", "", doc,
@@ -174,7 +202,7 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
-  // A typed enum (E may be bool) written as one of `names`.
+  /// A typed enum (E may be bool) written as one of `names`.
   template <class E>
   SettingsDeclaration& Enum(const char* key, E S::*member,
                             std::vector<std::pair<E, std::string>> names, const char* doc) {
@@ -201,7 +229,7 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
-  // A string among `choices` (kept as text, e.g. an NLopt algorithm name).
+  /// A string among `choices` (kept as text, e.g. an NLopt algorithm name).
   SettingsDeclaration& Choice(const char* key, std::string S::*member,
                               std::vector<std::string> choices, const char* doc) {
     std::string list;
@@ -223,7 +251,7 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
-  // Any string; give its rule with Rule.
+  /// Any string; give its rule with Rule.
   SettingsDeclaration& String(const char* key, std::string S::*member, const char* doc) {
     Add(
         key, "string", "", doc,
@@ -232,6 +260,7 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
+  /// An array of numbers (parameters as in Number).
   SettingsDeclaration& Numbers(const char* key, std::vector<double> S::*member, const char* unit,
                                const char* doc) {
     Add(
@@ -241,6 +270,7 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
+  /// An array of integers (parameters as in Number).
   SettingsDeclaration& Integers(const char* key, std::vector<int> S::*member, const char* doc) {
     Add(
         key, "list of integers", "", doc,
@@ -255,9 +285,9 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
-  // A nested table parsed against the schema `schema_of` gives for the keys before it (null:
-  // no table allowed, `none` says why). The result lands in `member`, parsed from an empty
-  // table when the key is absent.
+  /// A nested table parsed against the schema `schema_of` gives for the keys before it (null:
+  /// no table allowed, `none` says why). The result lands in `member`, parsed from an empty
+  /// table when the key is absent.
   SettingsDeclaration& Table(const char* key, std::any S::*member,
                              std::function<const SettingsSchema*(const S&)> schema_of,
                              const char* none, const char* range, const char* doc) {
@@ -283,7 +313,7 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
-  // The keys of `inner`, stored in s.*member (settings shared by several strategies).
+  /// The keys of `inner`, stored in s.*member (settings shared by several strategies).
   template <class T>
   SettingsDeclaration& Include(T S::*member, const SettingsDeclaration<T>& inner) {
     for (const auto& e : inner.entries_) {
@@ -305,11 +335,11 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
-  // A nested table `key` of keys declared by `inner`, parsed over the current value of s.*member
-  // (so a preset's values hold for the keys it does not set). Listed as "key.inner_key".
+  /// A nested table `key` of keys declared by `inner`, parsed over the current value of s.*member
+  /// (so a preset's values hold for the keys it does not set). Listed as "key.inner_key".
   template <class T>
   SettingsDeclaration& Group(const char* key, T S::*member, const SettingsDeclaration<T>& inner) {
-    const SettingsDeclaration<T>* in = &inner;  // declarations are static
+    const SettingsDeclaration<T>* in = &inner;  ///< declarations are static
     Add(
         key, "table", "", "",
         [key, member, in](S& s, SettingsSource& src) {
@@ -323,19 +353,19 @@ class SettingsDeclaration : public SettingsSchema {
       listed.info.key = std::string(key) + "." + e.info.key;
       auto show = e.show;
       listed.show = [member, show](const S& s) { return show(s.*member); };
-      entries_.push_back(std::move(listed));  // no read: Group's own entry parses the table
+      entries_.push_back(std::move(listed));  ///< no read: Group's own entry parses the table
     }
     return *this;
   }
 
-  // The default shown in the docs when it is not the struct's (e.g. chosen from the model).
+  /// The default shown in the docs when it is not the struct's (e.g. chosen from the model).
   SettingsDeclaration& Default(const char* text) {
     last().default_note = text;
     return *this;
   }
 
-  // A rule checked after the key is read; `doc` is appended to its range. After a Group, the rule
-  // is the group table's (checked once the table is read), listed with its last key.
+  /// A rule checked after the key is read; `doc` is appended to its range. After a Group, the rule
+  /// is the group table's (checked once the table is read), listed with its last key.
   SettingsDeclaration& Rule(Check check, const char* doc) {
     Entry* target = &last();
     for (auto it = entries_.rbegin(); !target->read && it != entries_.rend(); ++it) {
@@ -346,21 +376,23 @@ class SettingsDeclaration : public SettingsSchema {
     return *this;
   }
 
-  // Replaces the key's range by one that depends on the keys before it, described by `doc`.
+  /// Replaces the key's range by one that depends on the keys before it, described by `doc`.
   SettingsDeclaration& DependentRange(std::function<Range(const S&)> range, const char* doc) {
     Entry& e = last();
-    e.checks.erase(e.checks.begin());  // the static range is always the first check
+    e.checks.erase(e.checks.begin());  ///< the static range is always the first check
     const bool integer = e.info.type == "integer";
     e.checks.insert(e.checks.begin(), RangeCheck(std::move(range), e.value, integer));
     e.info.range = doc;
     return *this;
   }
 
+  /// The table's name.
   const std::string& name() const override { return name_; }
 
+  /// Every listed key, with the defaults of S{}.
   std::vector<SettingInfo> Info() const override { return InfoAt(S{}); }
 
-  // Info with the defaults shown from `values` (e.g. a preset's).
+  /// Info with the defaults shown from `values` (e.g. a preset's).
   std::vector<SettingInfo> InfoAt(const S& values) const {
     std::vector<SettingInfo> out;
     for (const Entry& e : entries_) {
@@ -375,14 +407,15 @@ class SettingsDeclaration : public SettingsSchema {
 
   std::any Parse(SettingsSource& source) const override { return ParseTyped(source); }
 
+  /// Parse, typed: the settings struct itself.
   S ParseTyped(SettingsSource& source) const { return ParseOnto(source, S{}); }
 
-  // Parse over `initial` instead of the struct's defaults: absent keys keep its values (a
-  // preset's, or an enclosing table's).
+  /// Parse over `initial` instead of the struct's defaults: absent keys keep its values (a
+  /// preset's, or an enclosing table's).
   S ParseOnto(SettingsSource& source, S initial) const {
     S s = std::move(initial);
     for (const Entry& e : entries_) {
-      if (!e.read) continue;  // a group's keys, listed for the docs only
+      if (!e.read) continue;  ///< a group's keys, listed for the docs only
       if (e.always_read || source.Has(e.info.key)) e.read(s, source);
       for (const Check& check : e.checks) {
         std::string problem = check(s);
@@ -401,10 +434,10 @@ class SettingsDeclaration : public SettingsSchema {
     SettingInfo info;
     std::string default_note;
     bool always_read = false;
-    bool listed = true;  // in Info (a group's own entry is not; its keys are)
+    bool listed = true;  ///< in Info (a group's own entry is not; its keys are)
     std::function<void(S&, SettingsSource&)> read;
     std::function<std::string(const S&)> show;
-    std::function<double(const S&)> value;  // numbers and integers: the member's value
+    std::function<double(const S&)> value;  ///< numbers and integers: the member's value
     std::vector<Check> checks;
   };
 

@@ -1,7 +1,8 @@
-// The strategies a scenario may name, as the scenario parser (io/scenario.h) sees them: the
-// declaration of each one's settings and, for compensated strategies, what their parsed settings
-// choose before anything is built. The registry (planners/planners.cc) defines
-// FindStrategySettings, so that parsing needs no planner header.
+/// \file
+/// The strategies a scenario may name, as the scenario parser (io/scenario.h) sees them: the
+/// declaration of each one's settings and, for compensated strategies, what their parsed settings
+/// choose before anything is built. The registry (planners/planners.cc) defines
+/// FindStrategySettings, so that parsing needs no planner header.
 #ifndef BASEREACT_CORE_STRATEGIES_H_
 #define BASEREACT_CORE_STRATEGIES_H_
 
@@ -13,16 +14,18 @@
 
 namespace basereact {
 
+/// What the scenario parser knows of one strategy.
 struct StrategySettings {
-  std::string name;
-  const SettingsSchema* schema = nullptr;  // [planners.<name>]
-  bool compensated = false;
-  // compensated strategies: the arm planner and the model variant (models/*_<variant>.xml)
-  // their parsed settings choose
-  std::function<std::string(const std::any&settings)> arm_planner, variant;
+  std::string name;                        ///< as scenarios name it (planner = NAME)
+  const SettingsSchema* schema = nullptr;  ///< its table `[planners.NAME]`
+  bool compensated = false;                ///< a compensated strategy (planners/compensated.h)
+  /// Compensated strategies: the arm planner their parsed settings choose.
+  std::function<std::string(const std::any& settings)> arm_planner;
+  /// Compensated strategies: the model variant (models/ARM_BASE_VARIANT.xml) they choose.
+  std::function<std::string(const std::any& settings)> variant;
 };
 
-// The strategy named `name`; throws InputError listing the known names otherwise.
+/// The strategy named `name`; throws InputError listing the known names otherwise.
 const StrategySettings& FindStrategySettings(const std::string& name);
 
 }  // namespace basereact

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The installed package, end to end (issue 22; docs/own-planner.md): installs BUILD (default
+# build/, already built) to a temporary prefix, configures and builds examples/my_planner against
+# it with find_package(basereact), and benches its planner against two built-in ones from a
+# directory outside the tree (the data found relative to the prefix); the table must list all
+# three, each run ok. Then the public headers' Doxygen check (scripts/check-docs.sh). ~1-2 min.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+build=${BUILD:-build}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S examples/my_planner -B "$tmp/build" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
+  "${launcher[@]}" >/dev/null
+cmake --build "$tmp/build" -j"${JOBS:-2}" >/dev/null
+
+# From elsewhere, without the source tree's data: the package's share/basereact serves.
+cd "$tmp"
+unset BASEREACT_DATA_DIR
+planners=my-planner,unoptimized,pseudoinverse
+"$tmp/build/my_planner" list | grep -q "my-planner"
+"$tmp/build/my_planner" bench example1 --planners "$planners" --bases mounted,floating \
+  --no-figures --jobs "${JOBS:-2}" --out "$tmp/bench" >"$tmp/bench.log" 2>&1 || {
+  cat "$tmp/bench.log"; echo "check-package: the bench failed" >&2; exit 1; }
+csv="$tmp/bench/results.csv"
+for p in ${planners//,/ }; do
+  rows=$(grep -c ",$p," "$csv" || true)
+  if [ "$rows" -ne 2 ]; then
+    cat "$csv"; echo "check-package: $p has $rows rows in results.csv, not 2" >&2; exit 1
+  fi
+done
+if grep -q "my-planner" "$tmp/bench/results.md"; then :; else
+  echo "check-package: results.md lacks my-planner" >&2; exit 1
+fi
+# The installed CLI finds the installed data too.
+"$tmp/prefix/bin/basereact" list | grep -q "example1"
+echo "check-package: installed to a prefix, built examples/my_planner, benched $planners: ok"
+cd "$root"
+bash scripts/check-docs.sh
