@@ -27,17 +27,27 @@ planners=my-planner,unoptimized,pseudoinverse
   --no-figures --jobs "${JOBS:-2}" --out "$tmp/bench" >"$tmp/bench.log" 2>&1 || {
   cat "$tmp/bench.log"; echo "check-package: the bench failed" >&2; exit 1; }
 csv="$tmp/bench/results.csv"
+# results.csv: id,name,scenario,point,sweep,planner,strategy,base,status,...
 for p in ${planners//,/ }; do
-  rows=$(grep -c ",$p," "$csv" || true)
+  rows=$(awk -F, -v p="$p" 'NR > 1 && $6 == p && $9 == "ok"' "$csv" | wc -l)
   if [ "$rows" -ne 2 ]; then
-    cat "$csv"; echo "check-package: $p has $rows rows in results.csv, not 2" >&2; exit 1
+    cat "$csv"; echo "check-package: $p has $rows ok rows in results.csv, not 2" >&2; exit 1
   fi
 done
 if grep -q "my-planner" "$tmp/bench/results.md"; then :; else
   echo "check-package: results.md lacks my-planner" >&2; exit 1
 fi
-# The installed CLI finds the installed data too.
-"$tmp/prefix/bin/basereact" list | grep -q "example1"
+# The runs read the package's models (summary.json records the model's path), and
+# BASEREACT_DATA_DIR overrides that; the installed CLI finds the package's data too.
+grep -q "\"$tmp/prefix/share/basereact/models/" "$tmp"/bench/runs/*/summary.json || {
+  echo "check-package: the bench's runs did not read $tmp/prefix/share/basereact" >&2; exit 1; }
+BASEREACT_DATA_DIR="$root" "$tmp/build/my_planner" run example1 --planner my-planner --quiet \
+  --out "$tmp/env-run"
+grep -q "\"$root/models/" "$tmp/env-run/summary.json" || {
+  echo "check-package: BASEREACT_DATA_DIR=$root was not used" >&2; exit 1; }
+"$tmp/prefix/bin/basereact" run example1 --planner pseudoinverse --quiet --out "$tmp/cli-run"
+grep -q "\"$tmp/prefix/share/basereact/models/" "$tmp/cli-run/summary.json" || {
+  echo "check-package: the installed basereact did not read its prefix's data" >&2; exit 1; }
 echo "check-package: installed to a prefix, built examples/my_planner, benched $planners: ok"
 cd "$root"
 bash scripts/check-docs.sh
