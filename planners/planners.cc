@@ -1,5 +1,7 @@
 #include "planners/planners.h"
 
+#include <mutex>
+
 #include "core/realism.h"
 
 #include "core/errors.h"
@@ -131,8 +133,11 @@ const PlannerEntry& FindPlanner(const std::string& name) {
 }
 
 const StrategySettings& FindStrategySettings(const std::string& name) {
-  // One StrategySettings per entry, in list order; extended when planners were registered.
+  // One StrategySettings per entry, in list order; extended when planners were registered
+  // (under a lock: scenarios may be parsed on several threads; a deque keeps references valid).
+  static std::mutex mutex;
   static std::deque<StrategySettings> list;
+  std::lock_guard<std::mutex> lock(mutex);
   const std::deque<PlannerEntry>& entries = PlannerList();
   for (size_t i = list.size(); i < entries.size(); ++i) {
     const PlannerEntry& e = entries[i];
