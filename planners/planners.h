@@ -73,9 +73,11 @@ PlannerEntry ArmPlannerEntry(std::string name, std::string summary) {
 }
 
 /// The entry named `name`; throws InputError listing the known names otherwise.
+/// \param[in] name  e.g. "pseudoinverse" or a registered planner's name
+/// \return the entry (valid for the process: registering keeps it)
 const PlannerEntry& FindPlanner(const std::string& name);
 
-/// FindStrategySettings (core/strategies.h) is defined in planners.cc from this list.
+// FindStrategySettings (core/strategies.h) is defined in planners.cc from this list.
 
 /// docs/settings.md: every built-in strategy's settings table, from the declarations.
 std::string SettingsDocument();

@@ -29,6 +29,11 @@ struct PseudoinverseSettings {
 
 /// The law above for one rollout point: accelerations of all n arm joints (zero off `free`);
 /// *sigma_min, when given, receives the smallest singular value of the free task matrix.
+/// \param[in] point  the rollout point (task model A: rows x n, h, xdd_cmd: rows)
+/// \param[in] free  0-based indices of the free arm joints (dim f)
+/// \param[in] null_damping  self-motion damping (1/s)
+/// \param[out] sigma_min  smallest singular value of the free task matrix (m/rad), or null
+/// \return qdd (dim n, rad/s^2)
 Eigen::VectorXd MinimumNormAcceleration(const RolloutPoint& point, const std::vector<int>& free,
                                         double null_damping, double* sigma_min = nullptr);
 

@@ -29,6 +29,9 @@ Partition PartitionWithRedundant(const Eigen::MatrixXd& A, const std::vector<int
                                  const std::vector<int>& redundant);
 
 /// Columns `cols` of A.
+/// \param[in] A  a matrix (rows x n)
+/// \param[in] cols  0-based column indices (dim k)
+/// \return the columns, in the order of `cols` (rows x k)
 Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& cols);
 
 /// Arm accelerations (n) with the redundant joints' set to qdd_r (|redundant|) and the

@@ -46,6 +46,11 @@ class KinematicRollout {
 
   /// Evaluates the point at time t for the state (qpos, qvel); the feedforward is the path's mean
   /// acceleration over [t, t + dt] (dt = 0: the simulation tick).
+  /// \param[in] t  time (s)
+  /// \param[in] qpos  positions (dim model.nq)
+  /// \param[in] qvel  velocities (dim model.nv)
+  /// \param[in] dt  the feedforward's averaging interval (s); 0: setup.sim_dt
+  /// \return the point, valid until the next Evaluate or Run
   const RolloutPoint& Evaluate(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
                                double dt = 0);
 
@@ -53,6 +58,13 @@ class KinematicRollout {
   /// simulation tick setup.sim_dt). Knots are appended to `plan` when it is not null (plans are on
   /// the simulation tick, so then dt must be 0). On return qpos, qvel hold the final state.
   /// Optimizing planners evaluate candidates with coarser ticks.
+  /// \param[in] t0  start time (s)
+  /// \param[in] ticks  number of ticks to integrate
+  /// \param[in] law  the acceleration law (arm joints, dim n, rad/s^2)
+  /// \param[in,out] qpos  positions (dim model.nq)
+  /// \param[in,out] qvel  velocities (dim model.nv)
+  /// \param[out] plan  the knots (n arm joints), or null
+  /// \param[in] dt  the tick (s); 0: setup.sim_dt
   void Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,
            Eigen::VectorXd* qvel, JointPlan* plan, double dt = 0);
 
@@ -72,6 +84,11 @@ class KinematicRollout {
 
 /// Plans from the measured state up to the next paper planner step boundary with `law`: the
 /// replanning pattern of the step-wise planners.
+/// \param[in] setup  the run's setup (as given to Planner::Reset)
+/// \param[in] rollout  a rollout made from `setup`
+/// \param[in] state  the measured state at state.time (s)
+/// \param[in] law  the acceleration law (arm joints, dim n, rad/s^2)
+/// \param[out] plan  the reference from state.time to the next step boundary
 void PlanToNextStep(const PlannerSetup& setup, KinematicRollout* rollout, const PlannerState& state,
                     const AccelerationLaw& law, JointPlan* plan);
 
@@ -108,12 +125,18 @@ Partition StartPartition(const PlannerSetup& setup, const Eigen::MatrixXd& A,
                          std::string* choice);
 
 /// Indices of the arm joints that are not locked.
+/// \param[in] setup  the run's setup (setup.locked: per arm joint)
+/// \return 0-based arm joint indices, increasing (dim <= n)
 std::vector<int> FreeJoints(const PlannerSetup& setup);
 
 /// Moore-Penrose pseudo-inverse via complete orthogonal decomposition.
+/// \param[in] A  any matrix (rows x cols)
+/// \return A^+ (cols x rows)
 Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& A);
 
 /// Smallest singular value of A (0 for an empty matrix).
+/// \param[in] A  any matrix (rows x cols)
+/// \return sigma_min (A's units)
 double MinSingularValue(const Eigen::MatrixXd& A);
 
 /// Number of ticks of `dt` from t0 to reach t1 (at least 1).
