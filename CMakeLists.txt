@@ -74,7 +74,7 @@ target_link_libraries(basereact_render PUBLIC basereact_lib PkgConfig::OSMESA ${
 add_library(basereact_cli STATIC ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
   ${CMAKE_SOURCE_DIR}/src/app/visuals.cc ${CMAKE_SOURCE_DIR}/src/app/bench.cc
   ${CMAKE_SOURCE_DIR}/src/app/run_matrix.cc ${CMAKE_SOURCE_DIR}/src/app/report.cc
-  ${CMAKE_SOURCE_DIR}/src/app/fastest.cc)
+  ${CMAKE_SOURCE_DIR}/src/app/progress.cc ${CMAKE_SOURCE_DIR}/src/app/fastest.cc)
 target_link_libraries(basereact_cli PUBLIC basereact_render PRIVATE CLI11::CLI11)
 add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/cli_main.cc)
 target_link_libraries(basereact PRIVATE basereact_cli)

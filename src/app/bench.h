@@ -44,6 +44,8 @@ struct BenchArgs {
   // a Monte Carlo bench logs every kMonteCarloLogEvery-th tick (sim.log_every; a --set of it
   // wins); full_logs: every tick
   bool full_logs = false;
+  bool quiet = false;        // no progress line on stderr (app/progress.h)
+  double max_log_mb = 1024;  // refuse beyond this disk estimate (MB; 0: none); kDefaultMaxLogMb
   // each run a `fastest` search (app/fastest.h) instead: OUT/fastest.csv, OUT/results.md
   bool fastest = false;
   FastestOptions fastest_options;

@@ -166,6 +166,18 @@ std::string ResultLine(const nlohmann::json& j, const fs::path& out) {
                      j["wall_s"].get<double>(), out.string());
 }
 
+// Removes the log.csv of every probe but the answer's and the last non-compliant one's (their
+// summaries stay); marks each probe's log_kept in j.
+void PruneLogs(const SearchResult& r, const fs::path& out, nlohmann::json* j) {
+  for (nlohmann::json& p : (*j)["probes"]) {
+    const double t = p["duration_s"];
+    const bool keep = (r.fastest && t == *r.fastest && !p["check"].get<bool>()) ||
+                      (r.last_noncompliant && t == *r.last_noncompliant && !p["check"].get<bool>());
+    p["log_kept"] = keep;
+    if (!keep && p.contains("dir")) fs::remove(out / p["dir"].get<std::string>() / "log.csv");
+  }
+}
+
 }  // namespace
 
 int Fastest(const FastestArgs& args) {
@@ -179,7 +191,7 @@ int Fastest(const FastestArgs& args) {
                            ? fs::path("runs") / fmt::format("fastest-{}-{}-{}", scenario.name,
                                                             scenario.planner, scenario.base)
                            : fs::path(args.out);
-  fs::create_directories(out);
+  DirectoryLock lock(out);  // one writer per directory
   fs::remove(out / "fastest.json");
   if (!args.quiet) {
     std::cout << fmt::format("fastest: {} {} {}, limit {}{}, T_ref {:.4g} s, tol {:g}, into {}\n",
@@ -191,6 +203,7 @@ int Fastest(const FastestArgs& args) {
   const SearchResult result =
       FindFastest(so, [&](double t, bool check) { return search.Probe(t, check); });
   nlohmann::json j = SearchJson(args, scenario, limit, so, result, search.dirs);
+  if (!args.options.keep_logs) PruneLogs(result, out, &j);
   j["wall_s"] = Seconds(start);
   WriteFileAtomically(out / "fastest.json", j.dump(1) + "\n");
   std::cout << ResultLine(j, out) << "\n";
@@ -222,6 +235,7 @@ std::vector<std::string> ChildCommandLine(const RunSpec& r, const fs::path& dir,
                                    std::to_string(o.checks)};
   if (!o.site.empty()) argv.insert(argv.end(), {"--site", o.site});
   if (o.full_logs) argv.push_back("--full-logs");
+  if (o.keep_logs) argv.push_back("--keep-logs");
   for (const std::string& s : r.overrides) argv.insert(argv.end(), {"--set", s});
   return argv;
 }
@@ -275,6 +289,21 @@ void FillSpeedups(std::vector<FastestRow>* rows) {
     auto it = reference.find(key(*row.run));
     if (it != reference.end() && row.fastest_s) row.speedup = it->second / *row.fastest_s;
   }
+}
+
+// The disk of the searches: per search two kept probe directories (a probe run filling the
+// 100-s interval, at the probes' log decimation) and kSearchProbes probes' other files.
+double EstimateSearchBytes(const std::vector<const RunSpec*>& runs, const FastestOptions& o) {
+  double bytes = 0;
+  for (const RunSpec* r : runs) {
+    std::vector<std::string> sets = r->ScenarioOverrides();
+    sets.push_back(fmt::format("sim.hold={}", kVibratoryIntervalS));
+    if (!o.full_logs) sets.push_back("sim.log_every=10");
+    const RunSizeEstimate e = EstimateRunSize(*PrepareRun(LoadScenario(r->file, sets)));
+    const int kept = o.keep_logs ? kSearchProbes : 2;
+    bytes += kept * e.log_bytes + kSearchProbes * (e.bytes - e.log_bytes);
+  }
+  return bytes;
 }
 
 std::string Opt(const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : ""; }
@@ -356,9 +385,19 @@ void WriteFastestMarkdown(const std::vector<FastestRow>& rows, const FastestOpti
 }  // namespace
 
 int FastestBench(const std::vector<const RunSpec*>& runs, const fs::path& out,
-                 const FastestOptions& options, int jobs) {
+                 const FastestOptions& options, int jobs, double max_log_mb) {
   const Clock::time_point start = Clock::now();
   ComplianceLimit::Parse(options.limit, options.site);  // bad input before anything runs
+  const double bytes = EstimateSearchBytes(runs, options);
+  std::cout << fmt::format("bench --fastest: {} searches on {} jobs into {}; estimated disk {:.0f} MB\n",
+                           runs.size(), jobs, out.string(), bytes / 1e6);
+  if (max_log_mb > 0 && bytes > max_log_mb * 1e6) {
+    throw InputError(fmt::format(
+        "bench --fastest: the searches would write about {:.0f} MB, more than --max-log-mb {:g}: "
+        "fewer runs, a larger sim.log_every, or --max-log-mb 0",
+        bytes / 1e6, max_log_mb));
+  }
+  fs::create_directories(out / "runs");
   std::vector<FastestRow> rows(runs.size());
   std::mutex print;
   std::atomic<int> done{0};

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 
 #include <filesystem>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "app/bench.h"
 #include "app/fastest.h"
 #include "app/main.h"
+#include "app/progress.h"
 #include "app/reproduce.h"
 #include "app/visuals.h"
 #include "assembly/prepare_run.h"
@@ -26,6 +28,7 @@
 #include "io/params.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
+#include "sys/files.h"
 
 namespace {
 
@@ -107,6 +110,7 @@ struct RunArgs {
   std::string scenario, planner, base, out, robot;
   std::vector<std::string> sets;
   bool quiet = false;
+  double max_log_mb = kDefaultMaxLogMb;
   VisualArgs visuals;
 };
 
@@ -128,11 +132,24 @@ int RunCommand(const RunArgs& args) {
                                                                    scenario.planner, scenario.base)
                                   : fs::path(args.out);
   std::unique_ptr<PreparedRun> run = PrepareRun(scenario);
+  ThrowIfStopped();  // stopped while preparing: nothing written
   CheckCamera(args.visuals, run->scenario.model);
+  CheckRunSize(*run, args.max_log_mb);  // before anything is written
+  DirectoryLock lock(out);              // one writer per directory (sys/files.h)
+  SimClock clock;                       // progress on stderr (app/progress.h)
+  const double duration = run->setup.duration;
+  const auto started = std::chrono::steady_clock::now();
+  auto reporter = std::make_unique<ProgressReporter>(
+      [&] {
+        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - started;
+        return RunStatus(clock.t(), duration, elapsed.count());
+      },
+      !args.quiet);
   std::unique_ptr<FrameRecorder> frames = MakeFrameObserver(args.visuals, out);
-  std::vector<RunObserver*> observers;
+  std::vector<RunObserver*> observers = {&clock};
   if (frames) observers.push_back(frames.get());
   RunOutcome outcome = RunPrepared(run.get(), out, observers);
+  reporter.reset();  // stopped, its line erased, before the result
   if (!args.quiet) std::cout << outcome.line << "\n";
   if (outcome.interrupted) {
     std::cerr << "basereact: " << outcome.reason << "; the outputs in " << out.string()
@@ -182,7 +199,10 @@ void AddRunCommand(CLI::App* app, RunArgs* args) {
   run->add_option("--set", args->sets,
                   "override a scenario key, e.g. --set plan.steps=40 (repeatable)")
       ->allow_extra_args(false);
-  run->add_flag("--quiet", args->quiet, "print nothing on success");
+  run->add_flag("--quiet", args->quiet, "print nothing on success (and no progress)");
+  run->add_option("--max-log-mb", args->max_log_mb,
+                  "refuse a run whose estimated disk use exceeds this many MB (0: no limit)")
+      ->capture_default_str();
   AddVisualOptions(run, &args->visuals);
 }
 
@@ -241,6 +261,8 @@ void AddFastestOptions(CLI::App* app, FastestOptions* o, bool full_logs_flag) {
   if (full_logs_flag) {
     app->add_flag("--full-logs", o->full_logs, "probes log every tick (default: every 10th)");
   }
+  app->add_flag("--keep-logs", o->keep_logs,
+                "keep every probe's log.csv (default: the answer's and the last non-compliant's)");
 }
 
 CLI::App* AddBenchCommand(CLI::App* app, BenchArgs* args) {
@@ -275,6 +297,11 @@ CLI::App* AddBenchCommand(CLI::App* app, BenchArgs* args) {
       ->capture_default_str();
   bench->add_option("--merge", args->merge, "merge these shard directories into --out")
       ->expected(1, -1);
+  bench->add_flag("--quiet", args->quiet, "no progress line on stderr");
+  bench
+      ->add_option("--max-log-mb", args->max_log_mb,
+                   "refuse a bench whose estimated disk use exceeds this many MB (0: no limit)")
+      ->capture_default_str();
   bench->add_flag("--fastest", args->fastest,
                   "each run a `fastest` search instead (results.md: the fastest compliant "
                   "durations and speed-ups over unoptimized)");
