@@ -21,6 +21,7 @@ struct CompensatedSettings {
   CancellationSettings cancel;              ///< feedback_gain
 
   /// arm_planner, on_saturation and feedback_gain.
+  /// \return the declaration, a static object valid for the process
   static const SettingsDeclaration<CompensatedSettings>& Declaration();
 };
 

@@ -39,14 +39,17 @@ struct PlannerEntry {
   std::function<std::string(const std::any& settings)> variant;
 
   /// Whether it is a compensated strategy (make_compensated set).
+  /// \return true when make_compensated is set
   bool compensated() const { return static_cast<bool>(make_compensated); }
   /// The declaration of its settings.
+  /// \return declaration() (a static object valid for the process)
   const SettingsSchema& settings() const { return declaration(); }
 };
 
 /// Every strategy, in the order `basereact list` shows them: the built-in arm planners first,
 /// then the built-in compensated strategies, then the registered ones in registration order.
 /// A deque: registering keeps earlier references valid.
+/// \return the list (valid for the process; RegisterPlanner appends to it)
 const std::deque<PlannerEntry>& PlannerList();
 
 /// Adds a strategy written outside the tree (docs/own-planner.md): FindPlanner, scenarios
@@ -60,6 +63,9 @@ void RegisterPlanner(PlannerEntry entry);
 /// `static const SettingsDeclaration<S>& Declaration()`).
 /// \param[in] name  as scenarios and `--planners` name it
 /// \param[in] summary  one line, for `basereact list`
+/// \tparam P  the planner, a Planner subclass constructible from `const S&`
+/// \tparam S  its settings struct
+/// \return the entry: name, summary, declaration and make set
 template <class P, class S>
 PlannerEntry ArmPlannerEntry(std::string name, std::string summary) {
   PlannerEntry e;
@@ -80,10 +86,12 @@ const PlannerEntry& FindPlanner(const std::string& name);
 // FindStrategySettings (core/strategies.h) is defined in planners.cc from this list.
 
 /// docs/settings.md: every built-in strategy's settings table, from the declarations.
+/// \return the whole markdown document (built-in strategies and the [realism] table)
 std::string SettingsDocument();
 
 /// The [realism] settings (core/realism.h) as listed: the default column gives the ideal and the
 /// flight preset's values.
+/// \return one row per [realism] key, in declaration order (default_value a note)
 std::vector<SettingInfo> RealismSettingsInfo();
 
 }  // namespace basereact

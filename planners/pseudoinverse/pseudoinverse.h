@@ -24,6 +24,7 @@ struct PseudoinverseSettings {
   double null_damping = 20;  ///< 1/s
 
   /// Their declaration (keys, ranges, units, docs).
+  /// \return the declaration, a static object valid for the process
   static const SettingsDeclaration<PseudoinverseSettings>& Declaration();
 };
 

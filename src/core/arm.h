@@ -62,22 +62,35 @@ struct ArmIndex {
   std::vector<int> support_dofs;    ///< their dof addresses
   int station_body = -1;            ///< body `station`
 
-  int n() const { return static_cast<int>(joints.size()); }          ///< number of arm joints
-  bool station() const { return station_body >= 0; }                 ///< a station base
+  /// \return the number of arm joints n (joints.size())
+  int n() const { return static_cast<int>(joints.size()); }  ///< number of arm joints
+  /// \return true when the base hangs from a station (station_body >= 0)
+  bool station() const { return station_body >= 0; }  ///< a station base
+  /// \return the number of auxiliary joints n_aux (aux_joints.size())
   int n_aux() const { return static_cast<int>(aux_joints.size()); }  ///< auxiliary joints
   /// Whether the base carries devices, a counter-arm or thrusters.
+  /// \return true when the model has auxiliary joints or thrusters
   bool compensated() const { return !aux_joints.empty() || !thrusters.empty(); }
 };
 
 /// Indexes `m` by the conventions above. Throws InputError naming what is missing.
 /// A floating compensated model must have the base IMU (otherwise the net wrench on the base,
 /// which devices and thrusters also act on, would not be measured).
+/// \param[in] m  the model (a basereact arm model, docs/models.md)
+/// \return its ids and addresses (MuJoCo ids, qpos/dof/sensordata addresses; -1 when absent)
 ArmIndex IndexArm(const mjModel* m);
 
 /// Whether `body` is `root` or below it (MuJoCo numbers a parent before its children).
+/// \param[in] m  the model
+/// \param[in] body  a body id (0 .. m->nbody - 1)
+/// \param[in] root  the subtree's root body id
+/// \return true when `body` is `root` or one of its descendants
 bool InSubtree(const mjModel* m, int body, int root);
 
 /// Mass (kg) on the base that is not the arm: devices, a counter-arm (0 for the arm models).
+/// \param[in] m  the model
+/// \param[in] arm  its index (IndexArm(m))
+/// \return the summed mass (kg) of the bodies below `base` outside the `link1` subtree
 double AddedMass(const mjModel* m, const ArmIndex& arm);
 
 }  // namespace basereact

@@ -8,9 +8,11 @@
 namespace basereact {
 
 /// The short git commit of the sources ("unknown" outside a git checkout).
+/// \return a static, NUL-terminated string: the short commit hash, or "unknown"
 const char* GitSha();
 
 /// The source tree the library was built from (the build tree's data directory).
+/// \return a static, NUL-terminated absolute path (compiled in)
 const char* SourceDataDirectory();
 
 /// The directory that holds models/ and scenarios/, resolved once, on the first call:
@@ -19,6 +21,7 @@ const char* SourceDataDirectory();
 ///      PREFIX/share/basereact for the programs built against it);
 ///   3. EXE_DIR/../share/basereact when it holds scenarios/ (the installed `basereact` CLI);
 ///   4. SourceDataDirectory() (the build tree).
+/// \return the resolved directory, a NUL-terminated path valid for the process
 const char* DataDirectory();
 
 /// Sets step 2 of DataDirectory's order. Call before the first DataDirectory() call (a static

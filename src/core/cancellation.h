@@ -46,6 +46,7 @@ struct CancellationSettings {
   double thrust_weight = 1e-9;  ///< mu of the thrusts, relative like pref_weight
 
   /// The key a scenario sets (feedback_gain); the compensators set the rest.
+  /// \return the declaration, a static object valid for the process
   static const SettingsDeclaration<CancellationSettings>& Declaration();
 };
 
@@ -54,29 +55,47 @@ struct CancellationSettings {
 class ReactionCanceller {
  public:
   /// Copies the (nominal) model. Throws InputError on bad settings.
+  /// \param[in] setup  the run's compensator setup (model copied; setup.arm referenced for the run;
+  ///                   setup.w_force, setup.w_moment give W)
+  /// \param[in] settings  the canceller's settings (home: dim arm.n_aux(), or empty for zeros)
   void Reset(const CompensatorSetup& setup, const CancellationSettings& settings);
 
   /// Fills out->qdd_aux and out->thrust for the state and the arm's commanded accelerations.
+  /// \param[in] qpos  positions (dim model.nq)
+  /// \param[in] qvel  velocities (dim model.nv)
+  /// \param[in] qdd_arm  the arm's commanded accelerations (dim arm.n(), rad/s^2)
+  /// \param[out] out  out->qdd_aux (dim arm.n_aux(), rad/s^2 or m/s^2) and out->thrust (dim
+  ///                  arm.thrusters.size(), N or N m per unit ctrl); out->limit cleared
   void Solve(const double* qpos, const double* qvel, const Eigen::VectorXd& qdd_arm,
              CompensatorCommand* out);
 
   /// The feedback update (see above).
+  /// \param[in] measured  the measured base reaction (N, N m; world frame, moment about the mount
+  ///                      point O)
+  /// \param[in] saturated  a device limit acted during the tick: the correction is frozen
   void Observe(const Wrench& measured, bool saturated);
 
   /// The feedback correction of the wrench to cancel (N, N m; world frame, about O).
+  /// \return c: [force (N); moment (N m)] (dim 6), world frame, about the mount point O
   const Eigen::Matrix<double, 6, 1>& correction() const { return correction_; }
   /// Diagnostic columns of the correction (corr_fx .. corr_mz), their values appended to
   /// `values`, and the settings every compensator reports (feedback_gain).
+  /// \return "corr_fx", "corr_fy", "corr_fz", "corr_mx", "corr_my", "corr_mz" (dim 6)
   static std::vector<std::string> CorrectionNames();
   /// Appends the correction's 6 values (N, N m) to `values`.
+  /// \param[in,out] values  6 values appended: force (N) then moment (N m), world frame, about O
   void AppendCorrection(std::vector<double>* values) const;
   /// The settings every compensator reports, as (key, value) text.
+  /// \return {("feedback_gain", its value)}
   std::vector<std::pair<std::string, std::string>> Info() const;
   /// Smallest singular value of W [B_aux T] at the last Solve (N or N m per unit command).
+  /// \return sigma_min of W [B_aux T] (0 without auxiliary joints and thrusters)
   double sigma_min() const { return sigma_min_; }
   /// The predicted arm reaction r at the last Solve (world frame, about O).
+  /// \return r = B_arm qdd_arm + w0: [force (N); moment (N m)] (dim 6)
   const Eigen::Matrix<double, 6, 1>& predicted() const { return predicted_; }
   /// The nominal model copied at Reset.
+  /// \return the canceller's own model (owned by it; null before Reset)
   const mjModel* model() const { return model_.get(); }
 
  private:

@@ -46,25 +46,40 @@ class Compensator {
   virtual ~Compensator() = default;
 
   /// Prepares for a run; throws InputError when the model lacks what it drives.
+  /// \param[in] setup  the run's model, arm index, weights and tick; its pointers stay valid for
+  ///                   the run
   virtual void Reset(const CompensatorSetup& setup) = 0;
 
   /// Initial positions of the auxiliary joints (n_aux), e.g. a counter-arm's home pose.
+  /// \return auxiliary joint positions (dim arm.n_aux(); rad for hinges, m for slides)
   virtual Eigen::VectorXd InitialAux() const = 0;
 
   /// The command at the state (qpos nq, qvel nv) for the arm's commanded accelerations
   /// qdd_arm (n). Called at every RK4 stage; must not change the feedback state.
+  /// \param[in] qpos  positions (dim model.nq)
+  /// \param[in] qvel  velocities (dim model.nv)
+  /// \param[in] qdd_arm  the arm's commanded accelerations (dim arm.n(), rad/s^2)
+  /// \param[out] out  the command: qdd_aux (dim arm.n_aux()), thrust (dim arm.thrusters.size()),
+  ///                  limit
   virtual void Command(const double* qpos, const double* qvel, const Eigen::VectorXd& qdd_arm,
                        CompensatorCommand* out) = 0;
 
   /// Once per tick, after the run loop measured the base reaction at time t (reaction.h
   /// convention). `saturated`: a device limit or a clipped motor torque acted during the tick.
+  /// \param[in] t  time (s)
+  /// \param[in] measured  the measured base reaction (N, N m; world frame, moment about the mount
+  ///                      point O)
+  /// \param[in] saturated  whether a device limit or motor torque clip acted during the tick
   virtual void Observe(double t, const Wrench& measured, bool saturated) = 0;
 
   /// Per-sample diagnostic columns (for the log) and choices made at Reset (for the summary).
+  /// \return the column names (none by default)
   virtual std::vector<std::string> DiagnosticNames() const { return {}; }
   /// The diagnostics' values at the last Observe (one per name).
+  /// \param[out] values  the values (dim DiagnosticNames().size()), replacing its contents
   virtual void Diagnostics(std::vector<double>* values) const { values->clear(); }
   /// Choices made at Reset, as (key, value) text.
+  /// \return (key, value) pairs for the run summary (none by default)
   virtual std::vector<std::pair<std::string, std::string>> Info() const { return {}; }
 };
 

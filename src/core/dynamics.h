@@ -27,9 +27,17 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 /// do not have. Runs no control callback. with_inertia = false stops after the COM velocities
 /// (no M, no bias): enough for Jacobians, the end-effector drift and the force recursion, which
 /// is all a mounted arm's kinematic rollout needs.
+/// \param[in] m  the model
+/// \param[in,out] d  data of `m` with qpos (dim model.nq) and qvel (dim model.nv) set; the
+///                   position and velocity stages (and with inertia qM, qfrc_passive, qfrc_bias)
+///                   are written
+/// \param[in] with_inertia  also compute M, the passive and the bias forces
 void ComputePosVel(const mjModel* m, mjData* d, bool with_inertia = true);
 
 /// Dense M (nv x nv) of the state in `d`; requires ComputePosVel.
+/// \param[in] m  the model
+/// \param[in] d  data after ComputePosVel with inertia
+/// \return M (dim model.nv x model.nv, armature included), row-major
 RowMatrix DenseInertia(const mjModel* m, const mjData* d);
 
 /// Base acceleration as an affine function of arm accelerations (empty, 0 x n, when mounted).
@@ -39,14 +47,30 @@ struct BaseCoupling {
 };
 /// The coupling at the state in `d` (requires ComputePosVel with inertia): the free base's
 /// acceleration qdd_b = G qdd_a + g that keeps the robot's momentum law (n = arm joints).
+/// \param[in] m  the model
+/// \param[in] d  data after ComputePosVel with inertia
+/// \param[in] arm  the model's arm index (arm.n() joints)
+/// \return G (6 x arm.n()) and g (dim 6) in the free joint's DOF order (linear in the world frame,
+///         angular in the base frame); 0 x arm.n() and empty when mounted
 BaseCoupling ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm);
 
 /// Generalized acceleration (nv) for arm accelerations qdd_a (n): the base part from `coupling`.
+/// \param[in] m  the model
+/// \param[in] arm  the model's arm index
+/// \param[in] coupling  from ComputeBaseCoupling at the same state (ignored when mounted)
+/// \param[in] qdd_a  arm joint accelerations (dim arm.n(), rad/s^2)
+/// \return qdd (dim model.nv): arm DOFs from qdd_a, the free joint's from G qdd_a + g, zero
+///         elsewhere
 Eigen::VectorXd FullAcceleration(const mjModel* m, const ArmIndex& arm,
                                  const BaseCoupling& coupling, const Eigen::VectorXd& qdd_a);
 
 /// Arm joint torques (n, N m) that produce qdd_a at the state in `d` (requires ComputePosVel):
 /// tau = (M qdd + c - passive)_a with qdd = FullAcceleration(qdd_a).
+/// \param[in] m  the model
+/// \param[in] d  data after ComputePosVel with inertia
+/// \param[in] arm  the model's arm index
+/// \param[in] qdd_a  arm joint accelerations (dim arm.n(), rad/s^2)
+/// \return tau (dim arm.n(), N m)
 Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmIndex& arm,
                                    const Eigen::VectorXd& qdd_a);
 
@@ -55,6 +79,13 @@ Eigen::VectorXd ArmInverseDynamics(const mjModel* m, const mjData* d, const ArmI
 /// the free rows of M qdd + c = f give qdd_f = M_ff^-1 (f_f - c_f - M_fc qdd_c), and the
 /// commanded DOFs need tau_c = M_cc qdd_c + M_cf qdd_f + c_c (N m or N). Every DOF must be in one
 /// of the two lists. Requires ComputePosVel. Returns tau_c (size of `commanded`).
+/// \param[in] m  the model
+/// \param[in] d  data after ComputePosVel with inertia
+/// \param[in] commanded  DOF addresses of the commanded DOFs (dim nc)
+/// \param[in] qdd_c  their accelerations (dim nc; rad/s^2 or m/s^2)
+/// \param[in] free  DOF addresses of the free DOFs (dim nf)
+/// \param[in] f_f  generalized forces on them (dim nf; N m or N)
+/// \return tau_c (dim nc; N m or N)
 Eigen::VectorXd InverseDynamicsWithFreeDofs(const mjModel* m, const mjData* d,
                                             const std::vector<int>& commanded,
                                             const Eigen::VectorXd& qdd_c,

@@ -14,18 +14,32 @@ namespace basereact {
 class JointPlan {
  public:
   /// Empties the plan: knots will start at t0, spaced dt, for n joints.
+  /// \param[in] t0  the first knot's time (s)
+  /// \param[in] dt  the knots' spacing (s)
+  /// \param[in] n  the number of joints
   void Reset(double t0, double dt, int n);
 
   /// Appends the knot at t0 + size() * dt.
+  /// \param[in] q  joint positions (dim n, rad)
+  /// \param[in] qd  joint velocities (dim n, rad/s)
+  /// \param[in] qdd  joint accelerations over the knot's interval (dim n, rad/s^2)
   void Append(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd);
 
-  int size() const { return size_; }                          ///< number of knots
+  /// \return the number of knots
+  int size() const { return size_; }  ///< number of knots
+  /// \return the number of joints n
   int joints() const { return static_cast<int>(q_.rows()); }  ///< n
-  double start_time() const { return t0_; }                   ///< the first knot's time (s)
+  /// \return t0 (s)
+  double start_time() const { return t0_; }  ///< the first knot's time (s)
   /// The plan covers [start_time, end_time): its last knot's interval ends there.
+  /// \return start_time() + size() dt (s)
   double end_time() const { return t0_ + size_ * dt_; }
 
   /// Reference at time t from the knot at or before t (the first or last knot outside the range).
+  /// \param[in] t  time (s)
+  /// \param[out] q  joint positions (dim n, rad)
+  /// \param[out] qd  joint velocities (dim n, rad/s)
+  /// \param[out] qdd  joint accelerations (dim n, rad/s^2)
   void Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd, Eigen::VectorXd* qdd) const;
 
  private:

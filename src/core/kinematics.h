@@ -30,9 +30,15 @@ enum class TaskSpace {
   kPose3d,      ///< x, y, z, rx, ry, rz
 };
 /// The space named `name` ("position2d", "pose2d", "position3d", "pose3d"); empty otherwise.
+/// \param[in] name  the space's name, as scenarios write it
+/// \return the space, or std::nullopt for an unknown name
 std::optional<TaskSpace> ParseTaskSpace(const std::string& name);
+/// \param[in] space  the task space
+/// \return the rows it prescribes, increasing (dim 2, 3 or 6)
 std::vector<int> TaskRows(TaskSpace space);  ///< indices into [x y z rx ry rz]
 /// Whether the space prescribes an orientation (pose2d, pose3d).
+/// \param[in] space  the task space
+/// \return true for kPose2d and kPose3d
 bool HasOrientation(TaskSpace space);
 
 /// End-effector (site `ee`) quantities at the state in `d`; requires ComputePosVel.
@@ -46,12 +52,25 @@ struct EndEffector {
 
 /// Fills `ee`. Computing the drift writes qacc = 0 and runs mj_rnePostConstraint on `d`, which
 /// must therefore be scratch data.
+/// \param[in] m  the model
+/// \param[in,out] d  scratch data after ComputePosVel; its qacc is zeroed and its acceleration
+///                   stage overwritten
+/// \param[in] arm  the model's arm index (site arm.ee_site)
+/// \param[out] ee  pose, velocity, Jacobian J (6 x model.nv) and drift, world frame
 void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee);
 
 /// End-effector position and orientation only (requires mj_kinematics or later on `d`).
+/// \param[in] d  data after mj_kinematics
+/// \param[in] arm  the model's arm index (site arm.ee_site)
+/// \param[out] p  site `ee` position (m, world frame)
+/// \param[out] R  its orientation (world from site)
 void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p, Eigen::Matrix3d* R);
 
 /// Pose error e = [p_d - p; log(R_d R^T)] (world frame, m and rad).
+/// \param[in] desired  the desired pose (desired.p, desired.R used)
+/// \param[in] p  the end-effector position (m, world frame)
+/// \param[in] R  its orientation (world from end-effector)
+/// \return e (dim 6): position error (m) then rotation vector (rad), world frame
 Vector6d PoseError(const PoseSample& desired, const Eigen::Vector3d& p, const Eigen::Matrix3d& R);
 
 /// Task acceleration model on the task rows, the base eliminated through `coupling`:
@@ -62,6 +81,11 @@ struct TaskModel {
 };
 /// The model on the task rows `rows` (TaskRows) at the end-effector state `ee`, the base
 /// eliminated through `coupling` (empty when mounted).
+/// \param[in] arm  the model's arm index (n = arm.n() joints)
+/// \param[in] ee  the end-effector at the state (ComputeEndEffector)
+/// \param[in] coupling  the base coupling at the state (ComputeBaseCoupling; empty when mounted)
+/// \param[in] rows  the task rows, indices into [x y z rx ry rz] (TaskRows; dim rows)
+/// \return A (rows x n) and h (dim rows), world frame
 TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
                            const std::vector<int>& rows);
 
@@ -72,6 +96,15 @@ namespace basereact {
 /// Inverse kinematics on the task rows: Newton iterations q <- q + A^+ e on the arm joints (the
 /// base, if floating, stays where qpos puts it) from the seed in `qpos`, minimum-norm steps, so
 /// the solution stays near the seed. `d` is scratch. Returns the final task error norm.
+/// \param[in] m  the model
+/// \param[in,out] d  scratch data of `m` (its position stage is overwritten)
+/// \param[in] arm  the model's arm index
+/// \param[in] space  the task space (its rows are solved)
+/// \param[in] p  target end-effector position (m, world frame)
+/// \param[in] R  target orientation (world from end-effector; used on orientation rows)
+/// \param[in,out] qpos  the seed, then the solution (dim model.nq; only the arm joints change)
+/// \param[in] max_iterations  Newton iterations at most
+/// \return the task error norm at the solution (m or rad)
 double SolveInverseKinematics(const mjModel* m, mjData* d, const ArmIndex& arm, TaskSpace space,
                               const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                               Eigen::VectorXd* qpos, int max_iterations = 100);
@@ -90,6 +123,16 @@ struct PathKinematics {
   double first_miss = 0;     ///< its residual
 };
 /// The check described at PathKinematics; `tolerance` in m or rad (task norm).
+/// \param[in] m  the model
+/// \param[in,out] d  scratch data of `m` (its position stage is overwritten)
+/// \param[in] arm  the model's arm index
+/// \param[in] space  the task space (its rows are solved)
+/// \param[in] path  the end-effector path (world frame)
+/// \param[in] locked  per arm joint, whether it is held (dim arm.n())
+/// \param[in] qpos  the initial positions, the first seed (dim model.nq)
+/// \param[in] tolerance  largest acceptable IK residual (m or rad, task norm)
+/// \param[in] samples  number of intervals: samples + 1 instants from 0 to path.duration()
+/// \return the check's findings (sigma_min in m/rad or rad/rad, times in s)
 PathKinematics CheckPathKinematics(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    TaskSpace space, const CartesianPath& path,
                                    const std::vector<bool>& locked, const Eigen::VectorXd& qpos,

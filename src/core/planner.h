@@ -62,6 +62,7 @@ struct PlannerSetup {
   std::function<void(const PlannerIteration&)> on_iteration;
 
   /// Length of one paper planner step: path duration / plan_steps.
+  /// \return path->duration() / plan_steps (s)
   double StepLength() const { return path->duration() / plan_steps; }
   /// Start of the first planner step after t (the maneuver's steps, then steps of the same
   /// length while holding at the end).
@@ -101,12 +102,14 @@ class Planner {
   virtual void Plan(const PlannerState& state, JointPlan* plan) = 0;
 
   /// Names of per-sample diagnostic columns (for the log).
+  /// \return the column names (none by default)
   virtual std::vector<std::string> DiagnosticNames() const { return {}; }
   /// The diagnostics' values at time t (s), one per DiagnosticNames entry.
   /// \param[out] values  the values (dim DiagnosticNames().size())
   virtual void Diagnostics(double /*t*/, std::vector<double>* values) const { values->clear(); }
 
   /// Choices the planner made at Reset (e.g. which joints it holds), for the run summary.
+  /// \return (key, value) pairs for the run summary (none by default)
   virtual std::vector<std::pair<std::string, std::string>> Info() const { return {}; }
 };
 

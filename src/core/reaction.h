@@ -24,6 +24,9 @@ struct Wrench {
 /// Measured reaction from the mount sensors after mj_forward (or mj_step) on `d`. The sensors read
 /// the force and torque that the mount's parent exerts on the site's body subtree, in the site
 /// frame; the reaction is its negative rotated to the world frame.
+/// \param[in] d  data after mj_forward or mj_step (sensordata, site_xmat)
+/// \param[in] arm  the model's arm index (site `mount`, sensors mount_force, mount_torque)
+/// \return the reaction (N, N m), world frame, moment about the mount point O
 Wrench MeasuredReaction(const mjData* d, const ArmIndex& arm);
 
 /// The measured base reaction of any model (the run loop's measurement): the mount sensors, or on
@@ -32,13 +35,24 @@ Wrench MeasuredReaction(const mjData* d, const ArmIndex& arm);
 ///   F = m a_c,   M_O = I_w alpha + w x I_w w + (c - O) x F,
 /// with a_c, alpha, w the IMU readings at the base COM c (world frame), I_w the base's inertia
 /// in the world frame, O the mount point. Without devices both give the same wrench.
+/// \param[in] m  the model (the base's mass and inertia)
+/// \param[in] d  data after mj_forward or mj_step (sensordata, body and site poses)
+/// \param[in] arm  the model's arm index
+/// \return the reaction (N, N m), world frame, moment about the mount point O
 Wrench MeasuredBaseReaction(const mjModel* m, const mjData* d, const ArmIndex& arm);
 
 /// The arm's own measured reaction: sensors arm_force/arm_torque when the model has them
 /// (mounted compensated models), the mount sensors otherwise.
+/// \param[in] d  data after mj_forward or mj_step (sensordata, site_xmat)
+/// \param[in] arm  the model's arm index
+/// \return the reaction (N, N m), world frame, moment about joint 1's origin
 Wrench MeasuredArmReaction(const mjData* d, const ArmIndex& arm);
 
 /// Eq. 4 with scalar weights: G = w_force |F|^2 + w_moment |M|^2.
+/// \param[in] w  the wrench (N, N m)
+/// \param[in] w_force  W_F, the weight of |F|^2 (eq. 4)
+/// \param[in] w_moment  W_M, the weight of |M|^2 (eq. 4)
+/// \return G (N^2 for unit weights)
 double ReactionCost(const Wrench& w, double w_force, double w_moment);
 
 /// The same reaction computed independently, from the momentum of the moving arm (the `link1`
@@ -47,6 +61,14 @@ double ReactionCost(const Wrench& w, double w_force, double w_moment);
 /// with P the arm's linear momentum, L_O its angular momentum about the mount point O moving
 /// with velocity v_O. P and L_O are linear in qvel, so d/dt = (d/dq) qvel + (.)(qvel -> qacc);
 /// the q-derivative is a central difference of step `eps` along qvel. Uses `scratch` freely.
+/// \param[in] m  the model
+/// \param[in,out] scratch  scratch data of `m` (qpos and its position stage are overwritten)
+/// \param[in] qpos  positions (dim model.nq)
+/// \param[in] qvel  velocities (dim model.nv)
+/// \param[in] qacc  accelerations (dim model.nv)
+/// \param[in] arm  the model's arm index (the `link1` subtree, site `mount`)
+/// \param[in] eps  the central difference's step along qvel (s)
+/// \return the reaction (N, N m), world frame, moment about the mount point O
 Wrench ReactionFromMomentum(const mjModel* m, mjData* scratch, const ArmIndex& arm,
                             const double* qpos, const double* qvel, const double* qacc,
                             double eps = 1e-6);
@@ -59,6 +81,11 @@ struct BaseMotion {
   Eigen::Vector3d ang_acc = Eigen::Vector3d::Zero();       ///< rad/s^2
 };
 /// Requires mj_forward on `d` (qacc); arm.floating.
+/// \param[in] d  data after mj_forward (body `base` pose, qacc)
+/// \param[in] arm  the model's arm index (arm.floating)
+/// \param[in] p0  the base's start position (m, world frame)
+/// \param[in] R0  its start orientation (world from base)
+/// \return displacement, rotation vector and accelerations of the base origin, world frame
 BaseMotion MeasureBaseMotion(const mjData* d, const ArmIndex& arm, const Eigen::Vector3d& p0,
                              const Eigen::Matrix3d& R0);
 

@@ -32,16 +32,30 @@ struct ReactionModel {
   Eigen::Matrix<double, 6, 1> w0;              ///< wrench at qdd_a = 0
 
   /// Predicted wrench for arm accelerations qdd_a (n).
+  /// \param[in] qdd_a  arm joint accelerations (dim n, rad/s^2)
+  /// \return B qdd_a + w0 (N, N m), world frame, moment about the mount point O
   Wrench Predict(const Eigen::VectorXd& qdd_a) const;
 };
 
 /// The affine model at the state in `d` (scratch; requires ComputePosVel; qacc and the
 /// acceleration-stage fields of `d` are overwritten). `coupling` from ComputeBaseCoupling.
+/// \param[in] m  the model
+/// \param[in,out] d  scratch data after ComputePosVel (qacc and the acceleration stage are
+///                   overwritten)
+/// \param[in] arm  the model's arm index (n = arm.n())
+/// \param[in] coupling  the base coupling at the state (empty when mounted)
+/// \return B (6 x n) and w0 (dim 6), world frame, moment about O
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    const BaseCoupling& coupling);
 
 /// The wrench the sensors would measure at the state in `d` with generalized accelerations qacc
 /// (nv); requires ComputePosVel; overwrites qacc and the acceleration stage of `d`.
+/// \param[in] m  the model
+/// \param[in,out] d  scratch data after ComputePosVel (qacc and the acceleration stage are
+///                   overwritten)
+/// \param[in] arm  the model's arm index
+/// \param[in] qacc  generalized accelerations (dim model.nv)
+/// \return the mount sensors' reaction (N, N m), world frame, moment about O
 Wrench ReactionAt(const mjModel* m, mjData* d, const ArmIndex& arm, const Eigen::VectorXd& qacc);
 
 /// Compensated models (arm.h): the wrench that everything on the base (arm, devices, counter-arm,
@@ -61,10 +75,20 @@ struct BaseWrenchModel {
 
 /// The model at the state in `d` (scratch; requires ComputePosVel, with or without inertia;
 /// overwrites qacc and the acceleration stage of `d`).
+/// \param[in] m  the model (a compensated one, or any arm model)
+/// \param[in,out] d  scratch data after ComputePosVel
+/// \param[in] arm  the model's arm index
+/// \return B_arm (6 x arm.n()), B_aux (6 x arm.n_aux()), T (6 x arm.thrusters.size()) and w0,
+///         world frame, moment about O
 BaseWrenchModel ComputeBaseWrenchModel(const mjModel* m, mjData* d, const ArmIndex& arm);
 
 /// Force (N) and torque (N m) per unit ctrl of thruster `actuator` (a site actuator), world
 /// frame, applied at its site: R gear[0:3] and R gear[3:6], R the site's orientation.
+/// \param[in] m  the model
+/// \param[in] d  data after mj_kinematics (the site's orientation)
+/// \param[in] actuator  the actuator id of the thruster (a site actuator)
+/// \param[out] force  force per unit ctrl (N), world frame
+/// \param[out] torque  torque per unit ctrl (N m), world frame
 void ThrusterUnitWrench(const mjModel* m, const mjData* d, int actuator, Eigen::Vector3d* force,
                         Eigen::Vector3d* torque);
 

@@ -70,9 +70,12 @@ class KinematicRollout {
 
   /// Scratch data at the last evaluated point (positions, velocities, M and the end-effector
   /// computed), for laws that need more quantities there, e.g. the reaction model.
+  /// \return the rollout's scratch data (owned by it; valid for its lifetime)
   mjData* scratch() { return scratch_.get(); }
 
   /// Arm joint angles (n) out of a full qpos.
+  /// \param[in] qpos  positions (dim model.nq)
+  /// \return the arm joint angles (dim arm.n(), rad)
   Eigen::VectorXd ArmPositions(const Eigen::VectorXd& qpos) const;
 
  private:
@@ -97,6 +100,11 @@ void PlanToNextStep(const PlannerSetup& setup, KinematicRollout* rollout, const 
 /// tick (Run above), and it plans again from the state reached, until t_end. Returns the arm
 /// joint velocities at the ticks k sim_dt, k = 0..TicksUntil(0, t_end, sim_dt) (n x (ticks + 1),
 /// rad/s). `planner` must have been Reset with `setup`; its RunErrors propagate.
+/// \param[in,out] planner  the planner, Reset with `setup` (its Plan is called)
+/// \param[in] setup  the run's setup (initial state qpos0, qvel0; sim_dt)
+/// \param[in,out] rollout  a rollout made from `setup` (its scratch data is overwritten)
+/// \param[in] t_end  the end of the prediction (s)
+/// \return arm joint velocities (arm.n() x (ticks + 1), rad/s)
 Eigen::MatrixXd PredictArmVelocities(Planner& planner, const PlannerSetup& setup,
                                      KinematicRollout* rollout, double t_end);
 
@@ -104,10 +112,15 @@ Eigen::MatrixXd PredictArmVelocities(Planner& planner, const PlannerSetup& setup
 class KnotSeries {
  public:
   /// Empties the series: knots will start at t0 (s), spaced dt (s).
+  /// \param[in] t0  the first knot's time (s)
+  /// \param[in] dt  the knots' spacing (s)
   void Reset(double t0, double dt);
   /// Appends the next knot's value.
+  /// \param[in] value  the knot's value (the diagnostic's unit)
   void Push(double value) { values_.push_back(value); }
   /// Value of the knot at or before t (0 when empty).
+  /// \param[in] t  time (s)
+  /// \return the value (clamped to the first or last knot outside the series)
   double At(double t) const;
 
  private:
@@ -120,6 +133,12 @@ class KnotSeries {
 /// joints `pinned`. `choice` receives how it was chosen. InputErrors prefixed "<planner>: " when
 /// the task leaves no redundancy, a pinned joint is not free, given twice or of the wrong count,
 /// or A_n is singular.
+/// \param[in] setup  the run's setup (setup.locked, setup.arm)
+/// \param[in] A  the task matrix at the initial state (rows x n; m/rad or rad/rad)
+/// \param[in] pinned  1-based redundant joints (empty: BestPartition)
+/// \param[in] planner  the planner's name, for messages
+/// \param[out] choice  "automatic (best-conditioned A_n at the start)" or "set"
+/// \return the partition (0-based joint indices)
 Partition StartPartition(const PlannerSetup& setup, const Eigen::MatrixXd& A,
                          const std::vector<int>& pinned, const std::string& planner,
                          std::string* choice);
@@ -140,6 +159,10 @@ Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& A);
 double MinSingularValue(const Eigen::MatrixXd& A);
 
 /// Number of ticks of `dt` from t0 to reach t1 (at least 1).
+/// \param[in] t0  start time (s)
+/// \param[in] t1  end time (s)
+/// \param[in] dt  the tick (s), > 0
+/// \return ceil((t1 - t0) / dt) (within 1e-6 of a tick), at least 1
 int TicksUntil(double t0, double t1, double dt);
 
 }  // namespace basereact

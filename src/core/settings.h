@@ -31,28 +31,48 @@ class SettingsSource {
  public:
   virtual ~SettingsSource() = default;
   /// Prefix of messages, e.g. "scenarios/example1.toml: [planners.local]".
+  /// \return the prefix (valid for the source's lifetime)
   virtual const std::string& context() const = 0;
   /// Whether the table sets `key`.
+  /// \param[in] key  the key
+  /// \return true when the table sets it
   virtual bool Has(const std::string& key) const = 0;
   /// The number at `key`: an integer or a finite float (the setting's unit).
+  /// \param[in] key  a present key
+  /// \return its value
   virtual double Number(const std::string& key) = 0;
   /// The integer at `key`.
+  /// \param[in] key  a present key
+  /// \return its value
   virtual long Integer(const std::string& key) = 0;
   /// The boolean at `key`.
+  /// \param[in] key  a present key
+  /// \return its value
   virtual bool Bool(const std::string& key) = 0;
   /// The string at `key`.
+  /// \param[in] key  a present key
+  /// \return its value
   virtual std::string String(const std::string& key) = 0;
   /// The array of numbers at `key` (any length).
+  /// \param[in] key  a present key
+  /// \return its values, in order
   virtual std::vector<double> Numbers(const std::string& key) = 0;
   /// The array of integers at `key` (any length).
+  /// \param[in] key  a present key
+  /// \return its values, in order
   virtual std::vector<long> Integers(const std::string& key) = 0;
   /// The sub-table `key` (error when it is not a table); context "<context> <key>".
+  /// \param[in] key  a present key
+  /// \return a source over the sub-table, owned by the caller
   virtual std::unique_ptr<SettingsSource> Table(const std::string& key) = 0;
   /// Marks `key` as known without reading it.
+  /// \param[in] key  the key
   virtual void Accept(const std::string& key) = 0;
   /// Throws InputError listing the keys nothing read or accepted.
   virtual void Finish() const = 0;
   /// Throws InputError "<context>: key '<key>': <problem>".
+  /// \param[in] key  the offending key
+  /// \param[in] problem  what is wrong, e.g. "must be >= 0"
   [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;
 };
 
@@ -86,21 +106,35 @@ struct Range {
   bool hi_open = false;                                  ///< hi itself excluded
 
   /// Whether `v` lies in the interval.
+  /// \param[in] v  a value (the setting's unit)
+  /// \return true when v is inside (NaN never is)
   bool Contains(double v) const;
   /// "[0, 1]", "(-1, 10)", ">= 0", "> 0", "<= 5", "any".
+  /// \return the interval as text
   std::string Text() const;
 };
 /// [lo, infinity): `>= lo`.
+/// \param[in] lo  the lower end (included)
+/// \return the range
 inline Range AtLeast(double lo) {
   return {lo, std::numeric_limits<double>::infinity(), false, false};
 }
 /// (lo, infinity): `> lo`.
+/// \param[in] lo  the lower end (excluded)
+/// \return the range
 inline Range Above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
 /// [lo, hi].
+/// \param[in] lo  the lower end (included)
+/// \param[in] hi  the upper end (included)
+/// \return the range
 inline Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
 /// (lo, hi).
+/// \param[in] lo  the lower end (excluded)
+/// \param[in] hi  the upper end (excluded)
+/// \return the range
 inline Range Open(double lo, double hi) { return {lo, hi, true, true}; }
 /// Every number.
+/// \return the unbounded range
 inline Range Any() { return {}; }
 
 /// One row of a declaration, as listed and documented.
@@ -119,13 +153,18 @@ class SettingsSchema {
  public:
   virtual ~SettingsSchema() = default;
   /// The table's name, e.g. "pseudoinverse" ([planners.pseudoinverse]).
+  /// \return the name (valid for the schema's lifetime)
   virtual const std::string& name() const = 0;
   /// Every listed key, in declaration order, with the struct's defaults.
+  /// \return one row per listed key
   virtual std::vector<SettingInfo> Info() const = 0;
   /// Reads every declared key of `source`, checks ranges and rules, rejects unknown keys; the
   /// settings struct, in a std::any. Throws InputError naming the key and its range.
+  /// \param[in,out] source  the table (every key read or accepted, then Finish called)
+  /// \return the settings struct S, in a std::any
   virtual std::any Parse(SettingsSource& source) const = 0;
   /// Parse of an empty table.
+  /// \return the settings struct with its defaults, in a std::any
   std::any Defaults() const;
 };
 
@@ -135,6 +174,10 @@ using EnumNames = std::vector<std::pair<E, std::string>>;
 
 /// The name of `value` in `names` ("?" when absent).
 template <class E>
+/// \tparam E  the enum type
+/// \param[in] names  the values' names
+/// \param[in] value  a value
+/// \return its name
 std::string EnumName(const EnumNames<E>& names, E value) {
   for (const auto& [v, name] : names) {
     if (v == value) return name;
@@ -143,11 +186,21 @@ std::string EnumName(const EnumNames<E>& names, E value) {
 }
 
 /// Why `value` is outside `range` ("must be >= 0", "must be an integer in [2, 8]"), or "".
+/// \param[in] range  the allowed interval
+/// \param[in] value  the value (the setting's unit)
+/// \param[in] integer  whether the setting is an integer (the message says so)
+/// \return the problem, or "" when value is in range
 std::string RangeProblem(const Range& range, double value, bool integer);
 
 /// The settings table of one schema: markdown (docs/settings.md) or plain text (`list`).
+/// \param[in] schema  the declaration whose Info() is listed
+/// \param[in] markdown  a markdown table (true) or plain text (false)
+/// \return the table, one row per key
 std::string SettingsTable(const SettingsSchema& schema, bool markdown);
 /// The settings table of these rows: markdown (docs/settings.md) or plain text (`list`).
+/// \param[in] info  the rows
+/// \param[in] markdown  a markdown table (true) or plain text (false)
+/// \return the table, one row per entry of `info`
 std::string SettingsTable(const std::vector<SettingInfo>& info, bool markdown);
 
 /// A declaration for the settings struct S, built by chaining one call per key; modifiers
@@ -166,6 +219,7 @@ class SettingsDeclaration : public SettingsSchema {
   /// \param[in] range  allowed values (in `unit`)
   /// \param[in] unit  e.g. "1/s", "" when unitless
   /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& Number(const char* key, double S::*member, Range range, const char* unit,
                               const char* doc) {
     Add(
@@ -178,6 +232,12 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// An integer key, checked against `range` (parameters as in Number).
+  /// \param[in] key  the TOML key
+  /// \param[in] member  the struct's field
+  /// \param[in] range  allowed values (in `unit`; integers)
+  /// \param[in] unit  e.g. "ticks", "" when unitless
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& Integer(const char* key, int S::*member, Range range, const char* unit,
                                const char* doc) {
     Add(
@@ -194,6 +254,10 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// A boolean key (parameters as in Number).
+  /// \param[in] key  the TOML key
+  /// \param[in] member  the struct's field
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& Bool(const char* key, bool S::*member, const char* doc) {
     Add(
         key, "bool", "", doc,
@@ -204,6 +268,12 @@ class SettingsDeclaration : public SettingsSchema {
 
   /// A typed enum (E may be bool) written as one of `names`.
   template <class E>
+  /// \tparam E  the member's type
+  /// \param[in] key  the TOML key (a string value)
+  /// \param[in] member  the struct's field
+  /// \param[in] names  each value and its name
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& Enum(const char* key, E S::*member,
                             std::vector<std::pair<E, std::string>> names, const char* doc) {
     std::string choices = Quoted(names);
@@ -230,6 +300,11 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// A string among `choices` (kept as text, e.g. an NLopt algorithm name).
+  /// \param[in] key  the TOML key (a string value)
+  /// \param[in] member  the struct's field
+  /// \param[in] choices  the allowed strings
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& Choice(const char* key, std::string S::*member,
                               std::vector<std::string> choices, const char* doc) {
     std::string list;
@@ -252,6 +327,10 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// Any string; give its rule with Rule.
+  /// \param[in] key  the TOML key
+  /// \param[in] member  the struct's field
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& String(const char* key, std::string S::*member, const char* doc) {
     Add(
         key, "string", "", doc,
@@ -261,6 +340,11 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// An array of numbers (parameters as in Number).
+  /// \param[in] key  the TOML key
+  /// \param[in] member  the struct's field
+  /// \param[in] unit  the elements' unit, e.g. "m", "" when unitless
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& Numbers(const char* key, std::vector<double> S::*member, const char* unit,
                                const char* doc) {
     Add(
@@ -271,6 +355,10 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// An array of integers (parameters as in Number).
+  /// \param[in] key  the TOML key
+  /// \param[in] member  the struct's field
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& Integers(const char* key, std::vector<int> S::*member, const char* doc) {
     Add(
         key, "list of integers", "", doc,
@@ -288,6 +376,13 @@ class SettingsDeclaration : public SettingsSchema {
   /// A nested table parsed against the schema `schema_of` gives for the keys before it (null:
   /// no table allowed, `none` says why). The result lands in `member`, parsed from an empty
   /// table when the key is absent.
+  /// \param[in] key  the TOML key of the sub-table
+  /// \param[in] member  the struct's field, receiving the parsed settings
+  /// \param[in] schema_of  the sub-table's schema given the keys before it (null: none allowed)
+  /// \param[in] none  why no table is allowed, when schema_of gives null
+  /// \param[in] range  the text listed in the range column
+  /// \param[in] doc  one line for `list --settings` and docs/settings.md
+  /// \return *this, for chaining
   SettingsDeclaration& Table(const char* key, std::any S::*member,
                              std::function<const SettingsSchema*(const S&)> schema_of,
                              const char* none, const char* range, const char* doc) {
@@ -315,6 +410,10 @@ class SettingsDeclaration : public SettingsSchema {
 
   /// The keys of `inner`, stored in s.*member (settings shared by several strategies).
   template <class T>
+  /// \tparam T  the included settings struct
+  /// \param[in] member  the struct's field of type T
+  /// \param[in] inner  T's declaration (its entries are copied)
+  /// \return *this, for chaining
   SettingsDeclaration& Include(T S::*member, const SettingsDeclaration<T>& inner) {
     for (const auto& e : inner.entries_) {
       Entry wrapped;
@@ -338,6 +437,11 @@ class SettingsDeclaration : public SettingsSchema {
   /// A nested table `key` of keys declared by `inner`, parsed over the current value of s.*member
   /// (so a preset's values hold for the keys it does not set). Listed as "key.inner_key".
   template <class T>
+  /// \tparam T  the grouped settings struct
+  /// \param[in] key  the TOML key of the nested table
+  /// \param[in] member  the struct's field of type T
+  /// \param[in] inner  T's declaration (a static: it is referenced)
+  /// \return *this, for chaining
   SettingsDeclaration& Group(const char* key, T S::*member, const SettingsDeclaration<T>& inner) {
     const SettingsDeclaration<T>* in = &inner;  ///< declarations are static
     Add(
@@ -359,6 +463,8 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// The default shown in the docs when it is not the struct's (e.g. chosen from the model).
+  /// \param[in] text  the note shown as the default
+  /// \return *this, for chaining
   SettingsDeclaration& Default(const char* text) {
     last().default_note = text;
     return *this;
@@ -366,6 +472,9 @@ class SettingsDeclaration : public SettingsSchema {
 
   /// A rule checked after the key is read; `doc` is appended to its range. After a Group, the rule
   /// is the group table's (checked once the table is read), listed with its last key.
+  /// \param[in] check  the rule ("" when fine, else the problem)
+  /// \param[in] doc  its description, appended to the range column
+  /// \return *this, for chaining
   SettingsDeclaration& Rule(Check check, const char* doc) {
     Entry* target = &last();
     for (auto it = entries_.rbegin(); !target->read && it != entries_.rend(); ++it) {
@@ -377,6 +486,9 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// Replaces the key's range by one that depends on the keys before it, described by `doc`.
+  /// \param[in] range  the range given the keys before it
+  /// \param[in] doc  its description, replacing the range column
+  /// \return *this, for chaining
   SettingsDeclaration& DependentRange(std::function<Range(const S&)> range, const char* doc) {
     Entry& e = last();
     e.checks.erase(e.checks.begin());  ///< the static range is always the first check
@@ -387,12 +499,16 @@ class SettingsDeclaration : public SettingsSchema {
   }
 
   /// The table's name.
+  /// \return the name given to the constructor
   const std::string& name() const override { return name_; }
 
   /// Every listed key, with the defaults of S{}.
+  /// \return InfoAt(S{})
   std::vector<SettingInfo> Info() const override { return InfoAt(S{}); }
 
   /// Info with the defaults shown from `values` (e.g. a preset's).
+  /// \param[in] values  the settings whose values are shown as defaults
+  /// \return one row per listed key, in declaration order
   std::vector<SettingInfo> InfoAt(const S& values) const {
     std::vector<SettingInfo> out;
     for (const Entry& e : entries_) {
@@ -405,13 +521,20 @@ class SettingsDeclaration : public SettingsSchema {
     return out;
   }
 
+  /// \param[in,out] source  the table (every key read or accepted, then Finish called)
+  /// \return ParseTyped(source), in a std::any
   std::any Parse(SettingsSource& source) const override { return ParseTyped(source); }
 
   /// Parse, typed: the settings struct itself.
+  /// \param[in,out] source  the table (every key read or accepted, then Finish called)
+  /// \return the settings struct
   S ParseTyped(SettingsSource& source) const { return ParseOnto(source, S{}); }
 
   /// Parse over `initial` instead of the struct's defaults: absent keys keep its values (a
   /// preset's, or an enclosing table's).
+  /// \param[in,out] source  the table (every key read or accepted, then Finish called)
+  /// \param[in] initial  the values of absent keys
+  /// \return the settings struct
   S ParseOnto(SettingsSource& source, S initial) const {
     S s = std::move(initial);
     for (const Entry& e : entries_) {

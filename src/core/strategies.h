@@ -26,6 +26,8 @@ struct StrategySettings {
 };
 
 /// The strategy named `name`; throws InputError listing the known names otherwise.
+/// \param[in] name  the strategy's name, e.g. "pseudoinverse"
+/// \return its entry (valid for the process)
 const StrategySettings& FindStrategySettings(const std::string& name);
 
 }  // namespace basereact

@@ -30,22 +30,34 @@ inline constexpr double kMinTimeCycloidC = 0.36602540378443865;
 class CycloidProfile {
  public:
   /// Profile with total time `duration` (s) and shape parameter `c` in [0, 1).
+  /// \param[in] duration  total time T (s), > 0
+  /// \param[in] c  shape parameter, in [0, 1)
   CycloidProfile(double duration, double c);
 
   /// Minimum-time profile whose peak normalized acceleration is `peak_accel` (1/s^2).
+  /// \param[in] peak_accel  peak |s''| (1/s^2), > 0
+  /// \return the profile with c = kMinTimeCycloidC
   static CycloidProfile MinimumTime(double peak_accel);
 
   /// Profile of total time `duration` whose peak normalized acceleration equals `peak_accel`
   /// exactly. Of the two c that do so when both exist, takes the smaller (lower jerk). Throws
   /// std::invalid_argument when no c in [0, 1) reaches it (duration too short for the limit).
+  /// \param[in] duration  total time T (s), > 0
+  /// \param[in] peak_accel  peak |s''| (1/s^2), > 0
+  /// \return the profile
   static CycloidProfile WithDuration(double duration, double peak_accel);
 
+  /// \return T (s)
   double duration() const { return duration_; }  ///< total time T (s)
-  double c() const { return c_; }                ///< shape parameter in [0, 1)
-  double k() const { return k_; }                ///< time scale T / (2 pi) (s)
+  /// \return c, in [0, 1)
+  double c() const { return c_; }  ///< shape parameter in [0, 1)
+  /// \return k (s)
+  double k() const { return k_; }  ///< time scale T / (2 pi) (s)
 
   /// Cycloid parameter rho(t) in [0, 2 pi]; solves Kepler's equation t = k (rho - c sin rho).
   /// t is clamped to [0, T].
+  /// \param[in] t  time (s)
+  /// \return rho (rad), in [0, 2 pi]
   double Rho(double t) const;
 
   /// s, ds/dt, d2s/dt2, d3s/dt3 at time t; constant (1, 0, 0, 0) after T and (0, 0, 0, 0) before 0.
@@ -56,11 +68,15 @@ class CycloidProfile {
     double sddd;  ///< d3s/dt3 (1/s^3)
   };
   /// The sample at time t (s).
+  /// \param[in] t  time (s)
+  /// \return s (1), ds/dt (1/s), d2s/dt2 (1/s^2), d3s/dt3 (1/s^3)
   Sample Evaluate(double t) const;
 
   /// Closed forms: peak |s''| (at rho = acos c) and peak |s'''| (at rho = 0, 2 pi).
+  /// \return peak |s''| (1/s^2)
   double PeakAccel() const;
   /// Peak |s'''| (1/s^3), at rho = 0, 2 pi.
+  /// \return peak |s'''| (1/s^3)
   double PeakJerk() const;
 
  private:
@@ -99,25 +115,46 @@ class CartesianPath {
   /// without, the minimum-time profile; time_scaled: the minimum-time shape over the duration.
   /// Throws std::invalid_argument on inconsistent input (no motion and no duration, non-positive
   /// limits, duration too short, time_scaled without a duration).
+  /// \param[in] p0  start position of the end-effector (m, world frame)
+  /// \param[in] R0  start orientation (world from end-effector)
+  /// \param[in] p1  end position (m, world frame)
+  /// \param[in] R1  end orientation (world from end-effector)
+  /// \param[in] limits  the acceleration limits, duration and time scaling that set the profile
   CartesianPath(const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0, const Eigen::Vector3d& p1,
                 const Eigen::Matrix3d& R1, const Limits& limits);
 
   /// The desired pose at time t (s), world frame; held at the ends outside [0, duration].
+  /// \param[in] t  time (s), from the maneuver's start
+  /// \return position, velocity, acceleration, jerk (m, m/s, m/s^2, m/s^3), orientation (world
+  ///         from end-effector), angular velocity, acceleration and its derivative (rad/s, rad/s^2,
+  ///         rad/s^3), world frame
   PoseSample Evaluate(double t) const;
 
-  double duration() const { return profile_.duration(); }     ///< total time (s)
+  /// \return T (s)
+  double duration() const { return profile_.duration(); }  ///< total time (s)
+  /// \return the profile (valid for the path's lifetime)
   const CycloidProfile& profile() const { return profile_; }  ///< the shared profile s(t)
-  double distance() const { return distance_; }               ///< D (m)
-  double angle() const { return angle_; }                     ///< Theta (rad)
-  const Eigen::Vector3d& direction() const { return u_; }     ///< unit u (zero when D = 0)
-  const Eigen::Vector3d& axis() const { return axis_; }       ///< unit K (zero when Theta = 0)
+  /// \return D = |p1 - p0| (m)
+  double distance() const { return distance_; }  ///< D (m)
+  /// \return Theta, the rotation angle of R1 R0^T (rad), in [0, pi]
+  double angle() const { return angle_; }  ///< Theta (rad)
+  /// \return u = (p1 - p0) / D, world frame (zero when D = 0)
+  const Eigen::Vector3d& direction() const { return u_; }  ///< unit u (zero when D = 0)
+  /// \return K, world frame (zero when Theta = 0)
+  const Eigen::Vector3d& axis() const { return axis_; }  ///< unit K (zero when Theta = 0)
   /// Peak |p''| (m/s^2).
+  /// \return D PeakAccel() (m/s^2)
   double PeakLinearAccel() const { return distance_ * profile_.PeakAccel(); }
   /// Peak |w'| (rad/s^2).
+  /// \return Theta PeakAccel() (rad/s^2)
   double PeakAngularAccel() const { return angle_ * profile_.PeakAccel(); }
+  /// \return p0 (m, world frame)
   const Eigen::Vector3d& p0() const { return p0_; }  ///< start position (m, world)
+  /// \return p1 (m, world frame)
   const Eigen::Vector3d& p1() const { return p1_; }  ///< end position (m, world)
+  /// \return R0 (world from end-effector)
   const Eigen::Matrix3d& R0() const { return R0_; }  ///< start orientation (world from ee)
+  /// \return R1 (world from end-effector)
   const Eigen::Matrix3d& R1() const { return R1_; }  ///< end orientation (world from ee)
 
  private:
