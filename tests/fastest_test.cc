@@ -228,7 +228,8 @@ TEST(FastestCliTest, FindsACompliantDurationOnTheStation) {
     EXPECT_EQ(all_sites, p["compliant"].get<bool>()) << p.dump();
     if (p["duration_s"] == j["fastest_s"]) answer_seen = answer_seen || all_sites;
     // the logs kept: the answer's and the last non-compliant probe's
-    const bool kept = p["duration_s"] == j["fastest_s"] || p["duration_s"] == j["last_noncompliant_s"];
+    const bool kept =
+        p["duration_s"] == j["fastest_s"] || p["duration_s"] == j["last_noncompliant_s"];
     EXPECT_EQ(p["log_kept"].get<bool>(), kept) << p.dump();
     EXPECT_EQ(fs::exists(out / p["dir"].get<std::string>() / "log.csv"), kept) << p.dump();
   }

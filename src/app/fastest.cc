@@ -391,8 +391,9 @@ int FastestBench(const std::vector<const RunSpec*>& runs, const fs::path& out,
   const Clock::time_point start = Clock::now();
   ComplianceLimit::Parse(options.limit, options.site);  // bad input before anything runs
   const double bytes = EstimateSearchBytes(runs, options);
-  std::cout << fmt::format("bench --fastest: {} searches on {} jobs into {}; estimated disk {:.0f} MB\n",
-                           runs.size(), jobs, out.string(), bytes / 1e6);
+  std::cout << fmt::format(
+      "bench --fastest: {} searches on {} jobs into {}; estimated disk {:.0f} MB\n", runs.size(),
+      jobs, out.string(), bytes / 1e6);
   if (max_log_mb > 0 && bytes > max_log_mb * 1e6) {
     throw InputError(fmt::format(
         "bench --fastest: the searches would write about {:.0f} MB, more than --max-log-mb {:g}: "

@@ -53,7 +53,9 @@ int List() {
   }
   std::cout << "bases:\n"
             << "  mounted        base welded to the station; reaction = wrench on the station\n"
-            << "  floating       free-floating base (free joint); reaction = wrench on the base\n";
+            << "  floating       free-floating base (free joint); reaction = wrench on the base\n"
+            << "  station        the mounted arm on a simulated free station (optionally a rack);\n"
+            << "                 accelerations at its sites in µg (docs/microgravity.md)\n";
   return 0;
 }
 
