@@ -355,6 +355,10 @@ void WriteFastestMarkdown(const std::vector<FastestRow>& rows, const FastestOpti
       "`none`: no compliant duration up to the longest probe; `≤`: compliant at the shortest "
       "probe. The probes of each search: runs/<name>/fastest.json.\n",
       o.site.empty() ? "every site" : "site `" + o.site + "`", o.limit, o.tol);
+  if (!rows.empty() && !rows.front().run->overrides.empty()) {
+    md += "\nSettings of the first search (`--set`; a sweep's point adds its own): `" +
+          fmt::format("{}", fmt::join(rows.front().run->overrides, "`, `")) + "`.\n";
+  }
   for (const auto& [group, members] : groups) {
     md += "\n## " + group + "\n\n| strategy |";
     for (const std::string& s : scenarios) md += " " + s + " |";
