@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The study of docs/fastest.md: every strategy's fastest compliant duration on examples 1-6 on
+# the station base, hard-mounted and isolated rack, ideal and flight realism, then its tables.
+#   bash scripts/fastest-study.sh [OUT]      # OUT defaults to runs/fastest; ~70 min on 2 cores
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-runs/fastest}
+bin=${BASEREACT:-build/basereact}
+mkdir -p "$out"
+for realism in ideal flight; do
+  tol=0.05
+  [ "$realism" = flight ] && tol=0.1  # flight probes cost ~3x: a coarser bracket
+  for rack in hard isolated; do
+    dir="$out/$realism-$rack"
+    start=$(date +%s)
+    "$bin" bench --fastest --bases station --set "station.rack=\"$rack\"" \
+      --set "realism.preset=\"$realism\"" --tol "$tol" --jobs "${JOBS:-2}" --out "$dir" \
+      > "$dir.log" 2>&1 || true  # a search without an answer exits 1: a result, not a failure
+    echo "$realism $rack (tol $tol): $(( $(date +%s) - start )) s" | tee -a "$out/times.txt"
+  done
+done
+python3 scripts/fastest-report.py "$out/ideal-hard" "$out/ideal-isolated" \
+  "$out/flight-hard" "$out/flight-isolated" > "$out/tables.md"
+echo "tables: $out/tables.md"
