@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The study of docs/fastest.md: every strategy's fastest compliant duration on examples 1-6 on
 # the station base, hard-mounted and isolated rack, ideal and flight realism, then its tables.
-#   bash scripts/fastest-study.sh [OUT]      # OUT defaults to runs/fastest; ~70 min on 2 cores
+#   bash scripts/fastest-study.sh [OUT]      # OUT defaults to runs/fastest; ~1.5 h on 2 idle cores (estimate)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-runs/fastest}
@@ -9,7 +9,7 @@ bin=${BASEREACT:-build/basereact}
 mkdir -p "$out"
 for realism in ideal flight; do
   tol=0.05
-  [ "$realism" = flight ] && tol=0.1  # flight probes cost ~3x: a coarser bracket
+  [ "$realism" = flight ] && tol=0.1  # flight probes cost 1.4-2x: a coarser bracket
   for rack in hard isolated; do
     dir="$out/$realism-$rack"
     start=$(date +%s)
