@@ -42,11 +42,6 @@ std::vector<std::string> Overrides(const FastestArgs& args) {
   return o;
 }
 
-bool SetsKey(const std::vector<std::string>& sets, const std::string& key) {
-  return std::any_of(sets.begin(), sets.end(),
-                     [&](const std::string& s) { return s.rfind(key + "=", 0) == 0; });
-}
-
 // Bad input before anything runs: a base without accelerations, an unknown site.
 void CheckJudgeable(const Scenario& s, const ComplianceLimit& limit) {
   if (s.base != "station" && !s.station.estimate) {
@@ -67,14 +62,13 @@ void CheckJudgeable(const Scenario& s, const ComplianceLimit& limit) {
 // The overrides of a probe of duration t (s): the time-scaled path, the hold that fills the
 // requirement's interval, the decimated log.
 std::vector<std::string> ProbeOverrides(const FastestArgs& args, const Scenario& s, double t) {
-  std::vector<std::string> o = Overrides(args);
+  std::vector<std::string> o = {"planner=" + args.planner, "base=" + args.base};
+  if (!args.options.full_logs) o.push_back("sim.log_every=10");  // first: a --set of it wins
+  o.insert(o.end(), args.sets.begin(), args.sets.end());
   o.push_back("task.profile=\"time-scaled\"");
   o.push_back(fmt::format("task.duration={:.17g}", t));
   const double hold = std::max(s.hold, kVibratoryIntervalS - t + s.dt);
   o.push_back(fmt::format("sim.hold={:.17g}", hold));
-  if (!args.options.full_logs && !SetsKey(args.sets, "sim.log_every")) {
-    o.push_back("sim.log_every=10");
-  }
   return o;
 }
 
@@ -215,29 +209,16 @@ int Fastest(const FastestArgs& args) {
 
 namespace {
 
-std::vector<std::string> ChildCommandLine(const RunSpec& r, const fs::path& dir,
-                                          const FastestOptions& o) {
-  std::vector<std::string> argv = {fs::read_symlink("/proc/self/exe").string(),
-                                   "fastest",
-                                   r.file,
-                                   "--planner",
-                                   r.planner,
-                                   "--base",
-                                   r.base,
-                                   "--out",
-                                   dir.string(),
-                                   "--quiet",
-                                   "--limit",
-                                   o.limit,
-                                   "--tol",
-                                   fmt::format("{:.17g}", o.tol),
-                                   "--check",
-                                   std::to_string(o.checks)};
-  if (!o.site.empty()) argv.insert(argv.end(), {"--site", o.site});
-  if (o.full_logs) argv.push_back("--full-logs");
-  if (o.keep_logs) argv.push_back("--keep-logs");
-  for (const std::string& s : r.overrides) argv.insert(argv.end(), {"--set", s});
-  return argv;
+// `basereact fastest` for run r into dir, with the search's options.
+std::vector<std::string> SearchCommandLine(const RunSpec& r, const fs::path& dir,
+                                           const FastestOptions& o) {
+  std::vector<std::string> options = {"--limit", o.limit,
+                                      "--tol",   fmt::format("{:.17g}", o.tol),
+                                      "--check", std::to_string(o.checks)};
+  if (!o.site.empty()) options.insert(options.end(), {"--site", o.site});
+  if (o.full_logs) options.push_back("--full-logs");
+  if (o.keep_logs) options.push_back("--keep-logs");
+  return ChildCommandLine(r, "fastest", dir, options);
 }
 
 // One search's row of fastest.csv.
@@ -257,7 +238,7 @@ FastestRow ExecuteSearch(const RunSpec& r, const fs::path& out, const FastestOpt
   const fs::path dir = out / "runs" / r.name;
   fs::remove(dir / "fastest.json");
   const ProgramResult child =
-      RunProgram(ChildCommandLine(r, dir, o), 0, [] { return StopSignal() != 0; });
+      RunProgram(SearchCommandLine(r, dir, o), 0, [] { return StopSignal() != 0; });
   if (!fs::exists(dir / "fastest.json")) {
     row.status = child.exit_code == 2 ? "error" : child.cancelled ? "interrupted" : "crashed";
     row.reason = fmt::format("exit {}: {}", child.exit_code, LastLine(child.output));

@@ -52,11 +52,13 @@ ResultRow RowFromSummary(const RunSpec& r, const nlohmann::json& summary) {
   return row;
 }
 
-// The command line of run `r`: `basereact run FILE --planner P --base B --out DIR --quiet
-// --set ...`.
-std::vector<std::string> RunCommandLine(const RunSpec& r, const fs::path& dir, double max_log_mb) {
+}  // namespace
+
+std::vector<std::string> ChildCommandLine(const RunSpec& r, const std::string& command,
+                                          const fs::path& dir,
+                                          const std::vector<std::string>& options) {
   std::vector<std::string> argv = {fs::read_symlink("/proc/self/exe").string(),
-                                   "run",
+                                   command,
                                    r.file,
                                    "--planner",
                                    r.planner,
@@ -64,15 +66,16 @@ std::vector<std::string> RunCommandLine(const RunSpec& r, const fs::path& dir, d
                                    r.base,
                                    "--out",
                                    dir.string(),
-                                   "--quiet",
-                                   "--max-log-mb",
-                                   fmt::format("{}", max_log_mb)};
+                                   "--quiet"};
+  argv.insert(argv.end(), options.begin(), options.end());
   for (const std::string& o : r.overrides) {
     argv.push_back("--set");
     argv.push_back(o);
   }
   return argv;
 }
+
+namespace {
 
 // Executes one run as a child process and reads its summary into a row.
 ResultRow Execute(const RunSpec& r, const fs::path& out, const MatrixOptions& options) {
@@ -81,7 +84,8 @@ ResultRow Execute(const RunSpec& r, const fs::path& out, const MatrixOptions& op
   const fs::path dir = out / "runs" / r.name;
   fs::remove(dir / "summary.json");
   ProgramResult child = RunProgram(
-      RunCommandLine(r, dir, options.max_log_mb), timeout, [] { return StopSignal() != 0; },
+      ChildCommandLine(r, "run", dir, {"--max-log-mb", fmt::format("{}", options.max_log_mb)}),
+      timeout, [] { return StopSignal() != 0; },
       /*own_group=*/true);
   const bool finished = child.exit_code == 0 || child.exit_code == 1 ||
                         child.exit_code == InterruptedExitStatus(SIGINT) ||

@@ -38,6 +38,13 @@ struct RunSpec {
   std::vector<std::string> ScenarioOverrides() const;
 };
 
+// The command line of a child process for run `r`: `basereact COMMAND FILE --planner P --base B
+// --out DIR --quiet OPTIONS... --set O...` (its overrides), the program being this one
+// (/proc/self/exe), so that the child knows every planner this front end registered.
+std::vector<std::string> ChildCommandLine(const RunSpec& r, const std::string& command,
+                                          const std::filesystem::path& dir,
+                                          const std::vector<std::string>& options);
+
 // FNV-1a of `text`, 16 hex digits.
 std::string Fnv1a(const std::string& text);
 
