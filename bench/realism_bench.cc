@@ -64,6 +64,7 @@ void RegisterBenchmarks() {
       {"ideal", {}},
       {"flight", {flight}},
       {"flight_no_friction", {flight, "realism.arm_motor.friction=0"}},
+      {"flight_friction_once_per_step", {flight, "realism.friction_solve=\"once_per_step\""}},
       {"flight_ideal_motors",
        {flight, "realism.arm_motor={limit=0,time_constant_s=0,friction=0,damping=0}"}},
   };

@@ -216,6 +216,47 @@ TEST_F(RealismTest, ADelayOfKTicksShiftsTheSensedReactionByExactlyKTicks) {
   }
 }
 
+// friction_solve = once_per_step (core/runner.cc): the friction constraint of each step's first
+// stage held over the other three. On an arm planner's flight run it stays within 1% of MuJoCo's
+// every-stage solve in the integral of G (measured on examples 1 and 6, both bases, every arm
+// planner: 0.02-0.8%; docs/realism.md), and it does act: the runs differ.
+TEST_F(RealismTest, HeldFrictionFollowsTheEveryStageSolve) {
+  for (const char* base : {"mounted", "floating"}) {
+    const std::vector<std::string> flight = {"realism.preset=\"flight\"",
+                                             std::string("base=") + base};
+    std::vector<std::string> held = flight;
+    held.push_back("realism.friction_solve=\"once_per_step\"");
+    Outcome a = RunIt("example1", flight), b = RunIt("example1", held);
+    ASSERT_TRUE(a.result.ok && b.result.ok) << a.result.reason << " " << b.result.reason;
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    double ga = 0, gb = 0;
+    bool differs = false;
+    for (size_t i = 0; i < a.rows.size(); ++i) {
+      ga += a.rows[i].cost;
+      gb += b.rows[i].cost;
+      differs = differs || a.rows[i].q != b.rows[i].q;
+    }
+    EXPECT_TRUE(differs) << base;
+    EXPECT_NEAR(gb / ga, 1, 0.01) << base;
+  }
+}
+
+// Without friction in the truth model there is nothing to hold: the run is the every-stage one,
+// bit for bit (encoder noise keeps it a realism run).
+TEST_F(RealismTest, HeldFrictionWithoutFrictionChangesNothing) {
+  const std::vector<std::string> sets = {"realism.encoder.noise_rad=1e-6",
+                                         "realism.arm_motor.damping=0.5"};
+  std::vector<std::string> held = sets;
+  held.push_back("realism.friction_solve=\"once_per_step\"");
+  Outcome a = RunIt("example1", sets), b = RunIt("example1", held);
+  ASSERT_TRUE(a.result.ok && b.result.ok) << a.result.reason;
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (size_t i = 0; i < a.rows.size(); ++i) {
+    ASSERT_TRUE(a.rows[i].q == b.rows[i].q && SameWrench(a.rows[i].reaction, b.rows[i].reaction))
+        << "at t = " << a.rows[i].t;
+  }
+}
+
 TEST_F(RealismTest, ATorqueLimitClipsTheArmMotors) {
   const double limit = 4;
   Outcome free = RunIt("example1", {});

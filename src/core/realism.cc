@@ -153,6 +153,8 @@ const SettingsDeclaration<RealismSettings>& RealismSettings::Declaration() {
   using S = RealismSettings;
   static const EnumNames<ControlMode> kControlNames = {{ControlMode::kContinuous, "continuous"},
                                                        {ControlMode::kDigital, "digital"}};
+  static const EnumNames<FrictionSolve> kFrictionSolveNames = {
+      {FrictionSolve::kEveryStage, "every_stage"}, {FrictionSolve::kOncePerStep, "once_per_step"}};
   static const SettingsDeclaration<S> declaration =
       SettingsDeclaration<S>("realism")
           .Choice("preset", &S::preset, RealismPresetNames(),
@@ -171,6 +173,10 @@ const SettingsDeclaration<RealismSettings>& RealismSettings::Declaration() {
                            : std::string();
               },
               "1 unless control = \"digital\"")
+          .Enum("friction_solve", &S::friction_solve, kFrictionSolveNames,
+                "the joints' friction (frictionloss) in an RK4 step: every_stage: MuJoCo's "
+                "constraint at each of the four stages; once_per_step: solved at the first "
+                "stage, its force held over the others (docs/realism.md)")
           .Group("ft", &S::ft, ForceTorqueSensorSettings::Declaration())
           .Group("encoder", &S::encoder, EncoderSettings::Declaration())
           .Group("nav", &S::nav, NavigationSettings::Declaration())

@@ -112,11 +112,19 @@ enum class ControlMode {
   kDigital,     // sampled once per control tick from the sensors, held over the tick
 };
 
+// How the truth model's joint friction (MuJoCo's frictionloss constraint) enters an RK4 step.
+enum class FrictionSolve {
+  kEveryStage,   // MuJoCo's own: the friction constraint is solved at each of the four stages
+  kOncePerStep,  // solved at the step's first stage (the tick's forward pass) and its force held
+                 // over the other three, as the digital controller holds its command
+};
+
 struct RealismSettings {
   std::string preset = "ideal";  // "ideal" | "flight"
   int seed = 0;                  // one seed per run: every random draw of the run derives from it
   ControlMode control = ControlMode::kContinuous;
   int physics_substeps = 1;  // digital control: physics steps per control tick
+  FrictionSolve friction_solve = FrictionSolve::kEveryStage;
   ForceTorqueSensorSettings ft;
   EncoderSettings encoder;
   NavigationSettings nav;

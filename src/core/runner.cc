@@ -94,6 +94,21 @@ bool AllFinite(const mjtNum* x, int n) {
   return true;
 }
 
+// Whether the run holds the friction over the RK4 stages: realism asks for it, the truth model
+// integrates with RK4 and has joint or tendon friction (frictionloss) that is not disabled.
+bool HoldsFriction(const mjModel* m, const RealismSettings* realism) {
+  if (!realism || realism->friction_solve != FrictionSolve::kOncePerStep) return false;
+  if (m->opt.integrator != mjINT_RK4) return false;
+  if (m->opt.disableflags & (mjDSBL_FRICTIONLOSS | mjDSBL_CONSTRAINT)) return false;
+  for (int v = 0; v < m->nv; ++v) {
+    if (m->dof_frictionloss[v] > 0) return true;
+  }
+  for (int t = 0; t < m->ntendon; ++t) {
+    if (m->tendon_frictionloss[t] > 0) return true;
+  }
+  return false;
+}
+
 // Throws RunError describing what went wrong at time t, if anything did.
 void CheckState(const mjModel* m, const mjData* d, const ActiveControl& active, const char* when) {
   std::string where = std::string(" at t = ") + std::to_string(d->time) + " s (" + when + ")";
@@ -182,6 +197,7 @@ class RunLoop {
   void MeasureCompensated();
   void MeasureSaturation();
   void Integrate();
+  void RungeKuttaHeldFriction();
   void Calibrate();
   void FinishCosts();
 
@@ -198,6 +214,8 @@ class RunLoop {
   const ArmIndex& nominal_arm_;
   TrackingController controller_;
   std::unique_ptr<Hardware> hardware_;  // realism only
+  ModelPtr stage_model_;  // friction_solve = once_per_step: the truth without its frictionloss
+  std::vector<mjtNum> friction_rows_, held_friction_, applied_;  // its scratch (nefc, nv, nv)
   const std::vector<int> rows_;
   const bool has_orientation_;
   const bool has_acc_sensor_;
@@ -243,6 +261,10 @@ RunResult RunLoop::Execute() {
   Start();
   if (setup_.realism) {
     hardware_ = std::make_unique<Hardware>(m_, arm_, nominal_, nominal_arm_, *setup_.realism, dt_);
+  }
+  if (HoldsFriction(m_, setup_.realism)) {
+    stage_model_ = CopyModel(m_);
+    stage_model_->opt.disableflags |= mjDSBL_FRICTIONLOSS;
   }
   const bool digital = hardware_ && hardware_->digital();
   active_.data = digital ? nullptr : d_;  // digital: the command is held, no callback
@@ -532,7 +554,9 @@ void RunLoop::Integrate() {
   for (long i = 0; i < substeps_; ++i) {
     if (i > 0) Forward();  // digital control's substeps: the held command, the next state
     MujocoGuarded("integration", [&] {
-      if (m_->opt.integrator == mjINT_RK4) {
+      if (stage_model_) {
+        RungeKuttaHeldFriction();
+      } else if (m_->opt.integrator == mjINT_RK4) {
         mj_RungeKutta(m_, d_, 4);
       } else if (m_->opt.integrator == mjINT_EULER) {
         mj_Euler(m_, d_);
@@ -543,6 +567,28 @@ void RunLoop::Integrate() {
     ++result_.sim_steps;
     CheckState(m_, d_, active_, "step");
   }
+}
+
+// RK4 with the friction of the step's first stage held (friction_solve = once_per_step): the
+// frictionloss rows of the forward pass just made, as generalized forces J^T f, are added to
+// qfrc_applied, and the other three stages run on the model without frictionloss. The first
+// stage's acceleration is that forward pass's, friction included (mj_RungeKutta starts from
+// d->qacc).
+void RunLoop::RungeKuttaHeldFriction() {
+  const int nefc = d_->nefc, nv = m_->nv;
+  friction_rows_.assign(nefc, 0);
+  for (int i = 0; i < nefc; ++i) {
+    const int type = d_->efc_type[i];
+    if (type == mjCNSTR_FRICTION_DOF || type == mjCNSTR_FRICTION_TENDON) {
+      friction_rows_[i] = d_->efc_force[i];
+    }
+  }
+  held_friction_.assign(nv, 0);
+  if (nefc > 0) mj_mulJacTVec(m_, d_, held_friction_.data(), friction_rows_.data());
+  applied_.assign(d_->qfrc_applied, d_->qfrc_applied + nv);
+  mju_addTo(d_->qfrc_applied, held_friction_.data(), nv);
+  mj_RungeKutta(stage_model_.get(), d_, 4);
+  mju_copy(d_->qfrc_applied, applied_.data(), nv);
 }
 
 }  // namespace
