@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Planning cost as ratios to one bare mj_step, every planner on every example and base
+# (docs/planning-cost.md; issue 26): the default bench REPEATS times (3), one run at a time
+# (--jobs 1: the ratios are CPU-time ratios within each run, and one run at a time keeps the
+# cores' contention out of them), then the median of each run's ratios.
+#   bash bench/planning-cost.sh [OUT] [REPEATS] [bench options...]
+#   bash bench/planning-cost.sh /tmp/cost 3 example6 --planners rns,global
+# Prints plan_cost_steps_per_tick (planning per maneuver tick) and loop_cost_steps (the loop per
+# tick, planning excluded); the runs stay in OUT/1..REPEATS.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+out="${1:-runs/planning-cost}"
+repeats="${2:-3}"
+shift $(($# >= 2 ? 2 : $#))
+bin="${BASEREACT:-$here/build/basereact}"
+results=()
+for i in $(seq 1 "$repeats"); do
+  "$bin" bench --no-figures --jobs 1 --quiet --out "$out/$i" "$@" >/dev/null
+  results+=("$out/$i/results.csv")
+done
+echo "## plan_cost_steps_per_tick (median of $repeats, --jobs 1)"
+python3 "$here/scripts/planning-cost.py" "${results[@]}"
+echo
+echo "## loop_cost_steps (median of $repeats, --jobs 1)"
+python3 "$here/scripts/planning-cost.py" "${results[@]}" --column loop_cost_steps
