@@ -121,9 +121,32 @@ struct GlobalPlanner::Problem {
   // the basis functions' values (V) and first derivatives (D1) at the knots t_k = k d,
   // k = 0..ticks + 1 (the last one past T): column k, nb x (ticks + 2)
   Eigen::MatrixXd V, D1;
+  // per variable: the first knot whose law it changes (its basis function's value or derivative
+  // non-zero at k or k + 1); the rollout before that knot does not depend on it
+  std::vector<int> first_knot;
   Eigen::VectorXd qd_r0;  // measured initial redundant velocities
   Eigen::VectorXd qpos0, qvel0;
 };
+
+namespace {
+
+// The first knot k whose law variable v changes: its coefficient's basis function (or the
+// function's derivative) non-zero at knot k or k + 1 (the law at knot k reads both); 0 when it
+// is non-zero nowhere (no reuse).
+template <typename P>
+int FirstKnot(const P& pb, int v) {
+  const int redundant_vars = pb.nr * pb.per_joint;
+  const int c =
+      v < redundant_vars ? pb.first + v % pb.per_joint : 3 + (v - redundant_vars) % pb.per_row;
+  for (int k = 0; k <= pb.ticks; ++k) {
+    if (pb.V(c, k) != 0 || pb.V(c, k + 1) != 0 || pb.D1(c, k) != 0 || pb.D1(c, k + 1) != 0) {
+      return k;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
 
 GlobalPlanner::GlobalPlanner(GlobalSettings settings, std::unique_ptr<Planner> warm)
     : settings_(std::move(settings)), warm_(std::move(warm)) {}
@@ -194,29 +217,59 @@ Eigen::VectorXd GlobalPlanner::SplineAccelerations(
   return Accelerations(point, *qdd_r, xdd);
 }
 
-double GlobalPlanner::Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals) {
-  // the shared reaction objective with the spline law at every coarse knot (the splines'
-  // velocity at the next knot reached from the current velocity; the offset reference)
+optim::TickLaw GlobalPlanner::SplineLaw(const Eigen::MatrixXd& Cr,
+                                        const Eigen::MatrixXd& Cd) const {
+  // the splines' velocity at the next knot reached from the current velocity; the offset
+  // reference
+  const Problem& pb = *problem_;
+  return [this, &pb, &Cr, &Cd](const RolloutPoint& p, int k, optim::TickMotion* motion) {
+    motion->qdd_a = SplineAccelerations(p, Cr, Cd, pb.V.col(k), pb.D1.col(k), pb.D1.col(k + 1),
+                                        pb.V.col(k + 1), pb.d, &motion->qdd_r, &motion->offset);
+  };
+}
+
+double GlobalPlanner::Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals, bool record) {
+  // the shared reaction objective with the spline law at every coarse knot; recorded for the
+  // Jacobian at x
   ++evals_;
   const Problem& pb = *problem_;
   Eigen::MatrixXd Cr, Cd;
   Unpack(x, &Cr, &Cd);
-  auto law = [&](const RolloutPoint& p, int k, optim::TickMotion* motion) {
-    motion->qdd_a = SplineAccelerations(p, Cr, Cd, pb.V.col(k), pb.D1.col(k), pb.D1.col(k + 1),
-                                        pb.V.col(k + 1), pb.d, &motion->qdd_r, &motion->offset);
-  };
-  return objective_->Evaluate(pb.grid, pb.qpos0, pb.qvel0, law, residuals);
+  record = record && residuals;
+  if (record) checkpoint_x_.resize(0);
+  double f = objective_->Evaluate(pb.grid, pb.qpos0, pb.qvel0, SplineLaw(Cr, Cd), residuals,
+                                  nullptr, record ? &checkpoints_ : nullptr);
+  if (record && !optim::Failed(f)) checkpoint_x_ = x;
+  return f;
+}
+
+double GlobalPlanner::CostFrom(const Eigen::VectorXd& x, int from, Eigen::VectorXd* residuals) {
+  ++evals_;
+  const Problem& pb = *problem_;
+  Eigen::MatrixXd Cr, Cd;
+  Unpack(x, &Cr, &Cd);
+  return objective_->EvaluateFrom(pb.grid, checkpoints_, from, SplineLaw(Cr, Cd), residuals);
 }
 
 Eigen::MatrixXd GlobalPlanner::Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r,
-                                        int active) {
-  // forward differences along the first `active` variables, step relative to max(1, |x_i|)
+                                        int active, bool reuse) {
+  // forward differences along the first `active` variables, step relative to max(1, |x_i|);
+  // when x's rollout is recorded, each perturbed one continues from it at the first knot its
+  // variable reaches
   optim::FiniteDifference fd;
   fd.step = settings_.fd_step;
-  optim::ResidualFunction f = [this](const Eigen::VectorXd& xs, Eigen::VectorXd* rs) {
-    return Cost(xs, rs);
+  const bool recorded = reuse && checkpoint_x_.size() == x.size() && checkpoint_x_ == x;
+  optim::ColumnResidualFunction f = [this, recorded](const Eigen::VectorXd& xs, int i,
+                                                     Eigen::VectorXd* rs) {
+    return recorded ? CostFrom(xs, problem_->first_knot[i], rs) : Cost(xs, rs, false);
   };
-  return optim::ForwardDifferenceJacobian(f, x, r, fd, active);
+  return optim::ForwardDifferenceJacobianByColumn(f, x, r, fd, active);
+}
+
+Eigen::MatrixXd GlobalPlanner::ResidualJacobian(const Eigen::VectorXd& x, bool reuse) {
+  Eigen::VectorXd r;
+  if (optim::Failed(Cost(x, &r))) return Eigen::MatrixXd();
+  return Jacobian(x, r, problem_->n, reuse);
 }
 
 // ---- search ---------------------------------------------------------------------------------
@@ -362,6 +415,9 @@ void GlobalPlanner::MakeProblem(const PlannerState& state) {
     pb.V.col(k) = pb.spline.Basis(k * pb.d);
     pb.D1.col(k) = pb.spline.Basis(k * pb.d, 1);
   }
+  pb.first_knot.assign(pb.n, 0);
+  for (int v = 0; v < pb.n; ++v) pb.first_knot[v] = FirstKnot(pb, v);
+  checkpoint_x_.resize(0);
   pb.qpos0 = state.qpos;
   pb.qvel0 = state.qvel;
   pb.qd_r0.resize(pb.nr);
@@ -380,6 +436,9 @@ double GlobalPlanner::ChooseStart(Eigen::VectorXd* r) {
   result_.warm_cost = std::numeric_limits<double>::quiet_NaN();
   if (!warm_) return result_.start_cost;
   double t = optim::SteadySeconds();
+  // rest's record, kept for the Jacobian there unless the fit wins
+  optim::RolloutCheckpoints rest_record = checkpoints_;
+  Eigen::VectorXd rest_x = checkpoint_x_;
   try {
     Eigen::VectorXd fit = WarmStart();
     result_.warm_cost = Cost(fit, &r_fit);
@@ -391,6 +450,10 @@ double GlobalPlanner::ChooseStart(Eigen::VectorXd* r) {
     }
   } catch (const RunError& e) {  // its InputErrors are bad input, as for the planner itself
     result_.warm_failure = e.what();
+  }
+  if (result_.start == "rest") {
+    checkpoints_ = std::move(rest_record);
+    checkpoint_x_ = std::move(rest_x);
   }
   result_.warm_s = optim::SteadySeconds() - t;
   return result_.start_cost;

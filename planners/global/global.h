@@ -161,6 +161,12 @@ class GlobalPlanner : public Planner {
   // throws.
   double Objective(const double* y, double* grad);
 
+  // After the first Plan: the forward-difference residual Jacobian (residuals x variables) at
+  // the variables x (dim variables), as the search computes it: with `reuse` each perturbed
+  // rollout continues from x's own rollout at the first knot its variable's basis function
+  // reaches, else every one rolls out from t = 0. The two are bit-identical. For tests.
+  Eigen::MatrixXd ResidualJacobian(const Eigen::VectorXd& x, bool reuse);
+
  private:
   // The discretized problem: coarse knots, basis values there, the fixed coefficients.
   struct Problem;
@@ -184,12 +190,21 @@ class GlobalPlanner : public Planner {
   // Arm accelerations at `point` with the redundant ones set, the rest solving `xdd`.
   Eigen::VectorXd Accelerations(const RolloutPoint& point, const Eigen::VectorXd& qdd_r,
                                 const Eigen::VectorXd& xdd) const;
-  // J at x (the rollout); fills the residuals when given; a large finite penalty when the
-  // rollout leaves the path or goes non-finite. Never throws.
-  double Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals);
+  // J at x (the rollout); fills the residuals when given and then, with `record`, records the
+  // rollout's knots (checkpoints_, for the Jacobian at x); a large finite penalty when the rollout
+  // leaves the path or goes non-finite. Never throws.
+  double Cost(const Eigen::VectorXd& x, Eigen::VectorXd* residuals, bool record = true);
+  // The law of the splines Cr, Cd at the coarse knots (referenced: they must outlive it).
+  optim::TickLaw SplineLaw(const Eigen::MatrixXd& Cr, const Eigen::MatrixXd& Cd) const;
+  // J at x, which differs from the recorded point only in variables whose basis functions are
+  // zero at the knots before `from`: the recorded rollout continued from knot `from`.
+  // `residuals` holds the recorded residuals on entry.
+  double CostFrom(const Eigen::VectorXd& x, int from, Eigen::VectorXd* residuals);
   // Forward-difference residual Jacobian (r.size() x active) along the first `active` variables
-  // at x (residuals r there).
-  Eigen::MatrixXd Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r, int active);
+  // at x (residuals r there); with `reuse` the perturbed rollouts continue from x's recorded one
+  // when it is recorded (bit-identical either way).
+  Eigen::MatrixXd Jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r, int active,
+                           bool reuse = true);
   // Variables fitted to the warm-start planner's predicted motion (throws on its failure).
   Eigen::VectorXd WarmStart();
   // The variables' scales for a search from a point with residual Jacobian J (scale_).
@@ -219,6 +234,8 @@ class GlobalPlanner : public Planner {
   std::string partition_choice_;
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<optim::ReactionObjective> objective_;
+  optim::RolloutCheckpoints checkpoints_;  // the last evaluation with residuals, at its knots
+  Eigen::VectorXd checkpoint_x_;           // ... its variables (empty: none recorded)
   bool solved_ = false;
   Result result_;
 

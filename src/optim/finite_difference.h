@@ -16,6 +16,12 @@ namespace optim {
 // evaluated (r then carries no information). Never throws.
 using ResidualFunction = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd* r)>;
 
+// The same, told which variable i the point xs differs in from the base point x: *r holds the
+// residuals at x on entry, so that f may reuse x's evaluation (e.g. the part of a rollout that
+// x_i does not reach). Never throws.
+using ColumnResidualFunction =
+    std::function<double(const Eigen::VectorXd& xs, int i, Eigen::VectorXd* r)>;
+
 // Forward-difference step h_i = step max(1, |x_i|), taken backward when x_i + h_i would pass
 // `upper`.
 struct FiniteDifference {
@@ -32,6 +38,13 @@ struct FiniteDifference {
 Eigen::MatrixXd ForwardDifferenceJacobian(const ResidualFunction& f, const Eigen::VectorXd& x,
                                           const Eigen::VectorXd& r, const FiniteDifference& fd,
                                           int cols = -1);
+
+// The same with f told the column (ColumnResidualFunction): bit-identical to the above when f
+// returns what the plain function would.
+Eigen::MatrixXd ForwardDifferenceJacobianByColumn(const ColumnResidualFunction& f,
+                                                  const Eigen::VectorXd& x,
+                                                  const Eigen::VectorXd& r,
+                                                  const FiniteDifference& fd, int cols = -1);
 
 }  // namespace optim
 }  // namespace basereact

@@ -63,14 +63,44 @@ bool ReactionObjective::AddTick(const RolloutPoint& p, int k, double weight, dou
 
 double ReactionObjective::Evaluate(const RolloutGrid& grid, const Eigen::VectorXd& qpos0,
                                    const Eigen::VectorXd& qvel0, const TickLaw& law,
-                                   Eigen::VectorXd* residuals, double* g_integral) {
+                                   Eigen::VectorXd* residuals, double* g_integral,
+                                   RolloutCheckpoints* record) {
   if (residuals) residuals->setZero(ResidualSize(grid));
   cost_ = 0;
   g_ = 0;
-  int k = 0;
+  if (record) {
+    record->qpos.resize(qpos0.size(), grid.ticks + 1);
+    record->qvel.resize(qvel0.size(), grid.ticks + 1);
+    record->cost.resize(grid.ticks + 1);
+    record->g.resize(grid.ticks + 1);
+  }
+  return RollOut(grid, 0, qpos0, qvel0, law, residuals, g_integral, record);
+}
+
+double ReactionObjective::EvaluateFrom(const RolloutGrid& grid, const RolloutCheckpoints& recorded,
+                                       int from, const TickLaw& law, Eigen::VectorXd* residuals,
+                                       double* g_integral) {
+  cost_ = recorded.cost(from);
+  g_ = recorded.g(from);
+  return RollOut(grid, from, recorded.qpos.col(from), recorded.qvel.col(from), law, residuals,
+                 g_integral, nullptr);
+}
+
+double ReactionObjective::RollOut(const RolloutGrid& grid, int from, Eigen::VectorXd qpos,
+                                  Eigen::VectorXd qvel, const TickLaw& law,
+                                  Eigen::VectorXd* residuals, double* g_integral,
+                                  RolloutCheckpoints* record) {
+  int k = from;
   TickMotion motion;
-  // one tick: the law, its terms (half weight at both ends of the grid)
+  // one tick: the law, its terms (half weight at both ends of the grid); the state before it
+  // (Run's qpos, qvel while the law runs) recorded
   auto tick = [&](const RolloutPoint& p) {
+    if (record) {
+      record->qpos.col(k) = qpos;
+      record->qvel.col(k) = qvel;
+      record->cost(k) = cost_;
+      record->g(k) = g_;
+    }
     law(p, k, &motion);
     if (!AddTick(p, k, k == 0 || k == grid.ticks ? 0.5 : 1.0, grid.dt, motion, residuals))
       throw CandidateFailed{};
@@ -79,8 +109,15 @@ double ReactionObjective::Evaluate(const RolloutGrid& grid, const Eigen::VectorX
   };
   double cost = kFailedEvaluation, g = 0;
   try {
-    Eigen::VectorXd qpos = qpos0, qvel = qvel0;
-    rollout_->Run(grid.t0, grid.ticks, tick, &qpos, &qvel, nullptr, grid.dt);
+    if (from == 0) {
+      rollout_->Run(grid.t0, grid.ticks, tick, &qpos, &qvel, nullptr, grid.dt);
+    } else {
+      // one tick per Run, at the time Run itself computes for tick j (t0 + j dt, bit for bit)
+      const AccelerationLaw step = tick;
+      for (int j = from; j < grid.ticks; ++j) {
+        rollout_->Run(grid.t0 + j * grid.dt, 1, step, &qpos, &qvel, nullptr, grid.dt);
+      }
+    }
     tick(rollout_->Evaluate(grid.t_end, qpos, qvel, grid.dt));
     cost = Clamped(cost_ * grid.dt);
     g = g_ * grid.dt;

@@ -45,6 +45,13 @@ struct TickMotion {
 // The law at tick k (point p, k = 0..ticks; k = ticks is the end knot).
 using TickLaw = std::function<void(const RolloutPoint& p, int k, TickMotion* motion)>;
 
+// One evaluation's state at every knot k = 0..ticks, recorded so that an evaluation whose law
+// equals it before knot k can continue from there (EvaluateFrom) instead of rolling out again.
+struct RolloutCheckpoints {
+  Eigen::MatrixXd qpos, qvel;  // column k: the rollout state at knot k (nq, nv x ticks + 1)
+  Eigen::VectorXd cost, g;     // the sums of the J and G terms of the knots before k (ticks + 1)
+};
+
 class ReactionObjective {
  public:
   // \param[in] setup the planner's setup (kept by reference: weights, model, arm, task).
@@ -60,8 +67,18 @@ class ReactionObjective {
 
   // J for the motion `law` from (qpos, qvel) at grid.t0 (N^2 s); `residuals` (when not null)
   // receives r, `g_integral` (when not null) the integral of G alone. Never throws.
+  // With `record` (not null) it receives the evaluation's state at every knot.
   double Evaluate(const RolloutGrid& grid, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
-                  const TickLaw& law, Eigen::VectorXd* residuals, double* g_integral = nullptr);
+                  const TickLaw& law, Eigen::VectorXd* residuals, double* g_integral = nullptr,
+                  RolloutCheckpoints* record = nullptr);
+
+  // J as Evaluate gives it for a law that equals the recorded evaluation's before knot `from`
+  // (0..grid.ticks): the rollout continues from the recorded state there, on the same knot times,
+  // so the result is bit-identical to a whole evaluation of `law`, for the ticks - from + 1 knots'
+  // work. `residuals` (when not null) must hold the recorded evaluation's residuals on entry
+  // (size ResidualSize(grid)); the rows of the knots from `from` on are overwritten. Never throws.
+  double EvaluateFrom(const RolloutGrid& grid, const RolloutCheckpoints& recorded, int from,
+                      const TickLaw& law, Eigen::VectorXd* residuals, double* g_integral = nullptr);
 
   // G (N^2) at the rollout's last evaluated point (its scratch data) for arm accelerations
   // qdd_a (n) with the base coupling of `point`.
@@ -71,6 +88,11 @@ class ReactionObjective {
   // Adds tick k's terms (trapezoid weight `weight`); false when the candidate failed.
   bool AddTick(const RolloutPoint& p, int k, double weight, double dt, const TickMotion& motion,
                Eigen::VectorXd* residuals);
+  // The rollout from knot `from` at state (qpos, qvel) with the sums cost_, g_ of the knots
+  // before it set; records the knots in `record` when not null. J, or kFailedEvaluation.
+  double RollOut(const RolloutGrid& grid, int from, Eigen::VectorXd qpos, Eigen::VectorXd qvel,
+                 const TickLaw& law, Eigen::VectorXd* residuals, double* g_integral,
+                 RolloutCheckpoints* record);
 
   const PlannerSetup& setup_;
   KinematicRollout* rollout_;
