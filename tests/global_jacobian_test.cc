@@ -65,7 +65,7 @@ TEST_P(GlobalJacobianTest, PrefixReuseIsBitIdentical) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Examples, GlobalJacobianTest,
+    GlobalJacobian, GlobalJacobianTest,
     ::testing::Values(
         JacobianCase{"example1", "mounted", ""}, JacobianCase{"example1", "floating", ""},
         JacobianCase{"example1", "mounted", "planners.global.mode=\"free_path\""},

@@ -287,19 +287,26 @@ double GlobalPlanner::Objective(const double* y_data, double* grad) {
   Eigen::VectorXd x = x0_;
   x.head(n) += y.cwiseQuotient(scale_);
   double f = 0;
-  Eigen::VectorXd gx;
+  Eigen::VectorXd gx, r;
   if (y.isZero(0) && start_gradient_.size() == n) {
     // the start: its cost and gradient are known (NLopt always begins there)
     f = start_cost_;
     gx = start_gradient_;
   } else {
-    Eigen::VectorXd r;
     f = Cost(x, grad ? &r : nullptr);
     if (grad && !optim::Failed(f)) gx = 2 * Jacobian(x, r, n).transpose() * r;
   }
   if (f < best_cost_) {
     best_cost_ = f;
     best_y_ = x.head(n) - x0_.head(n);
+    // its evaluation, to serve it again (RunStages, Solve) when the solution is this point
+    best_x_.resize(0);
+    if (r.size() > 0 && gx.size() == n) {
+      best_x_ = x;
+      best_r_ = std::move(r);
+      best_gradient_ = gx;
+      best_record_ = checkpoints_;  // x's (the Jacobian's rollouts do not record)
+    }
   }
   ++iterations_;
   double gradient_norm = std::numeric_limits<double>::quiet_NaN();
@@ -363,6 +370,7 @@ int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::Matri
   ScaleVariables(J);
   best_cost_ = f;
   best_y_ = Eigen::VectorXd::Zero(active);
+  best_x_.resize(0);
   start_cost_ = f;
   start_gradient_ = 2 * J.transpose() * r;
   optim::NloptSolver solver(settings_.algorithm, active);
@@ -459,6 +467,17 @@ double GlobalPlanner::ChooseStart(Eigen::VectorXd* r) {
   return result_.start_cost;
 }
 
+bool GlobalPlanner::Recall(const Eigen::VectorXd& x, Eigen::VectorXd* r) {
+  // the search's best point, bit for bit (x0_ + (x - x0_) need not be x): served from memory,
+  // counted as an evaluation as before
+  if (best_x_.size() != x.size() || best_x_ != x) return false;
+  ++evals_;
+  *r = best_r_;
+  checkpoints_ = best_record_;
+  checkpoint_x_ = x;
+  return true;
+}
+
 int GlobalPlanner::RunStages(Eigen::VectorXd* x, double* f, Eigen::VectorXd* r, Eigen::MatrixXd J) {
   // free path: the redundant motion alone first, then everything from there (the path-specified
   // optimum is a point of the free-path problem, so the second stage can only improve on it)
@@ -475,7 +494,7 @@ int GlobalPlanner::RunStages(Eigen::VectorXd* x, double* f, Eigen::VectorXd* r, 
     status = Search(*x, *f, J.leftCols(stages[s]), *r);
     *x = x0_;
     x->head(stages[s]) += best_y_;  // best_y_ holds x - x0 (unscaled)
-    *f = Cost(*x, r);
+    *f = Recall(*x, r) ? best_cost_ : Cost(*x, r);
   }
   return status;
 }
@@ -504,8 +523,14 @@ void GlobalPlanner::Solve(const PlannerState& state) {
   Eigen::VectorXd x = x0_;
   result_.status = RunStages(&x, &f, &r, J);
   result_.cost = f;
-  result_.gradient_norm =
-      n > 0 && !optim::Failed(f) ? (2 * Jacobian(x, r, n).transpose() * r).norm() : 0;
+  if (n > 0 && !optim::Failed(f) && best_x_.size() == n && best_x_ == x &&
+      best_gradient_.size() == n) {
+    evals_ += n;  // its Jacobian's columns, evaluated in the search
+    result_.gradient_norm = best_gradient_.norm();
+  } else {
+    result_.gradient_norm =
+        n > 0 && !optim::Failed(f) ? (2 * Jacobian(x, r, n).transpose() * r).norm() : 0;
+  }
   result_.evals = evals_;
   result_.iterations = iterations_;
   observer_.Report(iterations_ + 1, evals_, result_.cost, result_.gradient_norm);

@@ -54,8 +54,8 @@
 // and rest (all variables zero, which is `unoptimized` in mode "path") starts. NLopt
 // (optim::NloptSolver) then minimizes J over the coefficients (default LD_LBFGS; any algorithm
 // of optim/nlopt_solver.h by name) with the gradient dJ/dx = 2 J_r^T r from the forward-
-// difference residual Jacobian J_r (optim::ForwardDifferenceJacobian, n + 1 rollouts; the step
-// fd_step max(1, |x_i|)), which drops the O(h) term of the cost's own curvature that
+// difference residual Jacobian J_r (optim::ForwardDifferenceJacobianByColumn, n + 1 rollouts;
+// the step fd_step max(1, |x_i|)), which drops the O(h) term of the cost's own curvature that
 // differencing J would carry (that of the residuals, O(h) r . r'', remains). With `scaling`
 // (default) NLopt sees y_i = s_i (x_i - x0_i), s_i = |column i of J_r| at the stage's start (the
 // square root of the Gauss-Newton Hessian's diagonal), so that a unit step in any y_i changes J
@@ -69,7 +69,18 @@
 // Stops at max_evals rollouts in all (counted here, penalized candidates included), at NLopt's
 // ftol_rel / xtol_rel, or at a stop request (SIGINT / SIGTERM); every outcome is a diagnostic
 // (converged = NLopt's tolerance reached), and the best point evaluated is used. The gradient
-// there is computed once more and reported (gradient_norm, |dJ/dx|).
+// there is computed once more and reported (gradient_norm, |dJ/dx|), or, when the solution is
+// the best point the search evaluated with its gradient (bit for bit), taken from there.
+//
+// No repeated work (docs/planning-cost.md, "global's search"). A coefficient's basis function is
+// zero before its first knot k_i, so the law, and the rollout, of a point perturbed in x_i equal
+// the base point's before k_i: every evaluation with residuals records its state at each knot
+// (optim::RolloutCheckpoints), and each column of the Jacobian continues from the record at k_i
+// (ReactionObjective::EvaluateFrom, on the same knot times), the residuals before k_i the base
+// point's. The same arithmetic on the same inputs: the Jacobian, the search and every output are
+// bit-identical to rolling every column out from t = 0 (tests/global_jacobian_test.cc), for
+// about 70 % of its rollouts' ticks (S = 8). evals counts evaluations as before, a column
+// or the best point served from memory included, so the budget max_evals is unchanged.
 //
 // Convergence (optim::IterationObserver): one PlannerIteration per NLopt objective call
 // (line-search trial points included; best_cost is the monotone curve; the start is iteration 0,
@@ -219,6 +230,9 @@ class GlobalPlanner : public Planner {
   // The start (x0_: the better of the warm-start fit and rest); returns its cost, its residuals
   // in r. Fills result_'s start fields.
   double ChooseStart(Eigen::VectorXd* r);
+  // Whether x is the search's best point with its evaluation known: then r receives its
+  // residuals (best_cost_ its cost), its record is restored and one evaluation is counted.
+  bool Recall(const Eigen::VectorXd& x, Eigen::VectorXd* r);
   // The search stages from x (cost f, residuals r, Jacobian J there): one in mode "path", two in
   // "free_path". x, f, r receive the solution; returns the last stage's NLopt result code.
   int RunStages(Eigen::VectorXd* x, double* f, Eigen::VectorXd* r, Eigen::MatrixXd J);
@@ -251,6 +265,10 @@ class GlobalPlanner : public Planner {
   Eigen::VectorXd scale_;           // their scales
   Eigen::VectorXd best_y_;
   double best_cost_ = 0;
+  // the best point's evaluation (with a gradient) in the search in progress: x, residuals,
+  // dJ/dx (active), its rollout's knots; best_x_ empty when not known
+  Eigen::VectorXd best_x_, best_r_, best_gradient_;
+  optim::RolloutCheckpoints best_record_;
   long evals_ = 0;
   int iterations_ = 0;
   optim::IterationObserver observer_;
