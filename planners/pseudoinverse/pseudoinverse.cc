@@ -20,6 +20,7 @@ const SettingsDeclaration<PseudoinverseSettings>& PseudoinverseSettings::Declara
 void PseudoinversePlanner::Reset(const PlannerSetup& setup) {
   setup_ = setup;
   rollout_ = std::make_unique<KinematicRollout>(setup_);
+  sigma_tracker_.Reset();
   free_ = FreeJoints(setup_);
   if (free_.size() < TaskRows(setup_.task).size()) {
     throw InputError("pseudoinverse: fewer free joints than task coordinates");
@@ -46,9 +47,9 @@ Eigen::VectorXd MinimumNormAcceleration(const RolloutPoint& point, const std::ve
 }
 
 Eigen::VectorXd PseudoinversePlanner::Law(const RolloutPoint& point) {
-  double sigma = 0;
-  Eigen::VectorXd qdd = MinimumNormAcceleration(point, free_, settings_.null_damping, &sigma);
-  sigma_min_.Push(sigma);
+  Eigen::VectorXd qdd = MinimumNormAcceleration(point, free_, settings_.null_damping, nullptr);
+  // the diagnostic: JacobiSVD's sigma_min to rounding, warm-started from the previous tick
+  sigma_min_.Push(sigma_tracker_.Compute(Columns(point.task.A, free_)));
   return qdd;
 }
 

@@ -16,6 +16,7 @@
 #include "core/planner.h"
 #include "core/rollout.h"
 #include "core/settings.h"
+#include "core/sigma_min.h"
 
 namespace basereact {
 
@@ -56,7 +57,8 @@ class PseudoinversePlanner : public Planner {
   PlannerSetup setup_;
   std::unique_ptr<KinematicRollout> rollout_;
   std::vector<int> free_;
-  KnotSeries sigma_min_;  ///< smallest singular value of the inverted matrix, per knot
+  KnotSeries sigma_min_;           ///< smallest singular value of the inverted matrix, per knot
+  SigmaMinTracker sigma_tracker_;  ///< computes it tick by tick
 };
 
 }  // namespace basereact

@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "core/errors.h"
@@ -37,6 +39,30 @@ void RnsPlanner::Reset(const PlannerSetup& setup) {
     throw InputError("rns: fewer free joints than task coordinates");
   }
 }
+
+namespace {
+
+// A^+ b and an orthonormal basis N of A's null space (A: rows x nf, rows <= nf) from a QR
+// decomposition of A^T = [Q1 Q2] [R; 0]: A^+ b = Q1 R^-T b, N = Q2. False (and nothing written)
+// unless A is clearly of full row rank, sigma_min >= 1/|R^-1|_F >= 1e-6 |A|_F: then JacobiSVD
+// (threshold 1e-10) would find the same rank, and the caller uses it instead. The same
+// quantities as the SVD's to rounding (N is another basis of the same space: the law's result
+// does not depend on which), at a tenth of its cost.
+bool FullRankSplit(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd* x,
+                   Eigen::MatrixXd* N) {
+  const Eigen::Index rows = A.rows(), nf = A.cols();
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(A.transpose());
+  const auto R = qr.matrixQR().topLeftCorner(rows, rows).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd R_inv = R.solve(Eigen::MatrixXd::Identity(rows, rows));
+  const double inv_norm = R_inv.norm();
+  if (!std::isfinite(inv_norm) || !(1 >= 1e-6 * A.norm() * inv_norm)) return false;
+  const Eigen::MatrixXd Q = qr.householderQ();
+  *x = Q.leftCols(rows) * (R_inv.transpose() * b);
+  *N = Q.rightCols(nf - rows);
+  return true;
+}
+
+}  // namespace
 
 double RnsPlanner::Weight(double t) const {
   const double T = setup_.path->duration();
@@ -74,11 +100,15 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
     predicted_cost_ = std::numeric_limits<double>::quiet_NaN();
     return Eigen::VectorXd::Constant(arm.n(), std::numeric_limits<double>::quiet_NaN());
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  svd.setThreshold(1e-10);
-  const int rank = static_cast<int>(svd.rank());
-  Eigen::VectorXd qdd_f = svd.solve(b);  // minimum-norm particular solution A^+ b
-  Eigen::MatrixXd N = svd.matrixV().rightCols(nf - rank);
+  Eigen::VectorXd qdd_f;  // minimum-norm particular solution A^+ b
+  Eigen::MatrixXd N;      // orthonormal null-space basis (nf x (nf - rank))
+  if (!FullRankSplit(A, b, &qdd_f, &N)) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    svd.setThreshold(1e-10);
+    const int rank = static_cast<int>(svd.rank());
+    qdd_f = svd.solve(b);
+    N = svd.matrixV().rightCols(nf - rank);
+  }
   Eigen::VectorXd qd_f(nf);
   for (int c = 0; c < nf; ++c) qd_f(c) = point.qd_a(free_[c]);
 

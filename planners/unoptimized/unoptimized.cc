@@ -23,11 +23,10 @@ const SettingsDeclaration<UnoptimizedSettings>& UnoptimizedSettings::Declaration
 }
 
 Eigen::VectorXd UnoptimizedPlanner::Law(const RolloutPoint& point, const std::vector<int>& solving,
-                                        double* sigma) {
+                                        Eigen::MatrixXd* An) {
   const int ns = static_cast<int>(solving.size());
-  Eigen::MatrixXd An = Columns(point.task.A, solving);
-  Eigen::VectorXd qdd_n = An.partialPivLu().solve(point.xdd_cmd - point.task.h);
-  *sigma = MinSingularValue(An);
+  *An = Columns(point.task.A, solving);
+  Eigen::VectorXd qdd_n = An->partialPivLu().solve(point.xdd_cmd - point.task.h);
   Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
   for (int c = 0; c < ns; ++c) qdd(solving[c]) = qdd_n(c);
   return qdd;
@@ -39,15 +38,16 @@ double UnoptimizedPlanner::Score(const std::vector<int>& held) {
     if (std::find(held.begin(), held.end(), j) == held.end()) solving.push_back(j);
   }
   // roll the whole maneuver out at the simulation tick; stop as soon as it leaves the path
+  // (the smallest sigma_min of A_n over the ticks: ExactMinimum gives JacobiSVD's, bit for bit,
+  // with an SVD only where the minimum can be)
   struct LeftPath {};
-  double min_sigma = std::numeric_limits<double>::infinity();
+  score_min_.Reset();
   Eigen::VectorXd qpos = setup_.qpos0, qvel = setup_.qvel0;
   int ticks = TicksUntil(0, setup_.path->duration(), setup_.sim_dt);
   auto law = [&](const RolloutPoint& p) {
     if (!(p.error.head<3>().norm() < 0.01) || !p.qd_a.allFinite()) throw LeftPath{};
-    double sigma;
-    Eigen::VectorXd qdd = Law(p, solving, &sigma);
-    min_sigma = std::min(min_sigma, sigma);
+    Eigen::VectorXd qdd = Law(p, solving, &an_);
+    score_min_.Push(an_);
     return qdd;
   };
   try {
@@ -55,11 +55,12 @@ double UnoptimizedPlanner::Score(const std::vector<int>& held) {
   } catch (const LeftPath&) {
     return -1;
   }
-  return min_sigma;
+  return score_min_.Minimum();
 }
 
 void UnoptimizedPlanner::Reset(const PlannerSetup& setup) {
   setup_ = setup;
+  sigma_tracker_.Reset();
   rollout_ = std::make_unique<KinematicRollout>(setup_);
   std::vector<int> free = FreeJoints(setup_);
   const size_t rows = TaskRows(setup_.task).size();
@@ -106,9 +107,8 @@ void UnoptimizedPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   PlanToNextStep(
       setup_, rollout_.get(), state,
       [this](const RolloutPoint& p) {
-        double sigma;
-        Eigen::VectorXd qdd = Law(p, solving_, &sigma);
-        sigma_min_.Push(sigma);
+        Eigen::VectorXd qdd = Law(p, solving_, &an_);
+        sigma_min_.Push(sigma_tracker_.Compute(an_));  // the diagnostic: JacobiSVD's to rounding
         return qdd;
       },
       plan);

@@ -17,6 +17,7 @@
 #include "core/planner.h"
 #include "core/rollout.h"
 #include "core/settings.h"
+#include "core/sigma_min.h"
 
 namespace basereact {
 
@@ -40,8 +41,9 @@ class UnoptimizedPlanner : public Planner {
   const std::vector<int>& held() const { return held_; }
 
  private:
-  // Accelerations with `solving` solving the path; *sigma = smallest singular value of A_n.
-  Eigen::VectorXd Law(const RolloutPoint& point, const std::vector<int>& solving, double* sigma);
+  // Accelerations with `solving` solving the path; *An = A_n, the task matrix's columns `solving`.
+  Eigen::VectorXd Law(const RolloutPoint& point, const std::vector<int>& solving,
+                      Eigen::MatrixXd* An);
   // Smallest singular value of A_n over a rollout of the whole maneuver with `held` still
   // (-1 when the rollout fails or leaves the path by more than 1 cm).
   double Score(const std::vector<int>& held);
@@ -51,7 +53,10 @@ class UnoptimizedPlanner : public Planner {
   std::unique_ptr<KinematicRollout> rollout_;
   std::vector<int> held_, solving_;
   std::string choice_;
-  KnotSeries sigma_min_;  // smallest singular value of A_n, per knot
+  KnotSeries sigma_min_;           // smallest singular value of A_n, per knot
+  Eigen::MatrixXd an_;             // A_n of the last law call (scratch)
+  SigmaMinTracker sigma_tracker_;  // the diagnostic's sigma_min, tick by tick
+  ExactMinimum score_min_;         // Score's minimum over the maneuver
 };
 
 }  // namespace basereact

@@ -39,8 +39,12 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   // commanded task acceleration: xdd_d + kd (xd_d - xd) + kp (x_d - x)
   // (the feedforward is the path's mean acceleration over the tick, which the constant
   // acceleration of the tick reproduces exactly; the instantaneous one would lag by dt/2)
-  PoseSample ref = setup_.path->Evaluate(t);
-  PoseSample next = setup_.path->Evaluate(t + dt);
+  // (a rollout's next tick starts where this one's feedforward ended: the sample at t + dt is
+  // kept and reused when the next call's t is that same number)
+  const PoseSample ref = t == next_t_ ? next_ : setup_.path->Evaluate(t);
+  next_t_ = t + dt;
+  next_ = setup_.path->Evaluate(next_t_);
+  const PoseSample& next = next_;
   point_.error = PoseError(ref, point_.ee.p, point_.ee.R);
   Vector6d vel_ref, acc_ref;
   vel_ref << ref.v, ref.w;

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,8 @@ class KinematicRollout {
   std::vector<int> rows_;
   DataPtr scratch_;
   RolloutPoint point_;
+  double next_t_ = std::numeric_limits<double>::quiet_NaN();  // the last feedforward's end (s)
+  PoseSample next_;                                           // the path there
 };
 
 /// Plans from the measured state up to the next paper planner step boundary with `law`: the
