@@ -15,8 +15,32 @@
 
 namespace basereact {
 
+namespace {
+
+// Scratch data for kinematics only: mj_makeData of a shallow copy of the model whose
+// constraint and contact capacities are 0 and whose stack is small. The full data of an arm model
+// is ~3 MB of buffer and ~10 MB of stack (njmax 500, nconmax 100), and zeroing it costs ~2 ms,
+// 100-200 mj_steps, at every planner Reset; this one is ~20 kB. The kinematic stages the
+// rollouts and reaction models call (mj_kinematics .. mj_rne, mj_rnePostConstraint,
+// mj_sensorAcc, the Jacobians) use no constraint or contact arrays (the scratch data's nefc and
+// ncon stay 0) and a stack of a few (nv + nbody) x 6 numbers; MuJoCo checks the stack against
+// the data's own size (mj_stackAlloc), so an overflow would be a RunError, not a silent one.
+DataPtr MakeKinematicData(const mjModel* m) {
+  InstallMujocoHandlers();
+  mjModel shallow = *m;  // the same arrays (pointers into m's buffer): only sizes change
+  shallow.njmax = 0;
+  shallow.nconmax = 0;
+  shallow.nstack = std::min(m->nstack, 10000 + 50 * m->nv * m->nv + 100 * m->nbody);
+  mjData* d = nullptr;
+  MujocoGuarded("mj_makeData", [&] { d = mj_makeData(&shallow); });
+  if (!d) throw RunError("mj_makeData failed");
+  return DataPtr(d);
+}
+
+}  // namespace
+
 KinematicRollout::KinematicRollout(const PlannerSetup& setup)
-    : setup_(setup), rows_(TaskRows(setup.task)), scratch_(MakeData(setup.model)) {}
+    : setup_(setup), rows_(TaskRows(setup.task)), scratch_(MakeKinematicData(setup.model)) {}
 
 const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& qpos,
                                                const Eigen::VectorXd& qvel, double dt) {
