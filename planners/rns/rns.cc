@@ -102,7 +102,7 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
   }
   Eigen::VectorXd qdd_f;  // minimum-norm particular solution A^+ b
   Eigen::MatrixXd N;      // orthonormal null-space basis (nf x (nf - rank))
-  if (!FullRankSplit(A, b, &qdd_f, &N)) {
+  if (exact_svd_ || !FullRankSplit(A, b, &qdd_f, &N)) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
     svd.setThreshold(1e-10);
     const int rank = static_cast<int>(svd.rank());

@@ -59,6 +59,12 @@ class RnsPlanner : public Planner {
   double Weight(double t) const;
   double Gain(double t) const;
 
+  // true: the path constraint's A^+ b and null space from Eigen's JacobiSVD at every tick, as
+  // before issue 26 (bit for bit); false (default): from a QR of A^T, ~10x cheaper, equal to
+  // rounding (the SVD still where A may be rank deficient). `global` keeps its rns warm start
+  // on the SVD so that its search's iterates do not change.
+  void set_exact_svd(bool exact) { exact_svd_ = exact; }
+
  private:
   Eigen::VectorXd Law(const RolloutPoint& point);
 
@@ -67,6 +73,7 @@ class RnsPlanner : public Planner {
   std::unique_ptr<KinematicRollout> rollout_;
   std::vector<int> free_;
   double self_motion_speed_ = 0, predicted_cost_ = 0;
+  bool exact_svd_ = false;
 };
 
 }  // namespace basereact
