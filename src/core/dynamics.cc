@@ -25,25 +25,34 @@ RowMatrix DenseInertia(const mjModel* m, const mjData* d) {
   return M;
 }
 
-BaseCoupling ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm) {
-  BaseCoupling out;
+void ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm,
+                         BaseCoupling* out) {
   if (!arm.floating) {
-    out.G.resize(0, arm.n());
-    out.g.resize(0);
-    return out;
+    out->G.resize(0, arm.n());
+    out->g.resize(0);
+    return;
   }
-  // fixed-size 6 x 6 blocks: the LLT of a dynamic-size matrix costs several times more here
-  RowMatrix M = DenseInertia(m, d);
+  // fixed-size 6 x 6 blocks: the LLT of a dynamic-size matrix costs several times more here;
+  // the dense M and M_ba in per-thread buffers (no allocation per tick)
+  thread_local RowMatrix M;
+  M.resize(m->nv, m->nv);
+  mj_fullM(m, M.data(), d->qM);
   Eigen::Matrix<double, 6, 6> Mbb = M.block<6, 6>(arm.free_dof, arm.free_dof);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> Mba(6, arm.n());
+  thread_local Eigen::Matrix<double, 6, Eigen::Dynamic> Mba;
+  Mba.resize(6, arm.n());
   Eigen::Matrix<double, 6, 1> cb;
   for (int k = 0; k < 6; ++k) {
     cb(k) = d->qfrc_bias[arm.free_dof + k] - d->qfrc_passive[arm.free_dof + k];
     for (int i = 0; i < arm.n(); ++i) Mba(k, i) = M(arm.free_dof + k, arm.dofs[i]);
   }
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(Mbb);
-  out.G = -llt.solve(Mba);
-  out.g = -llt.solve(cb);
+  out->G = -llt.solve(Mba);
+  out->g = -llt.solve(cb);
+}
+
+BaseCoupling ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm) {
+  BaseCoupling out;
+  ComputeBaseCoupling(m, d, arm, &out);
   return out;
 }
 

@@ -53,6 +53,13 @@ struct BaseCoupling {
 /// \return G (6 x arm.n()) and g (dim 6) in the free joint's DOF order (linear in the world frame,
 ///         angular in the base frame); 0 x arm.n() and empty when mounted
 BaseCoupling ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm);
+/// The same into `out`, reusing its storage (the rollout's, tick by tick).
+/// \param[in] m  the model
+/// \param[in] d  data after ComputePosVel with inertia
+/// \param[in] arm  the model's arm index
+/// \param[out] out  G (6 x n) and g (6), or empty when mounted
+void ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm,
+                         BaseCoupling* out);
 
 /// Generalized acceleration (nv) for arm accelerations qdd_a (n): the base part from `coupling`.
 /// \param[in] m  the model

@@ -46,7 +46,8 @@ void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p, E
 void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee) {
   // pose and Jacobian
   EndEffectorPose(d, arm, &ee->p, &ee->R);
-  RowMatrix jac(6, m->nv);
+  thread_local RowMatrix jac;  // a per-thread buffer: no allocation per call
+  jac.resize(6, m->nv);
   mj_jacSite(m, d, jac.data(), jac.data() + 3 * m->nv, arm.ee_site);
   ee->J = jac;
 
@@ -70,26 +71,32 @@ Vector6d PoseError(const PoseSample& desired, const Eigen::Vector3d& p, const Ei
   return e;
 }
 
-TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
-                           const std::vector<int>& rows) {
-  // 6 x n arm columns (plus base columns through the coupling)
-  Eigen::MatrixXd A6(6, arm.n());
+void ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
+                      const std::vector<int>& rows, TaskModel* out) {
+  // 6 x n arm columns (plus base columns through the coupling); per-thread buffers
+  thread_local Eigen::MatrixXd A6, Jb;
+  A6.resize(6, arm.n());
   for (int i = 0; i < arm.n(); ++i) A6.col(i) = ee.J.col(arm.dofs[i]);
   Vector6d h6 = ee.drift;
   if (arm.floating) {
-    Eigen::MatrixXd Jb = ee.J.middleCols(arm.free_dof, 6);
+    Jb = ee.J.middleCols(arm.free_dof, 6);
     A6 += Jb * coupling.G;
     h6 += Jb * coupling.g;
   }
 
   // select task rows
-  TaskModel out;
-  out.A.resize(rows.size(), arm.n());
-  out.h.resize(rows.size());
+  out->A.resize(rows.size(), arm.n());
+  out->h.resize(rows.size());
   for (size_t r = 0; r < rows.size(); ++r) {
-    out.A.row(r) = A6.row(rows[r]);
-    out.h(r) = h6(rows[r]);
+    out->A.row(r) = A6.row(rows[r]);
+    out->h(r) = h6(rows[r]);
   }
+}
+
+TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
+                           const std::vector<int>& rows) {
+  TaskModel out;
+  ComputeTaskModel(arm, ee, coupling, rows, &out);
   return out;
 }
 

@@ -88,6 +88,14 @@ struct TaskModel {
 /// \return A (rows x n) and h (dim rows), world frame
 TaskModel ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
                            const std::vector<int>& rows);
+/// The same into `out`, reusing its storage (the rollout's, tick by tick).
+/// \param[in] arm  the model's arm index
+/// \param[in] ee  the end-effector at the state
+/// \param[in] coupling  the base coupling at the state (empty when mounted)
+/// \param[in] rows  the task rows (TaskRows; dim rows)
+/// \param[out] out  A (rows x n) and h (dim rows)
+void ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
+                      const std::vector<int>& rows, TaskModel* out);
 
 }  // namespace basereact
 

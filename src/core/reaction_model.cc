@@ -32,8 +32,10 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
   // Jacobians: B_full = -[sum m J_c; sum (c - O) x m J_c + I_world J_w]   (6 x nv)
   using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
   Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
-  RowMatrix full = RowMatrix::Zero(6, m->nv);
-  RowMatrix jacp(3, m->nv), jacr(3, m->nv);
+  thread_local RowMatrix full, jacp, jacr;  // per-thread buffers: no allocation per call
+  full.setZero(6, m->nv);
+  jacp.resize(3, m->nv);
+  jacr.resize(3, m->nv);
   for (int b = arm.link1_body; b < m->nbody; ++b) {
     if (!InSubtree(m, b, arm.link1_body)) continue;
     mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);

@@ -56,9 +56,9 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   point_.t = t;
   point_.qd_a.resize(arm.n());
   for (int i = 0; i < arm.n(); ++i) point_.qd_a(i) = qvel(arm.dofs[i]);
-  point_.coupling = ComputeBaseCoupling(m, d, arm);
+  ComputeBaseCoupling(m, d, arm, &point_.coupling);
   ComputeEndEffector(m, d, arm, &point_.ee);
-  point_.task = ComputeTaskModel(arm, point_.ee, point_.coupling, rows_);
+  ComputeTaskModel(arm, point_.ee, point_.coupling, rows_, &point_.task);
 
   // commanded task acceleration: xdd_d + kd (xd_d - xd) + kp (x_d - x)
   // (the feedforward is the path's mean acceleration over the tick, which the constant
@@ -100,10 +100,13 @@ void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eig
     if (plan) plan->Append(ArmPositions(*qpos), point.qd_a, qdd_a);
 
     // exact step for constant acceleration over the tick
-    Eigen::VectorXd qdd = FullAcceleration(m, arm, point.coupling, qdd_a);
-    Eigen::VectorXd qvel_mid = *qvel + 0.5 * dt * qdd;
-    mj_integratePos(m, qpos->data(), qvel_mid.data(), dt);
-    *qvel += dt * qdd;
+    // (FullAcceleration's formula, into the rollout's own buffers)
+    qdd_.setZero(m->nv);
+    for (int i = 0; i < arm.n(); ++i) qdd_(arm.dofs[i]) = qdd_a(i);
+    if (arm.floating) qdd_.segment(arm.free_dof, 6) = point.coupling.G * qdd_a + point.coupling.g;
+    qvel_mid_ = *qvel + 0.5 * dt * qdd_;
+    mj_integratePos(m, qpos->data(), qvel_mid_.data(), dt);
+    *qvel += dt * qdd_;
   }
 }
 

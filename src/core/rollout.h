@@ -86,6 +86,7 @@ class KinematicRollout {
   RolloutPoint point_;
   double next_t_ = std::numeric_limits<double>::quiet_NaN();  // the last feedforward's end (s)
   PoseSample next_;                                           // the path there
+  Eigen::VectorXd qdd_, qvel_mid_;  // Run's full acceleration and mid-tick velocity (nv)
 };
 
 /// Plans from the measured state up to the next paper planner step boundary with `law`: the
