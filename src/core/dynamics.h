@@ -58,8 +58,7 @@ BaseCoupling ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmInd
 /// \param[in] d  data after ComputePosVel with inertia
 /// \param[in] arm  the model's arm index
 /// \param[out] out  G (6 x n) and g (6), or empty when mounted
-void ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm,
-                         BaseCoupling* out);
+void ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm, BaseCoupling* out);
 
 /// Generalized acceleration (nv) for arm accelerations qdd_a (n): the base part from `coupling`.
 /// \param[in] m  the model
