@@ -15,8 +15,32 @@
 
 namespace basereact {
 
+namespace {
+
+// Scratch data for kinematics only: mj_makeData of a shallow copy of the model whose
+// constraint and contact capacities are 0 and whose stack is small. The full data of an arm model
+// is ~3 MB of buffer and ~10 MB of stack (njmax 500, nconmax 100), and zeroing it costs ~2 ms,
+// 100-200 mj_steps, at every planner Reset; this one is ~20 kB. The kinematic stages the
+// rollouts and reaction models call (mj_kinematics .. mj_rne, mj_rnePostConstraint,
+// mj_sensorAcc, the Jacobians) use no constraint or contact arrays (the scratch data's nefc and
+// ncon stay 0) and a stack of a few (nv + nbody) x 6 numbers; MuJoCo checks the stack against
+// the data's own size (mj_stackAlloc), so an overflow would be a RunError, not a silent one.
+DataPtr MakeKinematicData(const mjModel* m) {
+  InstallMujocoHandlers();
+  mjModel shallow = *m;  // the same arrays (pointers into m's buffer): only sizes change
+  shallow.njmax = 0;
+  shallow.nconmax = 0;
+  shallow.nstack = std::min(m->nstack, 10000 + 50 * m->nv * m->nv + 100 * m->nbody);
+  mjData* d = nullptr;
+  MujocoGuarded("mj_makeData", [&] { d = mj_makeData(&shallow); });
+  if (!d) throw RunError("mj_makeData failed");
+  return DataPtr(d);
+}
+
+}  // namespace
+
 KinematicRollout::KinematicRollout(const PlannerSetup& setup)
-    : setup_(setup), rows_(TaskRows(setup.task)), scratch_(MakeData(setup.model)) {}
+    : setup_(setup), rows_(TaskRows(setup.task)), scratch_(MakeKinematicData(setup.model)) {}
 
 const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& qpos,
                                                const Eigen::VectorXd& qvel, double dt) {
@@ -32,15 +56,19 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   point_.t = t;
   point_.qd_a.resize(arm.n());
   for (int i = 0; i < arm.n(); ++i) point_.qd_a(i) = qvel(arm.dofs[i]);
-  point_.coupling = ComputeBaseCoupling(m, d, arm);
+  ComputeBaseCoupling(m, d, arm, &point_.coupling);
   ComputeEndEffector(m, d, arm, &point_.ee);
-  point_.task = ComputeTaskModel(arm, point_.ee, point_.coupling, rows_);
+  ComputeTaskModel(arm, point_.ee, point_.coupling, rows_, &point_.task);
 
   // commanded task acceleration: xdd_d + kd (xd_d - xd) + kp (x_d - x)
   // (the feedforward is the path's mean acceleration over the tick, which the constant
   // acceleration of the tick reproduces exactly; the instantaneous one would lag by dt/2)
-  PoseSample ref = setup_.path->Evaluate(t);
-  PoseSample next = setup_.path->Evaluate(t + dt);
+  // (a rollout's next tick starts where this one's feedforward ended: the sample at t + dt is
+  // kept and reused when the next call's t is that same number)
+  const PoseSample ref = t == next_t_ ? next_ : setup_.path->Evaluate(t);
+  next_t_ = t + dt;
+  next_ = setup_.path->Evaluate(next_t_);
+  const PoseSample& next = next_;
   point_.error = PoseError(ref, point_.ee.p, point_.ee.R);
   Vector6d vel_ref, acc_ref;
   vel_ref << ref.v, ref.w;
@@ -72,10 +100,13 @@ void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eig
     if (plan) plan->Append(ArmPositions(*qpos), point.qd_a, qdd_a);
 
     // exact step for constant acceleration over the tick
-    Eigen::VectorXd qdd = FullAcceleration(m, arm, point.coupling, qdd_a);
-    Eigen::VectorXd qvel_mid = *qvel + 0.5 * dt * qdd;
-    mj_integratePos(m, qpos->data(), qvel_mid.data(), dt);
-    *qvel += dt * qdd;
+    // (FullAcceleration's formula, into the rollout's own buffers)
+    qdd_.setZero(m->nv);
+    for (int i = 0; i < arm.n(); ++i) qdd_(arm.dofs[i]) = qdd_a(i);
+    if (arm.floating) qdd_.segment(arm.free_dof, 6) = point.coupling.G * qdd_a + point.coupling.g;
+    qvel_mid_ = *qvel + 0.5 * dt * qdd_;
+    mj_integratePos(m, qpos->data(), qvel_mid_.data(), dt);
+    *qvel += dt * qdd_;
   }
 }
 
