@@ -51,15 +51,29 @@ namespace {
 bool FullRankSplit(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd* x,
                    Eigen::MatrixXd* N) {
   const Eigen::Index rows = A.rows(), nf = A.cols();
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(A.transpose());
+  // per-thread buffers: the same decomposition and products as on fresh matrices (so the same
+  // numbers), without the allocations of a tick
+  thread_local Eigen::HouseholderQR<Eigen::MatrixXd> qr;
+  thread_local Eigen::MatrixXd R_inv, Q;
+  thread_local Eigen::VectorXd workspace, y;
+  qr.compute(A.transpose());
   const auto R = qr.matrixQR().topLeftCorner(rows, rows).triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd R_inv = R.solve(Eigen::MatrixXd::Identity(rows, rows));
+  R_inv.setIdentity(rows, rows);
+  R.solveInPlace(R_inv);
   const double inv_norm = R_inv.norm();
   if (!std::isfinite(inv_norm) || !(1 >= 1e-6 * A.norm() * inv_norm)) return false;
-  const Eigen::MatrixXd Q = qr.householderQ();
-  *x = Q.leftCols(rows) * (R_inv.transpose() * b);
+  qr.householderQ().evalTo(Q, workspace);
+  y.noalias() = R_inv.transpose() * b;
+  x->noalias() = Q.leftCols(rows) * y;
   *N = Q.rightCols(nf - rows);
   return true;
+}
+
+// dst = the columns `cols` of src (into dst's storage).
+template <typename Dst, typename Src>
+void CopyColumns(const Src& src, const std::vector<int>& cols, Dst* dst) {
+  dst->resize(src.rows(), static_cast<Eigen::Index>(cols.size()));
+  for (size_t c = 0; c < cols.size(); ++c) dst->col(c) = src.col(cols[c]);
 }
 
 }  // namespace
@@ -92,16 +106,19 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
   const int nf = static_cast<int>(free_.size());
 
   // path constraint A qdd = b on the free joints: A^+ and null-space basis N from one SVD
-  Eigen::MatrixXd A = Columns(point.task.A, free_);
-  Eigen::VectorXd b = point.xdd_cmd - point.task.h;
+  // (per-thread buffers for the tick's small matrices: no allocation but the result's)
+  thread_local Eigen::MatrixXd A, N, BN, H;  // N: orthonormal null-space basis (nf x (nf - rank))
+  thread_local Eigen::VectorXd b, qdd_f, qd_f, zn, g, z;  // qdd_f: minimum-norm A^+ b
+  thread_local Eigen::Matrix<double, 6, Eigen::Dynamic> B;
+  thread_local Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  CopyColumns(point.task.A, free_, &A);
+  b = point.xdd_cmd - point.task.h;
   // a diverged rollout (a warm start that ran away) stays non-finite: Eigen's SVD of non-finite
   // entries is undefined (it read out of bounds: global's warm start crashed on ssrms_5000kg)
   if (!A.allFinite() || !b.allFinite() || !point.qd_a.allFinite()) {
     predicted_cost_ = std::numeric_limits<double>::quiet_NaN();
     return Eigen::VectorXd::Constant(arm.n(), std::numeric_limits<double>::quiet_NaN());
   }
-  Eigen::VectorXd qdd_f;  // minimum-norm particular solution A^+ b
-  Eigen::MatrixXd N;      // orthonormal null-space basis (nf x (nf - rank))
   if (exact_svd_ || !FullRankSplit(A, b, &qdd_f, &N)) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
     svd.setThreshold(1e-10);
@@ -109,26 +126,27 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
     qdd_f = svd.solve(b);
     N = svd.matrixV().rightCols(nf - rank);
   }
-  Eigen::VectorXd qd_f(nf);
+  qd_f.resize(nf);
   for (int c = 0; c < nf; ++c) qd_f(c) = point.qd_a(free_[c]);
 
   // affine reaction model at this state, on the free columns
   ReactionModel rm = ComputeReactionModel(m, rollout_->scratch(), arm, point.coupling);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> B = Columns(rm.B, free_);
+  CopyColumns(rm.B, free_, &B);
   Eigen::Matrix<double, 6, 1> wdiag;
   wdiag << Eigen::Vector3d::Constant(setup_.w_force), Eigen::Vector3d::Constant(setup_.w_moment);
 
   // least squares in the self-motion coordinates z
-  Eigen::VectorXd zn = N.transpose() * qd_f;
+  zn.noalias() = N.transpose() * qd_f;
   self_motion_speed_ = zn.norm();
   if (N.cols() > 0) {
     const double lambda = Weight(point.t);
-    Eigen::MatrixXd BN = B * N;
+    BN.noalias() = B * N;
     Eigen::Matrix<double, 6, 1> r0 = B * qdd_f + rm.w0;
-    Eigen::MatrixXd H = BN.transpose() * wdiag.asDiagonal() * BN;
+    H.noalias() = BN.transpose() * wdiag.asDiagonal() * BN;
     H.diagonal().array() += lambda + 1e-12;
-    Eigen::VectorXd g = BN.transpose() * (wdiag.asDiagonal() * r0) + lambda * Gain(point.t) * zn;
-    Eigen::VectorXd z = -H.ldlt().solve(g);
+    g = BN.transpose() * (wdiag.asDiagonal() * r0) + lambda * Gain(point.t) * zn;
+    ldlt.compute(H);
+    z = -ldlt.solve(g);
     qdd_f += N * z;
   }
   Eigen::Matrix<double, 6, 1> w = B * qdd_f + rm.w0;

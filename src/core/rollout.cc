@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -65,9 +66,9 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   // acceleration of the tick reproduces exactly; the instantaneous one would lag by dt/2)
   // (a rollout's next tick starts where this one's feedforward ended: the sample at t + dt is
   // kept and reused when the next call's t is that same number)
-  const PoseSample ref = t == next_t_ ? next_ : setup_.path->Evaluate(t);
+  const PoseSample ref = t == next_t_ ? next_ : PathSample(t);
   next_t_ = t + dt;
-  next_ = setup_.path->Evaluate(next_t_);
+  next_ = PathSample(next_t_);
   const PoseSample& next = next_;
   point_.error = PoseError(ref, point_.ee.p, point_.ee.R);
   Vector6d vel_ref, acc_ref;
@@ -78,6 +79,23 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   point_.xdd_cmd.resize(rows_.size());
   for (size_t r = 0; r < rows_.size(); ++r) point_.xdd_cmd(r) = cmd(rows_[r]);
   return point_;
+}
+
+const PoseSample& KinematicRollout::PathSample(double t) {
+  if (cached_path_ != setup_.path || path_cache_.empty()) {
+    path_cache_.assign(size_t{1} << kPathCacheBits, CachedSample{});
+    cached_path_ = setup_.path;
+  }
+  uint64_t key;
+  std::memcpy(&key, &t, sizeof key);
+  // Fibonacci hashing: the top bits of key * 2^64 / phi (times k dt differ in low mantissa bits)
+  CachedSample& slot = path_cache_[(key * 0x9E3779B97F4A7C15ull) >> (64 - kPathCacheBits)];
+  if (!slot.valid || slot.key != key) {
+    slot.sample = setup_.path->Evaluate(t);
+    slot.key = key;
+    slot.valid = true;
+  }
+  return slot.sample;
 }
 
 void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,

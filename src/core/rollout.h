@@ -11,6 +11,7 @@
 #define BASEREACT_CORE_ROLLOUT_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
@@ -86,6 +87,22 @@ class KinematicRollout {
   RolloutPoint point_;
   double next_t_ = std::numeric_limits<double>::quiet_NaN();  // the last feedforward's end (s)
   PoseSample next_;                                           // the path there
+
+  /// The path at time t (s), from a direct-mapped cache keyed by t's exact bits: optimizing
+  /// planners roll out at the same knot times again and again (global: 121 coarse knots per
+  /// rollout), and CartesianPath::Evaluate (sines, cosines, a rotation) is pure, so a hit returns
+  /// the very numbers a new evaluation would.
+  /// \param[in] t  time (s)
+  /// \return the path's sample at t (valid until the next call)
+  const PoseSample& PathSample(double t);
+  struct CachedSample {
+    uint64_t key = 0;    // t's bits
+    bool valid = false;  // the slot holds a sample
+    PoseSample sample;
+  };
+  static constexpr int kPathCacheBits = 9;      // 512 slots, ~120 kB: every coarse knot of global
+  std::vector<CachedSample> path_cache_;        // allocated at the first call
+  const CartesianPath* cached_path_ = nullptr;  // the path the cache holds samples of
   Eigen::VectorXd qdd_, qvel_mid_;  // Run's full acceleration and mid-tick velocity (nv)
 };
 
