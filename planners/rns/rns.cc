@@ -47,22 +47,59 @@ namespace {
 // unless A is clearly of full row rank, sigma_min >= 1/|R^-1|_F >= 1e-6 |A|_F: then JacobiSVD
 // (threshold 1e-10) would find the same rank, and the caller uses it instead. The same
 // quantities as the SVD's to rounding (N is another basis of the same space: the law's result
-// does not depend on which), at a tenth of its cost.
+// does not depend on which). The Householder QR is written out on the small matrices (6 x 7 on
+// example 6): Eigen's blocked, dynamic-size one and its householderQ cost ~4x more here.
 bool FullRankSplit(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd* x,
                    Eigen::MatrixXd* N) {
-  const Eigen::Index rows = A.rows(), nf = A.cols();
-  // per-thread buffers: the same decomposition and products as on fresh matrices (so the same
-  // numbers), without the allocations of a tick
-  thread_local Eigen::HouseholderQR<Eigen::MatrixXd> qr;
-  thread_local Eigen::MatrixXd R_inv, Q;
-  thread_local Eigen::VectorXd workspace, y;
-  qr.compute(A.transpose());
-  const auto R = qr.matrixQR().topLeftCorner(rows, rows).triangularView<Eigen::Upper>();
+  const int rows = static_cast<int>(A.rows()), nf = static_cast<int>(A.cols());
+  // per-thread buffers (no allocation per tick); M = A^T, overwritten by R (upper triangle) and
+  // the reflectors' vectors below it (their first entries 1, not stored)
+  thread_local Eigen::MatrixXd M, Q, R_inv;
+  thread_local Eigen::VectorXd beta, y;
+  M = A.transpose();
+  beta.resize(rows);
+  for (int j = 0; j < rows; ++j) {
+    // H_j = I - beta_j v v^T, v = [1; M(j+1:, j) / v0], maps column j to alpha e_j
+    double tail = 0;
+    for (int i = j + 1; i < nf; ++i) tail += M(i, j) * M(i, j);
+    beta(j) = 0;
+    if (tail == 0) continue;
+    const double a = M(j, j), norm = std::sqrt(a * a + tail);
+    const double alpha = a <= 0 ? norm : -norm, v0 = a - alpha;  // no cancellation in v0
+    for (int i = j + 1; i < nf; ++i) M(i, j) /= v0;
+    beta(j) = -v0 / alpha;
+    M(j, j) = alpha;
+    for (int c = j + 1; c < rows; ++c) {
+      double s = M(j, c);
+      for (int i = j + 1; i < nf; ++i) s += M(i, j) * M(i, c);
+      s *= beta(j);
+      M(j, c) -= s;
+      for (int i = j + 1; i < nf; ++i) M(i, c) -= s * M(i, j);
+    }
+  }
+  // R^-1 by back substitution, column by column (a zero pivot makes it non-finite: refused)
   R_inv.setIdentity(rows, rows);
-  R.solveInPlace(R_inv);
+  for (int c = 0; c < rows; ++c) {
+    for (int i = c; i >= 0; --i) {
+      double s = R_inv(i, c);
+      for (int k = i + 1; k <= c; ++k) s -= M(i, k) * R_inv(k, c);
+      R_inv(i, c) = s / M(i, i);
+    }
+  }
   const double inv_norm = R_inv.norm();
   if (!std::isfinite(inv_norm) || !(1 >= 1e-6 * A.norm() * inv_norm)) return false;
-  qr.householderQ().evalTo(Q, workspace);
+  // Q = H_0 ... H_{rows-1}, applied to I from the last reflector
+  Q.setIdentity(nf, nf);
+  for (int j = rows - 1; j >= 0; --j) {
+    if (beta(j) == 0) continue;
+    for (int c = j; c < nf; ++c) {
+      double s = Q(j, c);
+      for (int i = j + 1; i < nf; ++i) s += M(i, j) * Q(i, c);
+      s *= beta(j);
+      Q(j, c) -= s;
+      for (int i = j + 1; i < nf; ++i) Q(i, c) -= s * M(i, j);
+    }
+  }
   y.noalias() = R_inv.transpose() * b;
   x->noalias() = Q.leftCols(rows) * y;
   *N = Q.rightCols(nf - rows);
