@@ -167,7 +167,8 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
   for (int c = 0; c < nf; ++c) qd_f(c) = point.qd_a(free_[c]);
 
   // affine reaction model at this state, on the free columns
-  ReactionModel rm = ComputeReactionModel(m, rollout_->scratch(), arm, point.coupling);
+  // (the rollout's Evaluate just computed the drift on its scratch data: after_drift)
+  ReactionModel rm = ComputeReactionModel(m, rollout_->scratch(), arm, point.coupling, true);
   CopyColumns(rm.B, free_, &B);
   Eigen::Matrix<double, 6, 1> wdiag;
   wdiag << Eigen::Vector3d::Constant(setup_.w_force), Eigen::Vector3d::Constant(setup_.w_moment);

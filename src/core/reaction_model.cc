@@ -20,12 +20,41 @@ Wrench ReactionAt(const mjModel* m, mjData* d, const ArmIndex& arm, const Eigen:
   return MeasuredReaction(d, arm);
 }
 
+namespace {
+
+// The mount's force/torque sensor pair as mj_sensorAcc computes it (MuJoCo 2.2.2: the site
+// body's cfrc_int moved to the site and rotated into its frame, mju_transformSpatial) from
+// d's current cfrc_int, i.e. without rerunning mj_rnePostConstraint; false (nothing written)
+// where mj_sensorAcc would do more (sensors disabled, a cutoff on the pair).
+bool MountSensorsFromCurrentForces(const mjModel* m, mjData* d, const ArmIndex& arm) {
+  if (m->opt.disableflags & mjDSBL_SENSOR) return false;
+  for (int i = 0; i < m->nsensor; ++i) {
+    const bool pair = m->sensor_adr[i] == arm.force_adr || m->sensor_adr[i] == arm.torque_adr;
+    if (pair && (m->sensor_cutoff[i] > 0 || m->sensor_objid[i] != arm.mount_site)) return false;
+  }
+  const int site = arm.mount_site, body = m->site_bodyid[site], root = m->body_rootid[body];
+  mjtNum tmp[6];
+  mju_transformSpatial(tmp, d->cfrc_int + 6 * body, 1, d->site_xpos + 3 * site,
+                       d->subtree_com + 3 * root, d->site_xmat + 9 * site);
+  mju_copy3(d->sensordata + arm.force_adr, tmp + 3);
+  mju_copy3(d->sensordata + arm.torque_adr, tmp);
+  return true;
+}
+
+}  // namespace
+
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
-                                   const BaseCoupling& coupling) {
-  // w0: one force recursion at qdd_a = 0 (the base still accelerates by g on a floating base)
+                                   const BaseCoupling& coupling, bool after_drift) {
+  // w0: one force recursion at qdd_a = 0 (the base still accelerates by g on a floating base);
+  // on a mounted base that is the drift's, qacc = 0, when d still holds it
   ReactionModel out;
-  Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.n());
-  Wrench w0 = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, zero));
+  Wrench w0;
+  if (after_drift && !arm.floating && MountSensorsFromCurrentForces(m, d, arm)) {
+    w0 = MeasuredReaction(d, arm);
+  } else {
+    Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.n());
+    w0 = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, zero));
+  }
   out.w0 << w0.force, w0.moment;
 
   // B: the acceleration part of -[dP/dt; dL_O/dt] of the arm (link1 subtree), from body COM

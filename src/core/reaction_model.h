@@ -44,9 +44,13 @@ struct ReactionModel {
 ///                   overwritten)
 /// \param[in] arm  the model's arm index (n = arm.n())
 /// \param[in] coupling  the base coupling at the state (empty when mounted)
+/// \param[in] after_drift  `d`'s acceleration stage is the drift's (ComputeEndEffector at this
+///                        state, qacc = 0, nothing run on `d` since): on a mounted base w0 is
+///                        then read from it instead of rerunning mj_rnePostConstraint (the same
+///                        numbers)
 /// \return B (6 x n) and w0 (dim 6), world frame, moment about O
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
-                                   const BaseCoupling& coupling);
+                                   const BaseCoupling& coupling, bool after_drift = false);
 
 /// The wrench the sensors would measure at the state in `d` with generalized accelerations qacc
 /// (nv); requires ComputePosVel; overwrites qacc and the acceleration stage of `d`.
