@@ -47,19 +47,70 @@ namespace {
 // unless A is clearly of full row rank, sigma_min >= 1/|R^-1|_F >= 1e-6 |A|_F: then JacobiSVD
 // (threshold 1e-10) would find the same rank, and the caller uses it instead. The same
 // quantities as the SVD's to rounding (N is another basis of the same space: the law's result
-// does not depend on which), at a tenth of its cost.
+// does not depend on which). The Householder QR is written out on the small matrices (6 x 7 on
+// example 6): Eigen's blocked, dynamic-size one and its householderQ cost ~4x more here.
 bool FullRankSplit(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd* x,
                    Eigen::MatrixXd* N) {
-  const Eigen::Index rows = A.rows(), nf = A.cols();
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(A.transpose());
-  const auto R = qr.matrixQR().topLeftCorner(rows, rows).triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd R_inv = R.solve(Eigen::MatrixXd::Identity(rows, rows));
+  const int rows = static_cast<int>(A.rows()), nf = static_cast<int>(A.cols());
+  // per-thread buffers (no allocation per tick); M = A^T, overwritten by R (upper triangle) and
+  // the reflectors' vectors below it (their first entries 1, not stored)
+  thread_local Eigen::MatrixXd M, Q, R_inv;
+  thread_local Eigen::VectorXd beta, y;
+  M = A.transpose();
+  beta.resize(rows);
+  for (int j = 0; j < rows; ++j) {
+    // H_j = I - beta_j v v^T, v = [1; M(j+1:, j) / v0], maps column j to alpha e_j
+    double tail = 0;
+    for (int i = j + 1; i < nf; ++i) tail += M(i, j) * M(i, j);
+    beta(j) = 0;
+    if (tail == 0) continue;
+    const double a = M(j, j), norm = std::sqrt(a * a + tail);
+    const double alpha = a <= 0 ? norm : -norm, v0 = a - alpha;  // no cancellation in v0
+    for (int i = j + 1; i < nf; ++i) M(i, j) /= v0;
+    beta(j) = -v0 / alpha;
+    M(j, j) = alpha;
+    for (int c = j + 1; c < rows; ++c) {
+      double s = M(j, c);
+      for (int i = j + 1; i < nf; ++i) s += M(i, j) * M(i, c);
+      s *= beta(j);
+      M(j, c) -= s;
+      for (int i = j + 1; i < nf; ++i) M(i, c) -= s * M(i, j);
+    }
+  }
+  // R^-1 by back substitution, column by column (a zero pivot makes it non-finite: refused)
+  R_inv.setIdentity(rows, rows);
+  for (int c = 0; c < rows; ++c) {
+    for (int i = c; i >= 0; --i) {
+      double s = R_inv(i, c);
+      for (int k = i + 1; k <= c; ++k) s -= M(i, k) * R_inv(k, c);
+      R_inv(i, c) = s / M(i, i);
+    }
+  }
   const double inv_norm = R_inv.norm();
   if (!std::isfinite(inv_norm) || !(1 >= 1e-6 * A.norm() * inv_norm)) return false;
-  const Eigen::MatrixXd Q = qr.householderQ();
-  *x = Q.leftCols(rows) * (R_inv.transpose() * b);
+  // Q = H_0 ... H_{rows-1}, applied to I from the last reflector
+  Q.setIdentity(nf, nf);
+  for (int j = rows - 1; j >= 0; --j) {
+    if (beta(j) == 0) continue;
+    for (int c = j; c < nf; ++c) {
+      double s = Q(j, c);
+      for (int i = j + 1; i < nf; ++i) s += M(i, j) * Q(i, c);
+      s *= beta(j);
+      Q(j, c) -= s;
+      for (int i = j + 1; i < nf; ++i) Q(i, c) -= s * M(i, j);
+    }
+  }
+  y.noalias() = R_inv.transpose() * b;
+  x->noalias() = Q.leftCols(rows) * y;
   *N = Q.rightCols(nf - rows);
   return true;
+}
+
+// dst = the columns `cols` of src (into dst's storage).
+template <typename Dst, typename Src>
+void CopyColumns(const Src& src, const std::vector<int>& cols, Dst* dst) {
+  dst->resize(src.rows(), static_cast<Eigen::Index>(cols.size()));
+  for (size_t c = 0; c < cols.size(); ++c) dst->col(c) = src.col(cols[c]);
 }
 
 }  // namespace
@@ -92,16 +143,19 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
   const int nf = static_cast<int>(free_.size());
 
   // path constraint A qdd = b on the free joints: A^+ and null-space basis N from one SVD
-  Eigen::MatrixXd A = Columns(point.task.A, free_);
-  Eigen::VectorXd b = point.xdd_cmd - point.task.h;
+  // (per-thread buffers for the tick's small matrices: no allocation but the result's)
+  thread_local Eigen::MatrixXd A, N, BN, H;  // N: orthonormal null-space basis (nf x (nf - rank))
+  thread_local Eigen::VectorXd b, qdd_f, qd_f, zn, g, z;  // qdd_f: minimum-norm A^+ b
+  thread_local Eigen::Matrix<double, 6, Eigen::Dynamic> B;
+  thread_local Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  CopyColumns(point.task.A, free_, &A);
+  b = point.xdd_cmd - point.task.h;
   // a diverged rollout (a warm start that ran away) stays non-finite: Eigen's SVD of non-finite
   // entries is undefined (it read out of bounds: global's warm start crashed on ssrms_5000kg)
   if (!A.allFinite() || !b.allFinite() || !point.qd_a.allFinite()) {
     predicted_cost_ = std::numeric_limits<double>::quiet_NaN();
     return Eigen::VectorXd::Constant(arm.n(), std::numeric_limits<double>::quiet_NaN());
   }
-  Eigen::VectorXd qdd_f;  // minimum-norm particular solution A^+ b
-  Eigen::MatrixXd N;      // orthonormal null-space basis (nf x (nf - rank))
   if (exact_svd_ || !FullRankSplit(A, b, &qdd_f, &N)) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
     svd.setThreshold(1e-10);
@@ -109,26 +163,28 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
     qdd_f = svd.solve(b);
     N = svd.matrixV().rightCols(nf - rank);
   }
-  Eigen::VectorXd qd_f(nf);
+  qd_f.resize(nf);
   for (int c = 0; c < nf; ++c) qd_f(c) = point.qd_a(free_[c]);
 
   // affine reaction model at this state, on the free columns
-  ReactionModel rm = ComputeReactionModel(m, rollout_->scratch(), arm, point.coupling);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> B = Columns(rm.B, free_);
+  // (the rollout's Evaluate just computed the drift on its scratch data: after_drift)
+  ReactionModel rm = ComputeReactionModel(m, rollout_->scratch(), arm, point.coupling, true);
+  CopyColumns(rm.B, free_, &B);
   Eigen::Matrix<double, 6, 1> wdiag;
   wdiag << Eigen::Vector3d::Constant(setup_.w_force), Eigen::Vector3d::Constant(setup_.w_moment);
 
   // least squares in the self-motion coordinates z
-  Eigen::VectorXd zn = N.transpose() * qd_f;
+  zn.noalias() = N.transpose() * qd_f;
   self_motion_speed_ = zn.norm();
   if (N.cols() > 0) {
     const double lambda = Weight(point.t);
-    Eigen::MatrixXd BN = B * N;
+    BN.noalias() = B * N;
     Eigen::Matrix<double, 6, 1> r0 = B * qdd_f + rm.w0;
-    Eigen::MatrixXd H = BN.transpose() * wdiag.asDiagonal() * BN;
+    H.noalias() = BN.transpose() * wdiag.asDiagonal() * BN;
     H.diagonal().array() += lambda + 1e-12;
-    Eigen::VectorXd g = BN.transpose() * (wdiag.asDiagonal() * r0) + lambda * Gain(point.t) * zn;
-    Eigen::VectorXd z = -H.ldlt().solve(g);
+    g = BN.transpose() * (wdiag.asDiagonal() * r0) + lambda * Gain(point.t) * zn;
+    ldlt.compute(H);
+    z = -ldlt.solve(g);
     qdd_f += N * z;
   }
   Eigen::Matrix<double, 6, 1> w = B * qdd_f + rm.w0;
