@@ -15,6 +15,7 @@
 #include "optim/finite_difference.h"
 #include "optim/nlopt_solver.h"
 #include "planners/planners.h"
+#include "planners/rns/rns.h"
 
 namespace basereact {
 namespace {
@@ -101,6 +102,9 @@ std::unique_ptr<Planner> MakeGlobalPlanner(const GlobalSettings& settings) {
   std::unique_ptr<Planner> warm;
   if (settings.warm_start != "none") {
     warm = FindPlanner(settings.warm_start).make(settings.warm_settings);
+    // the warm start bit for bit as before issue 26's faster rns (its rounding-level changes
+    // would move the search's iterates)
+    if (auto* rns = dynamic_cast<RnsPlanner*>(warm.get())) rns->set_exact_svd(true);
   }
   return std::make_unique<GlobalPlanner>(settings, std::move(warm));
 }
