@@ -102,8 +102,9 @@ std::unique_ptr<Planner> MakeGlobalPlanner(const GlobalSettings& settings) {
   std::unique_ptr<Planner> warm;
   if (settings.warm_start != "none") {
     warm = FindPlanner(settings.warm_start).make(settings.warm_settings);
-    // the warm start bit for bit as before issue 26's faster rns (its rounding-level changes
-    // would move the search's iterates)
+    // the warm start bit for bit as before issue 26's faster rns: its rounding-level changes
+    // move the search's iterates, by up to 0.8 % of ∫G in mode "free_path" (docs/reproduction.md's
+    // tables, example 5 floating), over the issue's 0.5 %
     if (auto* rns = dynamic_cast<RnsPlanner*>(warm.get())) rns->set_exact_svd(true);
   }
   return std::make_unique<GlobalPlanner>(settings, std::move(warm));

@@ -61,8 +61,8 @@ class RnsPlanner : public Planner {
 
   // true: the path constraint's A^+ b and null space from Eigen's JacobiSVD at every tick, as
   // before issue 26 (bit for bit); false (default): from a QR of A^T, ~10x cheaper, equal to
-  // rounding (the SVD still where A may be rank deficient). tests/rns_qr_test.cc compares the
-  // two paths.
+  // rounding (the SVD still where A may be rank deficient). `global` keeps its rns warm start
+  // on the SVD so that its search's iterates do not change; tests/rns_qr_test.cc compares them.
   void set_exact_svd(bool exact) { exact_svd_ = exact; }
 
  private:
