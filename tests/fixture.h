@@ -11,7 +11,9 @@
 #include <iterator>
 #include <string>
 
+#include "core/joint_plan.h"
 #include "core/model.h"
+#include "core/planner.h"
 
 namespace basereact {
 
@@ -35,6 +37,18 @@ inline std::string ReadText(const std::filesystem::path& path) {
 // Path of a file shipped in the source tree (models/, scenarios/).
 inline std::filesystem::path SourcePath(const std::string& relative) {
   return std::filesystem::path(BASEREACT_DATA_DIR) / relative;
+}
+
+// Resets `planner` with `setup` and plans once from the setup's initial state (qpos0, qvel0,
+// t = 0): what a run's first planning call sees.
+inline JointPlan PlanFromStart(Planner& planner, const PlannerSetup& setup) {
+  planner.Reset(setup);
+  PlannerState state;
+  state.qpos = setup.qpos0;
+  state.qvel = setup.qvel0;
+  JointPlan plan;
+  planner.Plan(state, &plan);
+  return plan;
 }
 
 }  // namespace basereact

@@ -33,12 +33,7 @@ TEST_P(GlobalJacobianTest, PrefixReuseIsBitIdentical) {
   auto run = PrepareRun(LoadScenario(example, overrides));
   auto* global = dynamic_cast<GlobalPlanner*>(run->planner.get());
   ASSERT_NE(global, nullptr);
-  global->Reset(run->setup.planner);
-  PlannerState s;
-  s.qpos = run->setup.planner.qpos0;
-  s.qvel = run->setup.planner.qvel0;
-  JointPlan plan;
-  global->Plan(s, &plan);
+  PlanFromStart(*global, run->setup.planner);
   const int n = global->result().variables;
   ASSERT_GT(n, 2);
   // rest, and a motion away from it (small enough to stay on the path: 0.02 rad/s, mm)

@@ -110,12 +110,7 @@ TEST_F(GlobalTest, SmallCaseBeatsLocalAndConverges) {
 TEST_F(GlobalTest, GradientMatchesTheObjective) {
   auto run = PrepareRun(LoadScenario("example3", {"planner=global"}));
   auto* global = dynamic_cast<GlobalPlanner*>(run->planner.get());
-  global->Reset(run->setup.planner);
-  PlannerState s;
-  s.qpos = run->setup.planner.qpos0;
-  s.qvel = run->setup.planner.qvel0;
-  JointPlan plan;
-  global->Plan(s, &plan);
+  PlanFromStart(*global, run->setup.planner);
   const int n = global->result().variables;
   ASSERT_GT(n, 0);
   // a point near the solution (y = 0 is the stage's start, the warm start)
