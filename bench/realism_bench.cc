@@ -63,8 +63,8 @@ void RegisterBenchmarks() {
   const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
       {"ideal", {}},
       {"flight", {flight}},
+      {"flight_friction_mujoco", {flight, "realism.friction_solver=\"mujoco\""}},
       {"flight_no_friction", {flight, "realism.arm_motor.friction=0"}},
-      {"flight_friction_once_per_step", {flight, "realism.friction_solve=\"once_per_step\""}},
       {"flight_ideal_motors",
        {flight, "realism.arm_motor={limit=0,time_constant_s=0,friction=0,damping=0}"}},
   };

@@ -3,6 +3,7 @@
 // actuation_test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -216,39 +217,42 @@ TEST_F(RealismTest, ADelayOfKTicksShiftsTheSensedReactionByExactlyKTicks) {
   }
 }
 
-// friction_solve = once_per_step (core/runner.cc): the friction constraint of each step's first
-// stage held over the other three. On an arm planner's flight run it stays within 1% of MuJoCo's
-// every-stage solve in the integral of G (measured on examples 1 and 6, both bases, every arm
-// planner: 0.02-0.8%; docs/realism.md), and it does act: the runs differ.
-TEST_F(RealismTest, HeldFrictionFollowsTheEveryStageSolve) {
+// friction_solver = basereact, the flight preset's: the joints' friction at every RK4 stage and
+// in the tick's forward pass is StageFriction's (core/friction.h). A whole flight run follows
+// MuJoCo's constraint solver (friction_solver = mujoco) to rounding: every joint angle within
+// 1e-9 rad and the integral of G within 1e-9 relative (measured: ~1e-14). The two solvers round
+// differently, so a run that went through StageFriction is not bit-identical.
+TEST_F(RealismTest, StageFrictionFollowsMujocosSolveToRounding) {
   for (const char* base : {"mounted", "floating"}) {
     const std::vector<std::string> flight = {"realism.preset=\"flight\"",
                                              std::string("base=") + base};
-    std::vector<std::string> held = flight;
-    held.push_back("realism.friction_solve=\"once_per_step\"");
-    Outcome a = RunIt("example1", flight), b = RunIt("example1", held);
+    std::vector<std::string> reference = flight;
+    reference.push_back("realism.friction_solver=\"mujoco\"");
+    Outcome a = RunIt("example1", flight), b = RunIt("example1", reference);
     ASSERT_TRUE(a.result.ok && b.result.ok) << a.result.reason << " " << b.result.reason;
     ASSERT_EQ(a.rows.size(), b.rows.size());
-    double ga = 0, gb = 0;
+    double ga = 0, gb = 0, dq = 0;
     bool differs = false;
     for (size_t i = 0; i < a.rows.size(); ++i) {
       ga += a.rows[i].cost;
       gb += b.rows[i].cost;
+      dq = std::max(dq, (a.rows[i].q - b.rows[i].q).cwiseAbs().maxCoeff());
       differs = differs || a.rows[i].q != b.rows[i].q;
     }
     EXPECT_TRUE(differs) << base;
-    EXPECT_NEAR(gb / ga, 1, 0.01) << base;
+    EXPECT_LE(dq, 1e-9) << base;
+    EXPECT_NEAR(ga / gb, 1, 1e-9) << base;
   }
 }
 
-// Without friction in the truth model there is nothing to hold: the run is the every-stage one,
-// bit for bit (encoder noise keeps it a realism run).
-TEST_F(RealismTest, HeldFrictionWithoutFrictionChangesNothing) {
+// Without friction in the truth model the solver has nothing to solve: the run is MuJoCo's, bit
+// for bit (encoder noise keeps it a realism run).
+TEST_F(RealismTest, TheFrictionSolverWithoutFrictionChangesNothing) {
   const std::vector<std::string> sets = {"realism.encoder.noise_rad=1e-6",
                                          "realism.arm_motor.damping=0.5"};
-  std::vector<std::string> held = sets;
-  held.push_back("realism.friction_solve=\"once_per_step\"");
-  Outcome a = RunIt("example1", sets), b = RunIt("example1", held);
+  std::vector<std::string> reference = sets;
+  reference.push_back("realism.friction_solver=\"mujoco\"");
+  Outcome a = RunIt("example1", sets), b = RunIt("example1", reference);
   ASSERT_TRUE(a.result.ok && b.result.ok) << a.result.reason;
   ASSERT_EQ(a.rows.size(), b.rows.size());
   for (size_t i = 0; i < a.rows.size(); ++i) {

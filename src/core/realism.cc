@@ -153,8 +153,8 @@ const SettingsDeclaration<RealismSettings>& RealismSettings::Declaration() {
   using S = RealismSettings;
   static const EnumNames<ControlMode> kControlNames = {{ControlMode::kContinuous, "continuous"},
                                                        {ControlMode::kDigital, "digital"}};
-  static const EnumNames<FrictionSolve> kFrictionSolveNames = {
-      {FrictionSolve::kEveryStage, "every_stage"}, {FrictionSolve::kOncePerStep, "once_per_step"}};
+  static const EnumNames<FrictionSolver> kFrictionSolverNames = {
+      {FrictionSolver::kBasereact, "basereact"}, {FrictionSolver::kMujoco, "mujoco"}};
   static const SettingsDeclaration<S> declaration =
       SettingsDeclaration<S>("realism")
           .Choice("preset", &S::preset, RealismPresetNames(),
@@ -173,10 +173,10 @@ const SettingsDeclaration<RealismSettings>& RealismSettings::Declaration() {
                            : std::string();
               },
               "1 unless control = \"digital\"")
-          .Enum("friction_solve", &S::friction_solve, kFrictionSolveNames,
-                "the joints' friction (frictionloss) in an RK4 step: every_stage: MuJoCo's "
-                "constraint at each of the four stages; once_per_step: solved at the first "
-                "stage, its force held over the others (docs/realism.md)")
+          .Enum("friction_solver", &S::friction_solver, kFrictionSolverNames,
+                "who solves the joints' friction (MuJoCo's frictionloss constraint) at the four "
+                "RK4 stages: basereact: our solve of the same constraint, to rounding MuJoCo's "
+                "and cheaper; mujoco: MuJoCo's constraint solver (docs/realism.md)")
           .Group("ft", &S::ft, ForceTorqueSensorSettings::Declaration())
           .Group("encoder", &S::encoder, EncoderSettings::Declaration())
           .Group("nav", &S::nav, NavigationSettings::Declaration())

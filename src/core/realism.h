@@ -112,11 +112,12 @@ enum class ControlMode {
   kDigital,     // sampled once per control tick from the sensors, held over the tick
 };
 
-// How the truth model's joint friction (MuJoCo's frictionloss constraint) enters an RK4 step.
-enum class FrictionSolve {
-  kEveryStage,   // MuJoCo's own: the friction constraint is solved at each of the four stages
-  kOncePerStep,  // solved at the step's first stage (the tick's forward pass) and its force held
-                 // over the other three, as the digital controller holds its command
+// Who solves the truth model's joint friction (MuJoCo's frictionloss constraint) at the four
+// stages of an RK4 step.
+enum class FrictionSolver {
+  kBasereact,  // StageFriction (core/friction.h), to rounding MuJoCo's solve and cheaper;
+               // MuJoCo's where StageFriction does not apply (tendon friction, other constraints)
+  kMujoco,     // MuJoCo's constraint solver (the reference)
 };
 
 struct RealismSettings {
@@ -124,7 +125,7 @@ struct RealismSettings {
   int seed = 0;                  // one seed per run: every random draw of the run derives from it
   ControlMode control = ControlMode::kContinuous;
   int physics_substeps = 1;  // digital control: physics steps per control tick
-  FrictionSolve friction_solve = FrictionSolve::kEveryStage;
+  FrictionSolver friction_solver = FrictionSolver::kBasereact;
   ForceTorqueSensorSettings ft;
   EncoderSettings encoder;
   NavigationSettings nav;

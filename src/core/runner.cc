@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/friction.h"
 #include "core/hardware.h"
+#include "core/integration.h"
 #include "core/interrupt.h"
 #include "core/kinematics.h"
 #include "core/model.h"
@@ -94,19 +96,12 @@ bool AllFinite(const mjtNum* x, int n) {
   return true;
 }
 
-// Whether the run holds the friction over the RK4 stages: realism asks for it, the truth model
-// integrates with RK4 and has joint or tendon friction (frictionloss) that is not disabled.
-bool HoldsFriction(const mjModel* m, const RealismSettings* realism) {
-  if (!realism || realism->friction_solve != FrictionSolve::kOncePerStep) return false;
-  if (m->opt.integrator != mjINT_RK4) return false;
-  if (m->opt.disableflags & (mjDSBL_FRICTIONLOSS | mjDSBL_CONSTRAINT)) return false;
-  for (int v = 0; v < m->nv; ++v) {
-    if (m->dof_frictionloss[v] > 0) return true;
-  }
-  for (int t = 0; t < m->ntendon; ++t) {
-    if (m->tendon_frictionloss[t] > 0) return true;
-  }
-  return false;
+// Whether the run's truth steps with its joint friction solved by StageFriction (realism's
+// friction_solver = basereact) rather than by MuJoCo: the ideal run, a model without dof
+// friction or not integrated with RK4 keep MuJoCo's own step.
+bool SolvesFriction(const mjModel* m, const RealismSettings* realism) {
+  return realism && realism->friction_solver == FrictionSolver::kBasereact &&
+         StageFriction::Applies(m);
 }
 
 // Throws RunError describing what went wrong at time t, if anything did.
@@ -197,7 +192,7 @@ class RunLoop {
   void MeasureCompensated();
   void MeasureSaturation();
   void Integrate();
-  void RungeKuttaHeldFriction();
+  void RungeKuttaSolvedFriction();
   void Calibrate();
   void FinishCosts();
 
@@ -214,8 +209,9 @@ class RunLoop {
   const ArmIndex& nominal_arm_;
   TrackingController controller_;
   std::unique_ptr<Hardware> hardware_;  // realism only
-  ModelPtr stage_model_;  // friction_solve = once_per_step: the truth without its frictionloss
-  std::vector<mjtNum> friction_rows_, held_friction_, applied_;  // its scratch (nefc, nv, nv)
+  ModelPtr stage_model_;  // friction solved by StageFriction: the truth without frictionloss
+  StageFriction stage_friction_;
+  RungeKuttaScratch rk4_;
   const std::vector<int> rows_;
   const bool has_orientation_;
   const bool has_acc_sensor_;
@@ -262,7 +258,7 @@ RunResult RunLoop::Execute() {
   if (setup_.realism) {
     hardware_ = std::make_unique<Hardware>(m_, arm_, nominal_, nominal_arm_, *setup_.realism, dt_);
   }
-  if (HoldsFriction(m_, setup_.realism)) {
+  if (SolvesFriction(m_, setup_.realism) && stage_friction_.Init(m_)) {  // else MuJoCo's
     stage_model_ = CopyModel(m_);
     stage_model_->opt.disableflags |= mjDSBL_FRICTIONLOSS;
   }
@@ -444,12 +440,15 @@ void RunLoop::Replan() {
 
 // 2-3. forward dynamics at t with the controller's torques: the first half of mj_step (state
 //      checks, forward, acceleration check), done once per tick (a MuJoCo error inside becomes
-//      a RunError here; the control callback catches its own)
+//      a RunError here; the control callback catches its own). With the friction solved by
+//      StageFriction, its forward pass, MuJoCo's where it declines.
 void RunLoop::Forward() {
   MujocoGuarded("mj_forward", [&] {
     mj_checkPos(m_, d_);
     mj_checkVel(m_, d_);
-    mj_forward(m_, d_);
+    if (!stage_model_ || !stage_friction_.Forward(stage_model_.get(), d_)) {
+      mj_forward(m_, d_);
+    }
     mj_checkAcc(m_, d_);
   });
   CheckState(m_, d_, active_, "forward");
@@ -555,7 +554,7 @@ void RunLoop::Integrate() {
     if (i > 0) Forward();  // digital control's substeps: the held command, the next state
     MujocoGuarded("integration", [&] {
       if (stage_model_) {
-        RungeKuttaHeldFriction();
+        RungeKuttaSolvedFriction();
       } else if (m_->opt.integrator == mjINT_RK4) {
         mj_RungeKutta(m_, d_, 4);
       } else if (m_->opt.integrator == mjINT_EULER) {
@@ -569,26 +568,15 @@ void RunLoop::Integrate() {
   }
 }
 
-// RK4 with the friction of the step's first stage held (friction_solve = once_per_step): the
-// frictionloss rows of the forward pass just made, as generalized forces J^T f, are added to
-// qfrc_applied, and the other three stages run on the model without frictionloss. The first
-// stage's acceleration is that forward pass's, friction included (mj_RungeKutta starts from
-// d->qacc).
-void RunLoop::RungeKuttaHeldFriction() {
-  const int nefc = d_->nefc, nv = m_->nv;
-  friction_rows_.assign(nefc, 0);
-  for (int i = 0; i < nefc; ++i) {
-    const int type = d_->efc_type[i];
-    if (type == mjCNSTR_FRICTION_DOF || type == mjCNSTR_FRICTION_TENDON) {
-      friction_rows_[i] = d_->efc_force[i];
-    }
-  }
-  held_friction_.assign(nv, 0);
-  if (nefc > 0) mj_mulJacTVec(m_, d_, held_friction_.data(), friction_rows_.data());
-  applied_.assign(d_->qfrc_applied, d_->qfrc_applied + nv);
-  mju_addTo(d_->qfrc_applied, held_friction_.data(), nv);
-  mj_RungeKutta(stage_model_.get(), d_, 4);
-  mju_copy(d_->qfrc_applied, applied_.data(), nv);
+// RK4 with the friction solved by StageFriction (friction_solver = basereact): the three stages
+// after the tick's forward pass (Forward: the first stage) run on the model without frictionloss
+// and StageFriction adds it (core/friction.h). A step it declines (a joint limit, a contact, an
+// equality row, an active set that does not settle) is taken again by mj_RungeKutta on the truth.
+void RunLoop::RungeKuttaSolvedFriction() {
+  const auto correct = [this](const mjModel* m, mjData* d) {
+    return stage_friction_.Correct(m, d);
+  };
+  if (!RungeKutta4(stage_model_.get(), d_, correct, &rk4_)) mj_RungeKutta(m_, d_, 4);
 }
 
 }  // namespace
