@@ -105,7 +105,8 @@ TEST_F(FrictionTest, TheStageSolveIsMujocosConstraintSolve) {
     DataPtr d = MakeData(m.get());
     Rng random(11, "state");
     StageFriction friction;
-    ASSERT_TRUE(friction.Init(m.get()));
+    DataPtr scratch = MakeData(m.get());
+    ASSERT_TRUE(friction.Init(m.get(), scratch.get()));
     int inside = 0, at_bound = 0;
     const auto max_abs_diff = [](const mjtNum* a, const std::vector<mjtNum>& b, double* scale) {
       double error = 0;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/model.h"
-
 namespace basereact {
 
 namespace {
@@ -53,10 +51,10 @@ bool StageFriction::Read(const mjModel* m, const mjData* d) {
   return true;
 }
 
-bool StageFriction::Init(const mjModel* m) {
-  DataPtr d = MakeData(m);
-  mj_forward(m, d.get());
-  const bool read = Read(m, d.get());
+bool StageFriction::Init(const mjModel* m, mjData* scratch) {
+  mj_resetData(m, scratch);
+  mj_forward(m, scratch);
+  const bool read = Read(m, scratch);
   std::fill(force_.begin(), force_.end(), 0);
   return read;
 }

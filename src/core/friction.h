@@ -39,8 +39,9 @@ class StageFriction {
   /// Reads the friction rows from a forward pass of the truth at its reference configuration
   /// (qpos0, at rest), the forces' warm start zero.
   /// \param[in] m  the truth model, friction enabled
+  /// \param[in,out] scratch  data of m for that pass (reset: its state is overwritten)
   /// \return false as Read
-  bool Init(const mjModel* m);
+  bool Init(const mjModel* m, mjData* scratch);
 
   /// Reads the friction rows of a forward pass (mj_forward) of the truth model.
   /// \param[in] m  the truth model, friction enabled

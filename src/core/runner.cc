@@ -258,9 +258,12 @@ RunResult RunLoop::Execute() {
   if (setup_.realism) {
     hardware_ = std::make_unique<Hardware>(m_, arm_, nominal_, nominal_arm_, *setup_.realism, dt_);
   }
-  if (SolvesFriction(m_, setup_.realism) && stage_friction_.Init(m_)) {  // else MuJoCo's
-    stage_model_ = CopyModel(m_);
-    stage_model_->opt.disableflags |= mjDSBL_FRICTIONLOSS;
+  if (SolvesFriction(m_, setup_.realism)) {
+    if (!calibration_data_) calibration_data_ = MakeData(m_);  // a scratch of the truth
+    if (stage_friction_.Init(m_, calibration_data_.get())) {   // else MuJoCo's solve throughout
+      stage_model_ = CopyModel(m_);
+      stage_model_->opt.disableflags |= mjDSBL_FRICTIONLOSS;
+    }
   }
   const bool digital = hardware_ && hardware_->digital();
   active_.data = digital ? nullptr : d_;  // digital: the command is held, no callback
