@@ -179,5 +179,30 @@ TEST_F(FrictionTest, OtherConstraintsAreDeclined) {
   EXPECT_FALSE(friction.Correct(stage.get(), d.get()));
 }
 
+// Where StageFriction does not apply, the run keeps MuJoCo's solve: a tendon's friction, an
+// integrator other than RK4, friction disabled, or no friction at all.
+TEST_F(FrictionTest, ItAppliesToDofFrictionUnderRk4Only) {
+  const auto model = [](const std::string& option, const std::string& joint,
+                        const std::string& tendon) {
+    return LoadModelFromString(R"(<mujoco><option )" + option + R"(/><worldbody><body>
+        <joint name="j" type="hinge" axis="0 0 1" )" +
+                               joint + R"(/>
+        <geom type="capsule" size="0.05" fromto="0 0 0 0.5 0 0" mass="1"/>
+        <site name="s" pos="0.5 0 0"/></body></worldbody>
+        <tendon><fixed name="t" )" +
+                               tendon + R"(><joint joint="j" coef="1"/></fixed></tendon>
+      </mujoco>)");
+  };
+  EXPECT_TRUE(StageFriction::Applies(model("integrator=\"RK4\"", "frictionloss=\"1\"", "").get()));
+  EXPECT_FALSE(StageFriction::Applies(
+      model("integrator=\"RK4\"", "frictionloss=\"1\"", "frictionloss=\"1\"").get()));
+  EXPECT_FALSE(
+      StageFriction::Applies(model("integrator=\"Euler\"", "frictionloss=\"1\"", "").get()));
+  ModelPtr disabled = model("integrator=\"RK4\"", "frictionloss=\"1\"", "");
+  disabled->opt.disableflags |= mjDSBL_FRICTIONLOSS;
+  EXPECT_FALSE(StageFriction::Applies(disabled.get()));
+  EXPECT_FALSE(StageFriction::Applies(model("integrator=\"RK4\"", "", "").get()));
+}
+
 }  // namespace
 }  // namespace basereact
