@@ -193,6 +193,7 @@ class RunLoop {
   void MeasureSaturation();
   void Integrate();
   void RungeKuttaSolvedFriction();
+  mjData* CalibrationScratch();
   void Calibrate();
   void FinishCosts();
 
@@ -211,6 +212,7 @@ class RunLoop {
   std::unique_ptr<Hardware> hardware_;  // realism only
   ModelPtr stage_model_;  // friction solved by StageFriction: the truth without frictionloss
   StageFriction stage_friction_;
+  bool friction_solved_ = false;  // the last Forward's friction is StageFriction's (not MuJoCo's)
   RungeKuttaScratch rk4_;
   const std::vector<int> rows_;
   const bool has_orientation_;
@@ -259,8 +261,7 @@ RunResult RunLoop::Execute() {
     hardware_ = std::make_unique<Hardware>(m_, arm_, nominal_, nominal_arm_, *setup_.realism, dt_);
   }
   if (SolvesFriction(m_, setup_.realism)) {
-    if (!calibration_data_) calibration_data_ = MakeData(m_);  // a scratch of the truth
-    if (stage_friction_.Init(m_, calibration_data_.get())) {   // else MuJoCo's solve throughout
+    if (stage_friction_.Init(m_, CalibrationScratch())) {  // else MuJoCo's solve throughout
       stage_model_ = CopyModel(m_);
       stage_model_->opt.disableflags |= mjDSBL_FRICTIONLOSS;
     }
@@ -310,12 +311,18 @@ RunResult RunLoop::Execute() {
 // One calibration batch: kCalibrationSteps bare mj_steps of the simulated model from the
 // initial state on a scratch mjData (never the run's: the control callback leaves it alone, as
 // it only controls the run's own data). A MuJoCo error drops the batch, the run goes on.
+// A scratch mjData of the truth (made at the first call): calibration's, and StageFriction's
+// rows at rest before it.
+mjData* RunLoop::CalibrationScratch() {
+  if (!calibration_data_) calibration_data_ = MakeData(m_);
+  return calibration_data_.get();
+}
+
 void RunLoop::Calibrate() {
   Clock::time_point c0 = Clock::now();
   const double c0_cpu = ThreadCpuSeconds();
   try {
-    if (!calibration_data_) calibration_data_ = MakeData(m_);
-    mjData* scratch = calibration_data_.get();
+    mjData* scratch = CalibrationScratch();
     mj_copyData(scratch, m_, calibration_start_.get());
     const double s0 = ThreadCpuSeconds();
     MujocoGuarded("calibration", [&] {
@@ -449,9 +456,8 @@ void RunLoop::Forward() {
   MujocoGuarded("mj_forward", [&] {
     mj_checkPos(m_, d_);
     mj_checkVel(m_, d_);
-    if (!stage_model_ || !stage_friction_.Forward(stage_model_.get(), d_)) {
-      mj_forward(m_, d_);
-    }
+    friction_solved_ = stage_model_ && stage_friction_.Forward(stage_model_.get(), d_);
+    if (!friction_solved_) mj_forward(m_, d_);
     mj_checkAcc(m_, d_);
   });
   CheckState(m_, d_, active_, "forward");
@@ -556,7 +562,7 @@ void RunLoop::Integrate() {
   for (long i = 0; i < substeps_; ++i) {
     if (i > 0) Forward();  // digital control's substeps: the held command, the next state
     MujocoGuarded("integration", [&] {
-      if (stage_model_) {
+      if (friction_solved_) {  // else MuJoCo's step: the tick's pass already declined
         RungeKuttaSolvedFriction();
       } else if (m_->opt.integrator == mjINT_RK4) {
         mj_RungeKutta(m_, d_, 4);
