@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
 #include "core/rollout.h"
@@ -67,6 +69,41 @@ TEST(SigmaMinTest, WarmStartMatchesJacobiSvdAlongASequence) {
       const Eigen::MatrixXd A = A0 + 1e-3 * k * A1;
       EXPECT_NEAR(tracker.Compute(A), MinSingularValue(A), kTolerance * SigmaMax(A)) << k;
     }
+    // most calls took the certified inverse iteration (measured 480+ of 500), not the Jacobi one
+    EXPECT_GT(tracker.certified_calls(), 400) << shape;
+  }
+}
+
+// U diag(s) V^T with U and V turning slowly and the two smallest singular values crossing:
+// s_1 = 0.4 + t, s_2 = 0.9 - t (they cross at t = 0.25), the others 2, 3, ...
+Eigen::MatrixXd Crossing(int rows, int cols, double t, const Eigen::MatrixXd& X,
+                         const Eigen::MatrixXd& Y) {
+  const Eigen::MatrixXd U = (t * X).exp(), V = (t * Y).exp();  // X, Y skew: U, V orthogonal
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(rows, cols);
+  const int p = std::min(rows, cols);
+  for (int k = 0; k < p; ++k) S(k, k) = k == 0 ? 0.4 + t : k == 1 ? 0.9 - t : 1.0 + k;
+  return U * S * V.transpose();
+}
+
+TEST(SigmaMinTest, FollowsTheSmallestThroughACrossing) {
+  // inverse iteration follows the vector it starts from: past a crossing that vector belongs to
+  // the second-smallest value, so only Weyl's bound (mu shrinks as A moves away from the
+  // reference) sends it back to the Jacobi path in time; without it this test fails by ~0.1
+  std::mt19937 gen(13);
+  const int shapes[][2] = {{3, 3}, {6, 6}, {6, 7}, {7, 6}};
+  for (const auto& shape : shapes) {
+    auto skew = [&](int n) {
+      const Eigen::MatrixXd R = RandomMatrix(&gen, n, n, 0);
+      return Eigen::MatrixXd(R - R.transpose());
+    };
+    const Eigen::MatrixXd X = skew(shape[0]), Y = skew(shape[1]);
+    SigmaMinTracker tracker;
+    for (int k = 0; k <= 1000; ++k) {
+      const Eigen::MatrixXd A = Crossing(shape[0], shape[1], 5e-4 * k, X, Y);
+      EXPECT_NEAR(tracker.Compute(A), MinSingularValue(A), kTolerance * SigmaMax(A))
+          << shape[0] << " x " << shape[1] << " step " << k;
+    }
+    EXPECT_GT(tracker.certified_calls(), 500) << shape[0] << " x " << shape[1];
   }
 }
 

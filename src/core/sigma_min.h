@@ -2,11 +2,19 @@
 /// The smallest singular value of a task matrix, cheaply, for matrices that change little from
 /// call to call (a task matrix tick by tick).
 ///
-/// SigmaMinTracker runs a one-sided (Hestenes) Jacobi iteration on W = A V, V the previous call's
-/// right singular vectors: W's columns are then nearly orthogonal and one or two sweeps
-/// re-orthogonalize them (a cold Jacobi SVD of a 6 x 6 matrix takes six or more). Its result
-/// differs from Eigen's JacobiSVD (MinSingularValue) by rounding only: both are backward stable,
-/// so the difference is a few hundred eps ||A|| at most (tests/sigma_min_test.cc).
+/// SigmaMinTracker first tries a certified inverse iteration. W is A or A^T, whichever is tall;
+/// x, the previous call's right singular vector of sigma_min, is refined by one step of shifted
+/// inverse iteration on W^T W (one LU of W^T W - theta I, theta x's Rayleigh quotient), and the
+/// result is accepted only when Kato-Temple's bound proves |W x| within 2e-15 ||A||_F of
+/// sigma_min. The bound needs a lower bound mu on the second-smallest singular value; Weyl's
+/// inequality gives one from the last Jacobi call: mu = sigma_2(A_ref) - ||A - A_ref||_F. Where
+/// the bound does not hold (no reference yet, A far from A_ref, a nearly double sigma_min) it
+/// runs a one-sided (Hestenes) Jacobi iteration on W V, V the last Jacobi call's right singular
+/// vectors (one or two sweeps from the warm start; a cold Jacobi SVD of a 6 x 6 matrix takes six
+/// or more), which refreshes the reference. The certified path costs about a quarter of a warm
+/// Jacobi call on a task matrix tick by tick. Either result differs from Eigen's JacobiSVD
+/// (MinSingularValue) by rounding only: all are backward stable, so the difference is a few
+/// hundred eps ||A|| at most (tests/sigma_min_test.cc).
 ///
 /// ExactMinimum gives the smallest MinSingularValue over a sequence of matrices bit for bit, but
 /// runs the JacobiSVD only on the few matrices whose tracked value is within 1e-12 ||A||_F of the
@@ -27,8 +35,11 @@ class SigmaMinTracker {
   /// Largest dimension handled without heap allocation; larger matrices use MinSingularValue.
   static constexpr int kMaxDim = 8;
 
-  /// Forgets the warm start (the next call starts from V = I).
-  void Reset() { calls_ = 0; }
+  /// Forgets the warm start (the next call runs the Jacobi iteration from V = I).
+  void Reset() {
+    calls_ = 0;
+    has_ref_ = false;
+  }
 
   /// Smallest singular value of A (0 for an empty matrix, NaN for a non-finite entry, as
   /// MinSingularValue).
@@ -36,15 +47,32 @@ class SigmaMinTracker {
   /// \return sigma_min (A's units), within a few hundred eps ||A||_2 of JacobiSVD's
   double Compute(const Eigen::MatrixXd& A);
 
+  /// Calls answered by the certified inverse iteration since construction (the rest ran the
+  /// Jacobi iteration or MinSingularValue).
+  long certified_calls() const { return certified_calls_; }
+
  private:
   using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDim, kMaxDim>;
+  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDim, 1>;
+  // sigma_min of the tall-oriented w by inverse iteration from x_, into *sigma; false when
+  // Kato-Temple's bound does not prove it (nothing changed then)
+  bool Certified(const Small& w, double* sigma);
+  // sigma_min of the tall-oriented w by Jacobi sweeps from v_; refreshes the reference
+  double Jacobi(const Small& w, bool tall, const Eigen::MatrixXd& A);
   // one-sided Jacobi sweeps on w_ (columns rotated in place, the rotations accumulated in v_);
   // false when they did not converge
   bool Sweeps(int max_sweeps);
 
   Small v_, w_;
   bool tall_ = true;  // w_ = A v_ (A has at least as many rows as columns), else A^T v_
-  int calls_ = 0;     // since the last cold start
+  int calls_ = 0;     // Jacobi calls since the last cold start
+  // the reference for the certified path: the last Jacobi call's tall-oriented matrix, a lower
+  // bound on its second-smallest singular value, and the right singular vector of sigma_min
+  Small w_ref_;
+  double sigma2_ref_ = 0;
+  SmallVector x_;
+  bool has_ref_ = false;
+  long certified_calls_ = 0;
 };
 
 /// The smallest MinSingularValue (JacobiSVD) over a sequence of matrices, exactly, with few SVDs.
