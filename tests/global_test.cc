@@ -71,10 +71,20 @@ TEST_P(GlobalAgainstLocalTest, NoLargerIntegralThanLocalPlanners) {
         << local << " " << other.cost_integral << " vs global " << global.cost_integral;
   }
   EXPECT_LE(global.max_path_err, 1e-3);
-  // the search ended on a convergence test, not on its budget, with a small gradient
+  // the search ended on a convergence test, not on its budget, at the optimum: no higher than
+  // L-BFGS converged tightly (ftol_rel 1e-9, the default until LM) from the same start. LM
+  // stops on a step's decrease (ftol_rel 1e-6): measured at most 1e-5 above it (example 5
+  // mounted), 4.6 % below it on example 3 (L-BFGS stops at a worse point there); its gradient
+  // is then 1e-5 to 7e-3 of the start's, left along directions where J is flat
   EXPECT_TRUE(global.search.status == 3 || global.search.status == 4) << global.search.status;
-  EXPECT_LT(global.search.gradient_norm, 1e-3 * global.search.start_gradient_norm)
-      << global.search.gradient_norm << " vs " << global.search.start_gradient_norm;
+  Outcome tight = RunExample(
+      example, {"planner=global", "base=" + base, "planners.global.algorithm=\"LD_LBFGS\"",
+                "planners.global.ftol_rel=1e-9"});
+  ASSERT_TRUE(tight.result.ok) << tight.result.reason;
+  EXPECT_LT(tight.search.gradient_norm, 1e-3 * tight.search.start_gradient_norm)
+      << tight.search.gradient_norm << " vs " << tight.search.start_gradient_norm;
+  EXPECT_LE(global.search.cost, tight.search.cost * (1 + 3e-5))
+      << global.search.cost << " vs L-BFGS " << tight.search.cost;
   // the prediction the search minimized is what the sensors measure, to 5%
   EXPECT_NEAR(global.search.cost, global.cost_integral, 0.05 * global.cost_integral);
 }
@@ -99,8 +109,14 @@ TEST_F(GlobalTest, SmallCaseBeatsLocalAndConverges) {
   EXPECT_LE(global.cost_integral, local.cost_integral);
   EXPECT_GT(global.search.variables, 0);
   EXPECT_GT(global.search.iterations, 2);
-  // the gradient at the solution, in absolute terms (N^2 s per rad/s of a coefficient)
-  EXPECT_LT(global.search.gradient_norm, 1e-3) << global.search.gradient_norm;
+  // the gradient at the solution, in absolute terms (N^2 s per rad/s of a coefficient): LM
+  // leaves 0.15 of the start's 24 (J within 6e-6 of its optimum, the test above); L-BFGS at
+  // ftol_rel 1e-9 under 1e-3
+  EXPECT_LT(global.search.gradient_norm, 0.2) << global.search.gradient_norm;
+  Outcome tight =
+      RunExample("example1", {"planner=global", "planners.global.algorithm=\"LD_LBFGS\"",
+                              "planners.global.ftol_rel=1e-9"});
+  EXPECT_LT(tight.search.gradient_norm, 1e-3) << tight.search.gradient_norm;
   EXPECT_LT(global.search.cost, 0.9 * global.search.start_cost);  // the search did the work
   EXPECT_LE(global.max_path_err, 1e-3);
 }
@@ -196,14 +212,16 @@ TEST_F(GlobalTest, WarmStartsFromRnsAndLocal) {
   EXPECT_NEAR(rest.search.cost, rns.search.cost, 1e-3 * rns.search.cost);
 }
 
-// Every NLopt algorithm offered reaches the same optimum on the small case.
+// Every NLopt algorithm offered reaches the default's (LM's) optimum on the small case, at
+// ftol_rel 1e-9 (at the default 1e-6 the derivative-free ones stop up to 0.4 % above it).
 TEST_F(GlobalTest, AlgorithmsAgree) {
   Outcome lbfgs = RunExample("example1", {"planner=global"});
   ASSERT_TRUE(lbfgs.result.ok) << lbfgs.result.reason;
-  for (const char* algorithm : {"LD_SLSQP", "LD_MMA", "LD_TNEWTON_PRECOND_RESTART", "LN_BOBYQA",
-                                "LN_NEWUOA_BOUND", "LN_SBPLX"}) {
+  for (const char* algorithm : {"LD_LBFGS", "LD_SLSQP", "LD_MMA", "LD_TNEWTON_PRECOND_RESTART",
+                                "LN_BOBYQA", "LN_NEWUOA_BOUND", "LN_SBPLX"}) {
     Outcome other =
         RunExample("example1", {"planner=global", "planners.global.max_evals=20000",
+                                "planners.global.ftol_rel=1e-9",
                                 std::string("planners.global.algorithm=\"") + algorithm + "\""});
     ASSERT_TRUE(other.result.ok) << other.result.reason;
     EXPECT_NEAR(other.search.cost, lbfgs.search.cost, 2e-3 * lbfgs.search.cost) << algorithm;

@@ -177,17 +177,12 @@ TEST_F(MujocoTest, LocalExample3StepSumBelowUnoptimized) {
 // planned first column (also with acceleration continuity) run example 1 on the path.
 TEST_F(MujocoTest, LocalVariantsRunExample1) {
   const std::vector<std::vector<std::string>> variants = {
-      {"algorithm=\"LD_LBFGS\""},
-      {"algorithm=\"LD_SLSQP\""},
-      {"algorithm=\"LN_BOBYQA\""},
-      {"algorithm=\"LN_NEWUOA_BOUND\""},
-      {"cost=\"integral\""},
-      {"shape_functions=2"},
-      {"shape_functions=3"},
-      {"shape_functions=4"},
-      {"continuity=\"acceleration\""},
-      {"first_column=\"planned\""},
-      {"first_column=\"planned\"", "continuity=\"acceleration\""},
+      {"algorithm=\"LD_LBFGS\""},   {"algorithm=\"LD_SLSQP\""},
+      {"algorithm=\"LN_BOBYQA\""},  {"algorithm=\"LN_NEWUOA_BOUND\""},
+      {"algorithm=\"LM\""},         {"cost=\"integral\""},
+      {"shape_functions=2"},        {"shape_functions=3"},
+      {"shape_functions=4"},        {"continuity=\"acceleration\""},
+      {"first_column=\"planned\""}, {"first_column=\"planned\"", "continuity=\"acceleration\""},
   };
   for (const auto& v : variants) {
     std::string label = v[0];
@@ -200,6 +195,33 @@ TEST_F(MujocoTest, LocalVariantsRunExample1) {
     const auto& evals = local->recorder.columns["evals"];
     ASSERT_FALSE(evals.empty());
     EXPECT_GE(*std::max_element(evals.begin(), evals.end()), 2);
+  }
+}
+
+// Levenberg-Marquardt minimizes the sum of squares of Cost's residuals: at the first planning
+// step (the same measured state, the arm at rest, and the same warm start for both) it reaches
+// at least the J that L-BFGS reaches, for every form of the cost. A residual vector whose squares
+// did not sum to J (a weight left out) would leave LM at another point, its J higher.
+TEST_F(MujocoTest, LocalLevenbergMarquardtMinimizesTheSameCost) {
+  const std::vector<std::vector<std::string>> variants = {
+      {},
+      {"cost=\"integral\""},
+      {"rest_weight=" + std::to_string(kRestWeight)},
+      {"cost=\"integral\"", "rest_weight=" + std::to_string(kRestWeight)},
+  };
+  for (const auto& v : variants) {
+    std::vector<std::string> lm = v;
+    lm.push_back("algorithm=\"LM\"");
+    auto a = RunExample(1, "local", "mounted", v);
+    auto b = RunExample(1, "local", "mounted", lm);
+    ASSERT_TRUE(a->result.ok && b->result.ok) << b->result.reason;
+    const double j_lbfgs = a->recorder.columns["opt_cost"].at(0);
+    const double j_lm = b->recorder.columns["opt_cost"].at(0);
+    // measured: LM lower by 2.2e-3 relative with the defaults (L-BFGS stops early there), equal
+    // to 2e-6 otherwise; the assertion allows LM 1e-4 above
+    EXPECT_LE(j_lm, j_lbfgs * (1 + 1e-4)) << (v.empty() ? "defaults" : v[0]);
+    std::cout << "first step J: L-BFGS " << j_lbfgs << " (" << a->recorder.columns["evals"].at(0)
+              << " evals), LM " << j_lm << " (" << b->recorder.columns["evals"].at(0) << ")\n";
   }
 }
 

@@ -144,7 +144,8 @@ using LeastSquaresFn = LeastSquaresResult (*)(const optim::ResidualFunction&, Ei
 class LeastSquaresTest : public ::testing::TestWithParam<std::string> {
  protected:
   LeastSquaresFn Solve() const {
-    return GetParam() == "eigen" ? &optim::EigenLevenbergMarquardt : &optim::LevenbergMarquardt;
+    if (GetParam() == "eigen") return &optim::EigenLevenbergMarquardt;
+    return static_cast<LeastSquaresFn>(&optim::LevenbergMarquardt);
   }
 };
 
@@ -205,6 +206,46 @@ TEST_P(LeastSquaresTest, AFailedStartIsAStatus) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Ours, LeastSquaresTest, ::testing::Values("ours"));
+
+// Ours with the caller's Jacobian: the forward-difference one given explicitly is the plain call
+// bit for bit (iterates, evaluations counted); the exact one with per-variable bounds stops on
+// the bound: Rosenbrock with x0 <= 0.5 has its constrained minimum at (0.5, 0.25).
+TEST(LeastSquaresJacobianTest, CallersJacobianAndPerVariableBounds) {
+  LeastSquaresOptions options;
+  options.max_evals = 300;
+  options.ftol_rel = 1e-14;
+  options.xtol_rel = 1e-12;
+  options.fd.step = 1e-7;
+  const optim::ResidualFunction f = RosenbrockResiduals;
+  Eigen::VectorXd a(2), b(2);
+  a << -1.2, 1;
+  b = a;
+  const LeastSquaresResult plain = optim::LevenbergMarquardt(f, &a, options);
+  const optim::JacobianFunction fd = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& r) {
+    return optim::ForwardDifferenceJacobian(f, x, r, options.fd);
+  };
+  const LeastSquaresResult given = optim::LevenbergMarquardt(f, fd, &b, options);
+  EXPECT_EQ(plain.evals, given.evals);
+  EXPECT_EQ(plain.cost, given.cost);
+  EXPECT_TRUE(a == b) << a.transpose() << " vs " << b.transpose();
+
+  const optim::JacobianFunction exact = [](const Eigen::VectorXd& x, const Eigen::VectorXd&) {
+    Eigen::MatrixXd J(2, 2);
+    J << -20 * x(0), 10, -1, 0;
+    return J;
+  };
+  options.lower = Eigen::Vector2d(-2, -2);
+  options.upper = Eigen::Vector2d(0.5, 2);
+  Eigen::VectorXd x(2);
+  x << -1.2, 1;
+  const LeastSquaresResult bounded = optim::LevenbergMarquardt(f, exact, &x, options);
+  EXPECT_LE(x(0), 0.5);
+  EXPECT_NEAR(x(0), 0.5, 1e-6);
+  // the steps are clipped onto the bounds, not solved with them: along the bound x1 approaches
+  // 0.25 slowly and the step test stops it first (measured 0.2504)
+  EXPECT_NEAR(x(1), 0.25, 1e-3);
+  EXPECT_LE(bounded.evals, options.max_evals);
+}
 INSTANTIATE_TEST_SUITE_P(Eigen, LeastSquaresTest, ::testing::Values("eigen"));
 
 TEST(FiniteDifferenceTest, ForwardJacobianOfAKnownFunction) {

@@ -13,6 +13,7 @@
 #include "core/errors.h"
 #include "core/interrupt.h"
 #include "optim/finite_difference.h"
+#include "optim/least_squares.h"
 #include "optim/nlopt_solver.h"
 #include "planners/planners.h"
 #include "planners/rns/rns.h"
@@ -22,6 +23,8 @@ namespace {
 
 // |coefficient| bound (rad/s, m or rad): far outside any useful motion.
 constexpr double kCoefficientBound = 1e3;
+// The Levenberg-Marquardt choice of `algorithm` (the others are NLopt's).
+constexpr const char* kLevenbergMarquardt = "LM";
 
 // Cubic splines: continuous accelerations of the redundant joints and of the path offsets.
 constexpr int kDegree = 3;
@@ -37,7 +40,8 @@ const EnumNames<GlobalContinuity> kContinuityNames = {
 
 const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
   using S = GlobalSettings;
-  const std::vector<std::string>& algorithms = optim::NloptAlgorithmNames();
+  std::vector<std::string> algorithms = {kLevenbergMarquardt};
+  for (const std::string& name : optim::NloptAlgorithmNames()) algorithms.push_back(name);
   static const SettingsDeclaration<S> declaration =
       SettingsDeclaration<S>("global")
           .Enum("mode", &S::mode, kModeNames,
@@ -79,7 +83,8 @@ const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
               },
               "given with warm_start = \"none\"", "the settings of the warm_start planner",
               "settings of the warm-start planner (its [planners.<name>] keys)")
-          .Choice("algorithm", &S::algorithm, algorithms, "NLopt algorithm")
+          .Choice("algorithm", &S::algorithm, algorithms,
+                  "LM: Levenberg-Marquardt on the residuals; or an NLopt algorithm")
           .Number("initial_step", &S::initial_step, Above(0), "rad/s, m, rad",
                   "derivative-free algorithms' first step")
           .Bool("scaling", &S::scaling, "scale the variables by the Gauss-Newton Hessian diagonal")
@@ -87,8 +92,10 @@ const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
                 "free_path: offset the orientation rows too")
           .Integer("max_evals", &S::max_evals, Closed(1, 100000000), "",
                    "cost rollouts for the whole search")
-          .Number("ftol_rel", &S::ftol_rel, AtLeast(0), "", "NLopt's relative f tolerance")
-          .Number("xtol_rel", &S::xtol_rel, AtLeast(0), "", "NLopt's relative x tolerance")
+          .Number("ftol_rel", &S::ftol_rel, AtLeast(0), "",
+                  "relative f tolerance (LM: a step's decrease of J)")
+          .Number("xtol_rel", &S::xtol_rel, AtLeast(0), "",
+                  "relative x tolerance, in the scaled variables")
           .Number("fd_step", &S::fd_step, Above(0), "relative",
                   "forward-difference step, relative to max(1, |x_i|)")
           .Number("accel_weight", &S::accel_weight, AtLeast(0), "N^2 s^4 / rad^2",
@@ -378,13 +385,20 @@ int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::Matri
   best_x_.resize(0);
   start_cost_ = f;
   start_gradient_ = 2 * J.transpose() * r;
-  optim::NloptSolver solver(settings_.algorithm, active);
-  std::vector<double> lower(active), upper(active);
+  Eigen::VectorXd lower(active), upper(active);
   for (int i = 0; i < active; ++i) {
-    lower[i] = (-kCoefficientBound - x(i)) * scale_(i);
-    upper[i] = (kCoefficientBound - x(i)) * scale_(i);
+    lower(i) = (-kCoefficientBound - x(i)) * scale_(i);
+    upper(i) = (kCoefficientBound - x(i)) * scale_(i);
   }
-  solver.SetBounds(lower, upper);
+  if (settings_.algorithm == kLevenbergMarquardt) {
+    int status = LeastSquaresSearch(J, r, lower, upper);
+    start_gradient_.resize(0);
+    if (budget_hit_) status = optim::kNloptMaxevalReached;
+    return status;
+  }
+  optim::NloptSolver solver(settings_.algorithm, active);
+  solver.SetBounds(std::vector<double>(lower.data(), lower.data() + active),
+                   std::vector<double>(upper.data(), upper.data() + active));
   solver.SetFtolRel(settings_.ftol_rel);
   solver.SetXtolRel(settings_.xtol_rel);
   Eigen::VectorXd step = settings_.initial_step * scale_;
@@ -399,6 +413,61 @@ int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::Matri
   // the budget (counted in rollouts, not NLopt calls) reads as NLopt's own limit
   if (budget_hit_) status = optim::kNloptMaxevalReached;
   return status;
+}
+
+int GlobalPlanner::LeastSquaresSearch(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                                      const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  const int n = active_;
+  const Eigen::VectorXd inverse_scale = scale_.cwiseInverse();
+  optim::LeastSquaresOptions options;
+  options.max_evals = 1 << 30;  // the budget is the planner's own (evals_, below)
+  options.ftol_rel = settings_.ftol_rel;
+  options.xtol_rel = settings_.xtol_rel;
+  options.lower = lower;
+  options.upper = upper;
+  auto point = [&](const Eigen::VectorXd& y) {
+    Eigen::VectorXd x = x0_;
+    x.head(n) += y.cwiseQuotient(scale_);
+    return x;
+  };
+  auto out_of_budget = [&] {
+    budget_hit_ = budget_hit_ || evals_ >= settings_.max_evals;
+    return budget_hit_ || StopSignal();
+  };
+  // r(y), the best point kept as Objective keeps it (its gradient filled in by the Jacobian)
+  optim::ResidualFunction residuals = [&](const Eigen::VectorXd& y, Eigen::VectorXd* ry) {
+    if (y.isZero(0)) {  // the start: known
+      *ry = r;
+      return start_cost_;
+    }
+    if (out_of_budget()) return optim::kFailedEvaluation;  // rejected: LM ends
+    const Eigen::VectorXd x = point(y);
+    const double f = Cost(x, ry);
+    if (f < best_cost_) {
+      best_cost_ = f;
+      best_y_ = x.head(n) - x0_.head(n);
+      best_x_.resize(0);
+    }
+    observer_.Report(++iterations_, evals_, f, std::numeric_limits<double>::quiet_NaN());
+    return f;
+  };
+  // dr/dy = dr/dx diag(1 / s) at the point LM has just accepted (its rollout is the last one
+  // recorded, so every column continues from it)
+  optim::JacobianFunction jacobian = [&](const Eigen::VectorXd& y, const Eigen::VectorXd& ry) {
+    if (y.isZero(0)) return Eigen::MatrixXd(J * inverse_scale.asDiagonal());
+    if (out_of_budget()) return Eigen::MatrixXd(Eigen::MatrixXd::Zero(ry.size(), n));
+    const Eigen::VectorXd x = point(y);
+    const Eigen::MatrixXd Jx = Jacobian(x, ry, n);
+    if (best_x_.size() == 0 && best_y_ == x.head(n) - x0_.head(n)) {
+      best_x_ = x;
+      best_r_ = ry;
+      best_gradient_ = 2 * Jx.transpose() * ry;
+      best_record_ = checkpoints_;
+    }
+    return Eigen::MatrixXd(Jx * inverse_scale.asDiagonal());
+  };
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+  return optim::LevenbergMarquardt(residuals, jacobian, &y, options).status;
 }
 
 void GlobalPlanner::MakeProblem(const PlannerState& state) {

@@ -51,23 +51,29 @@
 // Search. Warm start: the planner `warm_start` (default `rns`; any arm planner, with its
 // settings from the table `warm_settings`) run open loop on the rollout (PredictArmVelocities),
 // its redundant velocities fitted by least squares on the coarse knots; the better of that fit
-// and rest (all variables zero, which is `unoptimized` in mode "path") starts. NLopt
-// (optim::NloptSolver) then minimizes J over the coefficients (default LD_LBFGS; any algorithm
-// of optim/nlopt_solver.h by name) with the gradient dJ/dx = 2 J_r^T r from the forward-
+// and rest (all variables zero, which is `unoptimized` in mode "path") starts. The search then
+// minimizes J over the coefficients. Default "LM": Levenberg-Marquardt (optim/least_squares.h)
+// on the residuals, J = |r|^2; or any algorithm of optim/nlopt_solver.h by name (LD_LBFGS, the
+// default until 2026-12-18, with the gradient dJ/dx = 2 J_r^T r). Both use the forward-
 // difference residual Jacobian J_r (optim::ForwardDifferenceJacobianByColumn, n + 1 rollouts;
-// the step fd_step max(1, |x_i|)), which drops the O(h) term of the cost's own curvature that
-// differencing J would carry (that of the residuals, O(h) r . r'', remains). With `scaling`
-// (default) NLopt sees y_i = s_i (x_i - x0_i), s_i = |column i of J_r| at the stage's start (the
-// square root of the Gauss-Newton Hessian's diagonal), so that a unit step in any y_i changes J
-// alike. It matters where metres of offset meet rad/s (mode "free_path": about half the
-// rollouts), not in mode "path", where all coefficients are rad/s; full whitening by the Hessian
-// (L^-T) did no better (measured: docs/).
+// the step fd_step max(1, |x_i|)); the gradient from it drops the O(h) term of the cost's own
+// curvature that differencing J would carry (that of the residuals, O(h) r . r'', remains). LM
+// needs J_r once per accepted step, where L-BFGS needs the gradient at every point it tries:
+// on the default bench it costs 0.3-0.6x L-BFGS's planning (ftol_rel 1e-9 then) on examples 2,
+// 4, 5 and 6, 0.9-1.1x on 3 and 1.2x on 1, with int G the same to 1e-4 relative, and 4 % lower
+// on example 3 (L-BFGS stops at a worse point there; docs/planning-cost.md). With `scaling`
+// (default) the search sees y_i = s_i (x_i - x0_i), s_i = |column i of J_r| at the stage's start
+// (the square root of the Gauss-Newton Hessian's diagonal), so that a unit step in any y_i
+// changes J alike. It matters where metres of offset meet rad/s (mode "free_path": about half
+// the rollouts), not in mode "path", where all coefficients are rad/s; full whitening by the
+// Hessian (L^-T) did no better (measured: docs/).
 // xtol_rel applies to y, i.e. to the change from the stage's start; initial_step (the
 // derivative-free algorithms' first step) is in the coefficients' own units (rad/s, m, rad). In
 // mode "free_path" the search runs twice: over the redundant coefficients alone (mode "path"),
 // then over all from there, so the free-path result is never worse than the path-specified one.
-// Stops at max_evals rollouts in all (counted here, penalized candidates included), at NLopt's
-// ftol_rel / xtol_rel, or at a stop request (SIGINT / SIGTERM); every outcome is a diagnostic
+// Stops at max_evals rollouts in all (counted here, penalized candidates included), at
+// ftol_rel / xtol_rel (NLopt's; for LM: a step lowers J by less than ftol_rel J, or moves y by
+// less than xtol_rel |y|), or at a stop request (SIGINT / SIGTERM); every outcome is a diagnostic
 // (converged = NLopt's tolerance reached), and the best point evaluated is used. The gradient
 // there is computed once more and reported (gradient_norm, |dJ/dx|), or, when the solution is
 // the best point the search evaluated with its gradient (bit for bit), taken from there.
@@ -124,15 +130,15 @@ struct GlobalSettings {
   int eval_ticks = 120;            // coarse rollout ticks over the maneuver for the cost
   std::string warm_start = "rns";  // an arm planner's name, or "none" (rest)
   std::any warm_settings;          // the warm-start planner's parsed settings (planners.h)
-  std::string algorithm = "LD_LBFGS";
-  double initial_step = 0.1;     // derivative-free algorithms' first step (rad/s, m, rad)
-  bool scaling = true;           // scale the variables by the Gauss-Newton Hessian diagonal
-  bool free_orientation = true;  // free_path: offset the orientation rows too
-  int max_evals = 4000;          // cost rollouts for the whole search
-  double ftol_rel = 1e-9, xtol_rel = 1e-8;
-  double fd_step = 1e-6;       // forward-difference step, relative to max(1, |x_i|)
-  double accel_weight = 0;     // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
-  std::vector<int> redundant;  // 1-based joints; empty = BestPartition at the start
+  std::string algorithm = "LM";    // Levenberg-Marquardt, or any NLopt algorithm
+  double initial_step = 0.1;       // derivative-free algorithms' first step (rad/s, m, rad)
+  bool scaling = true;             // scale the variables by the Gauss-Newton Hessian diagonal
+  bool free_orientation = true;    // free_path: offset the orientation rows too
+  int max_evals = 4000;            // cost rollouts for the whole search
+  double ftol_rel = 1e-6, xtol_rel = 1e-8;  // ftol_rel 1e-9 until 2026-12-18
+  double fd_step = 1e-6;                    // forward-difference step, relative to max(1, |x_i|)
+  double accel_weight = 0;                  // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
+  std::vector<int> redundant;               // 1-based joints; empty = BestPartition at the start
 
   // The table `warm_settings` follows the declaration of the planner warm_start names.
   static const SettingsDeclaration<GlobalSettings>& Declaration();
@@ -155,7 +161,7 @@ class GlobalPlanner : public Planner {
     int status = 0;  // NLopt result code (0: nothing to search)
     int variables = 0;
     long evals = 0;         // cost rollouts of the search (start and warm-start fit included)
-    int iterations = 0;     // NLopt objective calls (line-search points included)
+    int iterations = 0;     // objective calls (NLopt's, line-search points included; LM's trials)
     double search_s = 0;    // wall time of the whole first Plan (warm start included)
     double warm_s = 0;      // ... of which predicting the warm-start planner
     double start_cost = 0;  // J at the start point
@@ -225,6 +231,12 @@ class GlobalPlanner : public Planner {
   // added to its first variables; returns NLopt's result code.
   int Search(const Eigen::VectorXd& x, double f, const Eigen::MatrixXd& J,
              const Eigen::VectorXd& r);
+  // Search's algorithm "LM": Levenberg-Marquardt on the residuals in the scaled variables y
+  // (lower <= y <= upper), its Jacobian by Jacobian() (each column continuing from the accepted
+  // point's record); the start's residuals r and Jacobian J are known. Returns the outcome as an
+  // NLopt result code.
+  int LeastSquaresSearch(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
   // The discretized problem from the initial state (problem_).
   void MakeProblem(const PlannerState& state);
   // The start (x0_: the better of the warm-start fit and rest); returns its cost, its residuals

@@ -12,9 +12,13 @@
 #include "core/errors.h"
 #include "core/reaction_model.h"
 #include "optim/finite_difference.h"
+#include "optim/least_squares.h"
 
 namespace basereact {
 namespace {
+
+// The Levenberg-Marquardt choice of `algorithm` (the others are NLopt's).
+constexpr const char* kLevenbergMarquardt = "LM";
 
 double Factorial(int k) {
   double f = 1;
@@ -54,11 +58,13 @@ const EnumNames<LocalFirstColumn> kFirstColumnNames = {{LocalFirstColumn::kMeasu
 
 const SettingsDeclaration<LocalSettings>& LocalSettings::Declaration() {
   using S = LocalSettings;
-  const std::vector<std::string>& algorithms = optim::NloptAlgorithmNames();
+  std::vector<std::string> algorithms = {kLevenbergMarquardt};
+  for (const std::string& name : optim::NloptAlgorithmNames()) algorithms.push_back(name);
   static const SettingsDeclaration<S> declaration =
       SettingsDeclaration<S>("local")
           .Choice("algorithm", &S::algorithm, algorithms,
-                  "NLopt algorithm; LD_* get forward-difference gradients")
+                  "LM: Levenberg-Marquardt on the cost's residuals; or an NLopt algorithm, LD_* "
+                  "with forward-difference gradients")
           .Integer("shape_functions", &S::shape_functions, Closed(2, 8), "",
                    "m, Ritz shape functions per redundant joint (3: constant jerk, the paper's)")
           .Enum("continuity", &S::continuity, kContinuityNames,
@@ -97,7 +103,8 @@ const SettingsDeclaration<LocalSettings>& LocalSettings::Declaration() {
                   "derivative-free algorithms' first step")
           .Number("xtol_rel", &S::xtol_rel, AtLeast(0), "", "NLopt's relative x tolerance")
           .Number("ftol_rel", &S::ftol_rel, AtLeast(0), "", "NLopt's relative f tolerance")
-          .Integer("max_evals", &S::max_evals, AtLeast(1), "", "NLopt objective calls per step")
+          .Integer("max_evals", &S::max_evals, AtLeast(1), "",
+                   "objective calls per step (NLopt's or LM's)")
           .Number("rechoose_ratio", &S::rechoose_ratio, Closed(0, 1), "",
                   "keep the partition while its sigma_min(A_n) >= ratio x the best's")
           .Integers("redundant", &S::redundant,
@@ -167,8 +174,9 @@ void LocalPlanner::Reset(const PlannerSetup& setup) {
 
   // one optimizer for the run: the number of variables is fixed
   solver_.reset();
+  least_squares_ = settings_.algorithm == kLevenbergMarquardt;
   const int nvar = redundancy * (m_ - first_free_);
-  if (nvar > 0) {
+  if (nvar > 0 && !least_squares_) {
     solver_ = std::make_unique<optim::NloptSolver>(settings_.algorithm, nvar);
     solver_->SetBounds(-settings_.bound, settings_.bound);
     solver_->SetXtolRel(settings_.xtol_rel);
@@ -176,7 +184,6 @@ void LocalPlanner::Reset(const PlannerSetup& setup) {
     solver_->SetMaxEvals(settings_.max_evals);
     solver_->SetInitialStep(settings_.initial_step);
   }
-  objective_ = std::make_unique<optim::ReactionObjective>(setup_, rollout_.get(), redundancy, 0.0);
 
   last_qdd_ = Eigen::VectorXd::Zero(arm.n());  // the arm starts at rest
   last_qd_ = Eigen::VectorXd::Zero(arm.n());
@@ -245,10 +252,30 @@ Eigen::VectorXd LocalPlanner::InstantCommand(const RolloutPoint& point, double d
   return xdd;
 }
 
-double LocalPlanner::CostAt(const RolloutPoint& point, const Eigen::MatrixXd& R, double tau,
-                            const Eigen::VectorXd& xdd) {
+Wrench LocalPlanner::WrenchAt(const RolloutPoint& point, const Eigen::MatrixXd& R, double tau,
+                              const Eigen::VectorXd& xdd) {
   // full acceleration (base coupled) and the wrench the sensors would measure
-  return objective_->ReactionCostAt(point, Accelerations(point, R, ShapeDerivative(m_, tau), xdd));
+  const Eigen::VectorXd qdd_a = Accelerations(point, R, ShapeDerivative(m_, tau), xdd);
+  return ReactionAt(setup_.model, rollout_->scratch(), *setup_.arm,
+                    FullAcceleration(setup_.model, *setup_.arm, point.coupling, qdd_a));
+}
+
+void LocalPlanner::AppendWrench(const Wrench& w, double weight) {
+  // |appended|^2 = weight (w_F |F|^2 + w_M |M|^2) = weight G
+  const double f = std::sqrt(weight * setup_.w_force), t = std::sqrt(weight * setup_.w_moment);
+  for (int i = 0; i < 3; ++i) residuals_.push_back(f * w.force(i));
+  for (int i = 0; i < 3; ++i) residuals_.push_back(t * w.moment(i));
+}
+
+void LocalPlanner::AppendLimits(const double* qpos) {
+  // |appended|^2 = limit_weight LimitViolation(qpos)
+  const double scale = std::sqrt(settings_.limit_weight);
+  for (int i : limited_) {
+    int jnt = setup_.arm->joints[i];
+    double q = qpos[setup_.arm->qpos[i]];
+    double lo = setup_.model->jnt_range[2 * jnt], hi = setup_.model->jnt_range[2 * jnt + 1];
+    residuals_.push_back(scale * (q < lo ? lo - q : (q > hi ? q - hi : 0)));
+  }
 }
 
 double LocalPlanner::LimitViolation(const double* qpos) const {
@@ -263,13 +290,14 @@ double LocalPlanner::LimitViolation(const double* qpos) const {
   return sum;
 }
 
-double LocalPlanner::Cost(const Eigen::MatrixXd& R) {
+double LocalPlanner::Cost(const Eigen::MatrixXd& R, Eigen::VectorXd* residuals) {
   ++evals_;
   const mjModel* m = setup_.model;
   const ArmIndex& arm = *setup_.arm;
   const int ns = settings_.eval_substeps;
   const double d = length_ / ns;
   double violation = 0, integral = 0;
+  residuals_.clear();
 
   // knot 0 is the measured state, the same for every candidate: its point and reaction model
   // are cached per step, and its tick is integrated here (as KinematicRollout::Run does)
@@ -280,7 +308,9 @@ double LocalPlanner::Cost(const Eigen::MatrixXd& R) {
     if (integral_) {
       Eigen::VectorXd qdd0 =
           Accelerations(point0_, R, ShapeDerivative(m_, 0), InstantCommand(point0_, d));
-      integral += 0.5 * d * ReactionCost(reaction0_.Predict(qdd0), setup_.w_force, setup_.w_moment);
+      const Wrench w0 = reaction0_.Predict(qdd0);
+      integral += 0.5 * d * ReactionCost(w0, setup_.w_force, setup_.w_moment);
+      if (residuals) AppendWrench(w0, cost_scale_ * 0.5 * d);
     }
     Eigen::VectorXd qdd = FullAcceleration(m, arm, point0_.coupling, qdd_a);
     Eigen::VectorXd qvel_mid = qvel + 0.5 * d * qdd;
@@ -292,9 +322,16 @@ double LocalPlanner::Cost(const Eigen::MatrixXd& R) {
   int k = 1;
   auto law = [&](const RolloutPoint& p) {
     double tau = k * d;
-    if (!limited_.empty()) violation += LimitViolation(rollout_->scratch()->qpos);
+    if (!limited_.empty()) {
+      violation += LimitViolation(rollout_->scratch()->qpos);
+      if (residuals) AppendLimits(rollout_->scratch()->qpos);
+    }
     Eigen::VectorXd qdd = Accelerations(p, R, MeanShapeDerivative(m_, tau, d), p.xdd_cmd);
-    if (integral_) integral += d * CostAt(p, R, tau, InstantCommand(p, d));
+    if (integral_) {
+      const Wrench w = WrenchAt(p, R, tau, InstantCommand(p, d));
+      integral += d * ReactionCost(w, setup_.w_force, setup_.w_moment);
+      if (residuals) AppendWrench(w, cost_scale_ * d);
+    }
     ++k;
     return qdd;
   };
@@ -302,12 +339,25 @@ double LocalPlanner::Cost(const Eigen::MatrixXd& R) {
 
   // the step end (eq. 21); the reaction terms in the tuned time (cost_scale_)
   const RolloutPoint& end = rollout_->Evaluate(t0_ + length_, qpos, qvel);
-  if (!limited_.empty()) violation += LimitViolation(qpos.data());
-  double g_end = CostAt(end, R, length_, end.xdd_cmd);
+  if (!limited_.empty()) {
+    violation += LimitViolation(qpos.data());
+    if (residuals) AppendLimits(qpos.data());
+  }
+  const Wrench w_end = WrenchAt(end, R, length_, end.xdd_cmd);
+  double g_end = ReactionCost(w_end, setup_.w_force, setup_.w_moment);
+  if (residuals) AppendWrench(w_end, cost_scale_ * (integral_ ? 0.5 * d : 1));
   double cost = cost_scale_ * (integral_ ? integral + 0.5 * d * g_end : g_end);
   cost += settings_.limit_weight * violation;
-  if (settings_.rest_weight > 0)
-    cost += settings_.rest_weight * (R * Shape(m_, length_)).squaredNorm();
+  if (settings_.rest_weight > 0) {
+    const Eigen::VectorXd qd_end = R * Shape(m_, length_);
+    cost += settings_.rest_weight * qd_end.squaredNorm();
+    if (residuals) {
+      for (Eigen::Index j = 0; j < qd_end.size(); ++j)
+        residuals_.push_back(std::sqrt(settings_.rest_weight) * qd_end(j));
+    }
+  }
+  if (residuals)
+    *residuals = Eigen::Map<const Eigen::VectorXd>(residuals_.data(), residuals_.size());
   return cost;
 }
 
@@ -341,12 +391,37 @@ double LocalPlanner::Objective(const double* x, double* grad) {
   return f0;
 }
 
+int LocalPlanner::LeastSquares(std::vector<double>* x) {
+  // Levenberg-Marquardt on the residuals whose squares sum to J (forward-difference Jacobian,
+  // backward at the upper bound); the best point evaluated is kept, as Objective keeps it
+  const int n = static_cast<int>(x->size());
+  optim::LeastSquaresOptions options;
+  options.max_evals = settings_.max_evals;
+  options.ftol_rel = settings_.ftol_rel;
+  options.xtol_rel = settings_.xtol_rel;
+  options.bound = settings_.bound;
+  options.fd.step = settings_.fd_step;
+  options.fd.upper = settings_.bound;
+  optim::ResidualFunction residuals = [&](const Eigen::VectorXd& y, Eigen::VectorXd* r) {
+    const double f = optim::Clamped(Cost(Coefficients(y.data()), r));
+    if (!optim::Failed(f) && f < best_cost_) {
+      best_cost_ = f;
+      best_x_.assign(y.data(), y.data() + n);
+    }
+    return f;
+  };
+  Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(x->data(), n);
+  const optim::LeastSquaresResult result = optim::LevenbergMarquardt(residuals, &y, options);
+  x->assign(y.data(), y.data() + n);
+  return result.status;
+}
+
 void LocalPlanner::Optimize() {
   const int nr = static_cast<int>(R_.rows());
   const int nvar = nr * (m_ - first_free_);
   evals_ = 0;
   best_cost_ = std::numeric_limits<double>::infinity();
-  if (nvar == 0 || !solver_) {
+  if (nvar == 0 || (!solver_ && !least_squares_)) {
     // nothing to optimize: the redundancy is zero
     status_ = 0;
     opt_cost_ = Cost(R_) / cost_scale_;
@@ -366,9 +441,13 @@ void LocalPlanner::Optimize() {
   best_x_ = x0;
 
   // every outcome is a diagnostic; keep the best point seen, else the initial guess
-  double minf = 0;
-  status_ =
-      solver_->Minimize([this](const double* y, double* g) { return Objective(y, g); }, &x, &minf);
+  if (least_squares_) {
+    status_ = LeastSquares(&x);
+  } else {
+    double minf = 0;
+    status_ = solver_->Minimize([this](const double* y, double* g) { return Objective(y, g); }, &x,
+                                &minf);
+  }
   if (std::isfinite(best_cost_)) {
     R_ = Coefficients(best_x_.data());
     opt_cost_ = best_cost_ / cost_scale_;  // back to N^2 (N^2 s): the log's diagnostic

@@ -36,8 +36,8 @@
 //    coarse evaluation tick as on the simulation tick.
 //
 // 3. Cost of a candidate R (its own law, not optim::ReactionObjective's trapezoid of tick means:
-//    eq. 21 evaluates G at the step end with the instantaneous acceleration; the sensors' G at a
-//    point is optim::ReactionObjective::ReactionCostAt): a KinematicRollout of the step at a coarse
+//    eq. 21 evaluates G at the step end with the instantaneous acceleration; the sensors' wrench
+//    at a point is ReactionAt, core/reaction_model.h): a KinematicRollout of the step at a coarse
 //    tick d = dt / eval_substeps from the measured state (scratch data only), then at the end state
 //    the full acceleration (FullAcceleration with the end point's base coupling, qdd_r = R f'(dt),
 //    qdd_n from the end point's xdd_cmd, path feedback included as the executed plan's would be)
@@ -60,7 +60,13 @@
 //    quasi-Newton; gradient by optim::ForwardDifferenceJacobian, step fd_step max(1, |x|),
 //    backward at the upper bound), or any algorithm of optim/nlopt_solver.h by name (e.g.
 //    LN_BOBYQA, LN_NEWUOA_BOUND: derivative-free, Powell-like; NEWUOA_BOUND spends much more
-//    time per evaluation inside NLopt). The variables are the free columns of R
+//    time per evaluation inside NLopt), or "LM": Levenberg-Marquardt (optim/least_squares.h)
+//    on the residuals whose squares sum to J (each sampled wrench weighted, the limit
+//    violations, the rest term), its Jacobian by forward differences as above: 0.3-0.7x
+//    L-BFGS's planning cost on the paper's examples, but eq. 21 leaves a flat valley, so it
+//    lands elsewhere in it: int G moves by up to 15 % on examples 1 and 2, and its chaotic
+//    examples 3 and 5 fail on a floating base (docs/planning-cost.md). The variables are the
+//    free columns of R
 //    scaled to their contribution to qdd_r at the step end, y_c = R_c dt^(c-1) / (c-1)! (rad/s^2
 //    each, so they are comparable; a free first column as y_0 = R_0 / dt, rad/s^2 too, its warm
 //    start the measured qd_r); bounds +-bound on each; warm start from the previous step's
@@ -108,12 +114,12 @@
 #include <vector>
 
 #include "core/planner.h"
+#include "core/reaction.h"
 #include "core/reaction_model.h"
 #include "core/redundancy.h"
 #include "core/rollout.h"
 #include "core/settings.h"
 #include "optim/nlopt_solver.h"
-#include "optim/reaction_objective.h"
 
 namespace basereact {
 
@@ -122,7 +128,7 @@ enum class LocalCost { kEnd, kIntegral };
 enum class LocalFirstColumn { kMeasured, kPlanned, kFree };
 
 struct LocalSettings {
-  std::string algorithm = "LD_LBFGS";  // LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
+  std::string algorithm = "LD_LBFGS";  // LM | LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
   int shape_functions = 3;             // m >= 2
   LocalContinuity continuity = LocalContinuity::kVelocity;      // acceleration needs m >= 3
   LocalCost cost = LocalCost::kEnd;                             // end (eq. 21) | integral
@@ -132,7 +138,7 @@ struct LocalSettings {
   double bound = 1e3;       // |y| <= bound (rad/s^2, scaled variables)
   double initial_step = 1;  // derivative-free algorithms' first step (rad/s^2)
   double xtol_rel = 1e-4, ftol_rel = 1e-10;
-  int max_evals = 200;          // NLopt objective calls per step (NLopt's maxeval)
+  int max_evals = 200;          // objective calls per step (NLopt's maxeval; LM's evaluations)
   double rechoose_ratio = 0.5;  // keep the partition while sigma >= ratio x best's
   std::vector<int> redundant;   // 1-based; empty = automatic partition
   double limit_weight = 1e6;    // N^2 / rad^2
@@ -172,14 +178,25 @@ class LocalPlanner : public Planner {
   // Commanded task acceleration at `point` with the instantaneous path feedforward instead of
   // the mean over the rollout tick d.
   Eigen::VectorXd InstantCommand(const RolloutPoint& point, double d) const;
-  // Reaction cost G at the scratch state of `point`, instantaneous acceleration at tau.
-  double CostAt(const RolloutPoint& point, const Eigen::MatrixXd& R, double tau,
-                const Eigen::VectorXd& xdd);
+  // The wrench the sensors would measure at the scratch state of `point`, instantaneous
+  // acceleration at tau.
+  Wrench WrenchAt(const RolloutPoint& point, const Eigen::MatrixXd& R, double tau,
+                  const Eigen::VectorXd& xdd);
+  // Appends to residuals_ the six residuals whose squares sum to weight x G of the wrench w.
+  void AppendWrench(const Wrench& w, double weight);
+  // Appends to residuals_ sqrt(limit_weight) x each limited joint's violation at qpos (rad).
+  void AppendLimits(const double* qpos);
   // Squared violation of the limited joints' ranges at qpos (rad^2).
   double LimitViolation(const double* qpos) const;
   // J for coefficients R (one coarse rollout of the step).
-  double Cost(const Eigen::MatrixXd& R);
-  // Runs NLopt from the warm start; fills R_ and the diagnostics.
+  // \param[in] R  the coefficients (n_r x m)
+  // \param[out] residuals  when not null, residuals r with |r|^2 = J (to rounding): the
+  //   weighted wrench of every knot the cost samples, the limit violations, the rest term
+  double Cost(const Eigen::MatrixXd& R, Eigen::VectorXd* residuals = nullptr);
+  // Levenberg-Marquardt (algorithm "LM") from x, the warm start; x receives its last point.
+  // \return its outcome as an NLopt result code
+  int LeastSquares(std::vector<double>* x);
+  // Runs the optimizer from the warm start; fills R_ and the diagnostics.
   void Optimize();
 
   LocalSettings settings_;
@@ -190,8 +207,9 @@ class LocalPlanner : public Planner {
   bool pinned_ = false, chosen_ = false, integral_ = false, accel_continuity_ = false;
   bool velocity_step_ = false;  // first_column != measured: R f(0) may differ
   Partition partition_;
-  std::unique_ptr<optim::NloptSolver> solver_;           // one for the run (fixed dimension)
-  std::unique_ptr<optim::ReactionObjective> objective_;  // the sensors' G at a point
+  std::unique_ptr<optim::NloptSolver> solver_;  // one for the run (fixed dimension)
+  bool least_squares_ = false;                  // algorithm "LM": no NLopt solver
+  std::vector<double> residuals_;               // Cost's residuals, a reused buffer
 
   // the step being planned
   double t0_ = 0, length_ = 0;

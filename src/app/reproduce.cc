@@ -197,7 +197,7 @@ std::string Info(const ResultRow& r, const char* field) {
   return Ok(r) && it != r.planner_info.end() ? it->second : std::string("-");
 }
 
-// global's search: rollouts / NLopt objective calls / wall time, "(budget)" at max_evals.
+// global's search: rollouts / objective calls / wall time, "(budget)" at max_evals.
 std::string Search(const ResultRow& r) {
   if (!Ok(r)) return "-";
   return fmt::format("{} / {} / {:.2f}{}", Info(r, "evals"), Info(r, "iterations"),
@@ -231,7 +231,7 @@ std::string GlobalTable(const Results& results) {
       "## Global optimization against the local planners\n\n∫G dt per example and base "
       "(measured); *best local* is the lowest of `local`, `local+rest`, `rns` and `horizon`; "
       "*predicted* is the ∫G `global`'s search minimized (its rollout at T/120); then each "
-      "search's rollouts, NLopt objective calls and wall time (the one planning call, warm "
+      "search's rollouts, objective calls and wall time (the one planning call, warm "
       "start included; *budget* when it stopped at max_evals), and the free path's end pose "
       "error at the last tick (position, orientation).\n\n"
       "| example | base | local | local+rest | rns | horizon | global | predicted | best "

@@ -37,8 +37,17 @@ Eigen::VectorXd DampedStep(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, d
 
 }  // namespace
 
-LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, Eigen::VectorXd* x_io,
+LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, Eigen::VectorXd* x,
                                       const LeastSquaresOptions& options) {
+  // its n evaluations are counted by the overload below
+  JacobianFunction jacobian = [&](const Eigen::VectorXd& xj, const Eigen::VectorXd& r) {
+    return ForwardDifferenceJacobian(f, xj, r, options.fd);
+  };
+  return LevenbergMarquardt(f, jacobian, x, options);
+}
+
+LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, const JacobianFunction& jacobian,
+                                      Eigen::VectorXd* x_io, const LeastSquaresOptions& options) {
   Counted counted{f};
   ResidualFunction residuals = [&](const Eigen::VectorXd& x, Eigen::VectorXd* r) {
     return counted(x, r);
@@ -48,6 +57,11 @@ LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, Eigen::VectorXd
   const int budget = options.max_evals;
   LeastSquaresResult result;
   Eigen::VectorXd r, r_trial, xs(n);
+  const bool per_variable = options.lower.size() == n && options.upper.size() == n;
+  const Eigen::VectorXd lower =
+      per_variable ? options.lower : Eigen::VectorXd::Constant(n, -options.bound);
+  const Eigen::VectorXd upper =
+      per_variable ? options.upper : Eigen::VectorXd::Constant(n, options.bound);
   double cost = residuals(x, &r);
   auto finish = [&](int status) {
     result.status = status;
@@ -58,14 +72,15 @@ LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, Eigen::VectorXd
   if (Failed(cost)) return finish(kNloptFailure);
   double mu = kInitialDamping;
   while (counted.evals + n + 1 <= budget) {
-    Eigen::MatrixXd J = ForwardDifferenceJacobian(residuals, x, r, options.fd);
+    Eigen::MatrixXd J = jacobian(x, r);
+    counted.evals += n;
     Eigen::VectorXd g = J.transpose() * r;
     Eigen::MatrixXd H = J.transpose() * J;
     // damped steps until one lowers the cost
     bool accepted = false;
     double trial = cost;
     while (counted.evals < budget) {
-      xs = (x + DampedStep(H, g, mu)).cwiseMax(-options.bound).cwiseMin(options.bound);
+      xs = (x + DampedStep(H, g, mu)).cwiseMax(lower).cwiseMin(upper);
       trial = residuals(xs, &r_trial);
       if (trial < cost) {
         accepted = true;

@@ -11,6 +11,7 @@
 #define BASEREACT_OPTIM_LEAST_SQUARES_H_
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 
 #include "optim/finite_difference.h"
@@ -23,8 +24,15 @@ struct LeastSquaresOptions {
   double ftol_rel = 1e-3;
   double xtol_rel = 1e-3;
   double bound = std::numeric_limits<double>::infinity();  // |x_i| <= bound
+  // per-variable bounds lower_i <= x_i <= upper_i instead of bound (ours only; both or neither)
+  Eigen::VectorXd lower, upper;
   FiniteDifference fd;
 };
+
+// The Jacobian of r at x (r.size() x x.size()), where r = f(x) is known; it counts as x.size()
+// evaluations of r against max_evals.
+using JacobianFunction =
+    std::function<Eigen::MatrixXd(const Eigen::VectorXd& x, const Eigen::VectorXd& r)>;
 
 struct LeastSquaresResult {
   int status = -1;  // NLopt result code (optim::NloptStatus)
@@ -35,6 +43,11 @@ struct LeastSquaresResult {
 // Ours. \param[in,out] x the start; receives the last accepted point (the best evaluated).
 LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, Eigen::VectorXd* x,
                                       const LeastSquaresOptions& options);
+
+// Ours with the caller's Jacobian (the forward differences above are this with
+// ForwardDifferenceJacobian of f, bit for bit). \param[in,out] x as above.
+LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, const JacobianFunction& jacobian,
+                                      Eigen::VectorXd* x, const LeastSquaresOptions& options);
 
 // Eigen's (unsupported/Eigen/NonLinearOptimization). \param[in,out] x as above.
 LeastSquaresResult EigenLevenbergMarquardt(const ResidualFunction& f, Eigen::VectorXd* x,
