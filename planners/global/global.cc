@@ -435,6 +435,7 @@ int GlobalPlanner::LeastSquaresSearch(const Eigen::MatrixXd& J, const Eigen::Vec
     return budget_hit_ || StopSignal();
   };
   // r(y), the best point kept as Objective keeps it (its gradient filled in by the Jacobian)
+  double last_cost = start_cost_;
   optim::ResidualFunction residuals = [&](const Eigen::VectorXd& y, Eigen::VectorXd* ry) {
     if (y.isZero(0)) {  // the start: known
       *ry = r;
@@ -443,12 +444,12 @@ int GlobalPlanner::LeastSquaresSearch(const Eigen::MatrixXd& J, const Eigen::Vec
     if (out_of_budget()) return optim::kFailedEvaluation;  // rejected: LM ends
     const Eigen::VectorXd x = point(y);
     const double f = Cost(x, ry);
+    last_cost = f;
     if (f < best_cost_) {
       best_cost_ = f;
       best_y_ = x.head(n) - x0_.head(n);
       best_x_.resize(0);
     }
-    observer_.Report(++iterations_, evals_, f, std::numeric_limits<double>::quiet_NaN());
     return f;
   };
   // dr/dy = dr/dx diag(1 / s) at the point LM has just accepted (its rollout is the last one
@@ -458,12 +459,16 @@ int GlobalPlanner::LeastSquaresSearch(const Eigen::MatrixXd& J, const Eigen::Vec
     if (out_of_budget()) return Eigen::MatrixXd(Eigen::MatrixXd::Zero(ry.size(), n));
     const Eigen::VectorXd x = point(y);
     const Eigen::MatrixXd Jx = Jacobian(x, ry, n);
+    const Eigen::VectorXd gradient = 2 * Jx.transpose() * ry;
     if (best_x_.size() == 0 && best_y_ == x.head(n) - x0_.head(n)) {
       best_x_ = x;
       best_r_ = ry;
-      best_gradient_ = 2 * Jx.transpose() * ry;
+      best_gradient_ = gradient;
       best_record_ = checkpoints_;
     }
+    // an iteration is an accepted step: one convergence row each (its cost, evaluated last,
+    // and gradient)
+    observer_.Report(++iterations_, evals_, last_cost, gradient.norm());
     return Eigen::MatrixXd(Jx * inverse_scale.asDiagonal());
   };
   Eigen::VectorXd y = Eigen::VectorXd::Zero(n);

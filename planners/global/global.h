@@ -161,7 +161,7 @@ class GlobalPlanner : public Planner {
     int status = 0;  // NLopt result code (0: nothing to search)
     int variables = 0;
     long evals = 0;         // cost rollouts of the search (start and warm-start fit included)
-    int iterations = 0;     // objective calls (NLopt's, line-search points included; LM's trials)
+    int iterations = 0;     // NLopt's objective calls (line-search points included); LM's steps
     double search_s = 0;    // wall time of the whole first Plan (warm start included)
     double warm_s = 0;      // ... of which predicting the warm-start planner
     double start_cost = 0;  // J at the start point
