@@ -23,6 +23,7 @@ TEST_F(ReactionDriftTest, MountedW0FromTheDriftIsTheSensorsBitForBit) {
     const ArmIndex& arm = *setup.arm;
     ASSERT_FALSE(arm.floating);
     KinematicRollout rollout(setup);
+    rollout.set_drift_forces(true);  // the drift's forces stay in the scratch data
     Eigen::VectorXd qpos = setup.qpos0, qvel = setup.qvel0;
     for (int i = 0; i < arm.n(); ++i) {  // a moving state: Coriolis terms in the recursion
       qpos(arm.qpos[i]) += 0.1 * (i + 1);

@@ -63,6 +63,8 @@ class RnsPlanner : public Planner {
   // before issue 26 (bit for bit); false (default): from a QR of A^T, ~10x cheaper, equal to
   // rounding (the SVD still where A may be rank deficient). `global` keeps its rns warm start
   // on the SVD so that its search's iterates do not change; tests/rns_qr_test.cc compares them.
+  // The same flag keeps, on a floating base, the reaction model's w0 from its own force
+  // recursion (false: from the drift's and the base's g, to rounding; reaction_model.h).
   void set_exact_svd(bool exact) { exact_svd_ = exact; }
 
  private:

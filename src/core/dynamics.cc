@@ -19,6 +19,46 @@ void ComputePosVel(const mjModel* m, mjData* d, bool with_inertia) {
   });
 }
 
+bool PassiveForcesVanish(const mjModel* m) {
+  if (mjcb_passive) return false;
+  if (m->opt.disableflags & mjDSBL_PASSIVE) return true;
+  if (m->ntendon > 0 || m->opt.viscosity > 0 || m->opt.density > 0) return false;
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_stiffness[j] != 0) return false;
+  }
+  for (int v = 0; v < m->nv; ++v) {
+    if (m->dof_damping[v] != 0) return false;
+  }
+  return true;
+}
+
+ScratchPosVel::ScratchPosVel(const mjModel* m)
+    : m_(m), kinematic_(*m), passive_vanish_(PassiveForcesVanish(m)) {
+  // fluid forces (mj_passive) read the geoms' poses; otherwise no stage here does
+  if (!(m->opt.viscosity > 0 || m->opt.density > 0)) kinematic_.ngeom = 0;
+}
+
+void ScratchPosVel::Compute(mjData* d, bool with_inertia) const {
+  const mjModel* m = m_;
+  MujocoGuarded("ComputePosVel", [&] {
+    mj_kinematics(&kinematic_, d);
+    mj_comPos(m, d);
+    mj_comVel(m, d);
+    if (!with_inertia) return;
+    mj_crb(m, d);
+    // mj_passive's zeros need finite positions (as mj_kinematics left them: quaternions
+    // normalized) and velocities (0 * inf is NaN), and no callback installed since construction
+    if (passive_vanish_ && !mjcb_passive &&
+        Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq).allFinite() &&
+        Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv).allFinite()) {
+      mju_zero(d->qfrc_passive, m->nv);
+    } else {
+      mj_passive(m, d);
+    }
+    mj_rne(m, d, 0, d->qfrc_bias);
+  });
+}
+
 RowMatrix DenseInertia(const mjModel* m, const mjData* d) {
   RowMatrix M(m->nv, m->nv);
   mj_fullM(m, M.data(), d->qM);
@@ -32,21 +72,35 @@ void ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm,
     out->g.resize(0);
     return;
   }
+  // M_bb and M_ba read straight from MuJoCo's sparse M (the numbers mj_fullM would copy into a
+  // dense nv x nv; entries off the dof's ancestor chain are zero there, and here)
   // fixed-size 6 x 6 blocks: the LLT of a dynamic-size matrix costs several times more here;
-  // the dense M and M_ba in per-thread buffers (no allocation per tick)
-  thread_local RowMatrix M;
-  M.resize(m->nv, m->nv);
-  mj_fullM(m, M.data(), d->qM);
-  Eigen::Matrix<double, 6, 6> Mbb = M.block<6, 6>(arm.free_dof, arm.free_dof);
+  // M_ba solved in place in a per-thread buffer of the type llt.solve(M_ba) evaluates into (so
+  // the same triangular-solve kernel, the same numbers, without its temporary)
+  Eigen::Matrix<double, 6, 6> Mbb;
   thread_local Eigen::Matrix<double, 6, Eigen::Dynamic> Mba;
-  Mba.resize(6, arm.n());
+  Mba.setZero(6, arm.n());
   Eigen::Matrix<double, 6, 1> cb;
+  const int b0 = arm.free_dof;
   for (int k = 0; k < 6; ++k) {
-    cb(k) = d->qfrc_bias[arm.free_dof + k] - d->qfrc_passive[arm.free_dof + k];
-    for (int i = 0; i < arm.n(); ++i) Mba(k, i) = M(arm.free_dof + k, arm.dofs[i]);
+    cb(k) = d->qfrc_bias[b0 + k] - d->qfrc_passive[b0 + k];
+    // row b0 + k of the lower triangle: (b0 + k, j) for j = b0 + k and its ancestors
+    int adr = m->dof_Madr[b0 + k];
+    for (int j = b0 + k; j >= 0; j = m->dof_parentid[j], ++adr) {
+      if (j < b0) break;  // the free joint's dofs are a chain; its ancestors are not base dofs
+      Mbb(k, j - b0) = Mbb(j - b0, k) = d->qM[adr];
+    }
+  }
+  for (int i = 0; i < arm.n(); ++i) {
+    // row dofs[i]: its ancestors include the free joint's dofs (the arm is on the base)
+    int adr = m->dof_Madr[arm.dofs[i]];
+    for (int j = arm.dofs[i]; j >= 0; j = m->dof_parentid[j], ++adr) {
+      if (j >= b0 && j < b0 + 6) Mba(j - b0, i) = d->qM[adr];
+    }
   }
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(Mbb);
-  out->G = -llt.solve(Mba);
+  llt.solveInPlace(Mba);
+  out->G = -Mba;
   out->g = -llt.solve(cb);
 }
 

@@ -34,6 +34,36 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 /// \param[in] with_inertia  also compute M, the passive and the bias forces
 void ComputePosVel(const mjModel* m, mjData* d, bool with_inertia = true);
 
+/// Whether MuJoCo 2.2.2's mj_passive gives qfrc_passive = 0 exactly (+0.0 in every entry) at
+/// every finite state of `m`: no joint stiffness, no dof damping, no tendons, no fluid forces
+/// (opt.viscosity and opt.density not > 0; the wind acts only through them), no mjcb_passive
+/// callback; or passive forces disabled. (0 * x = +-0 for finite x, and +0 - (+-0) = +0.)
+/// \param[in] m  the model
+/// \return true when mj_passive can be replaced by zeroing qfrc_passive (finite states)
+bool PassiveForcesVanish(const mjModel* m);
+
+/// ComputePosVel for scratch data of a rollout, where nobody reads the geoms' poses: the same
+/// stages, with the same numbers in every field they write, but
+///   - mj_kinematics on a shallow copy of the model with ngeom = 0 (bodies, joints and sites are
+///     computed by the same code; geom_xpos and geom_xmat are left as they were), unless fluid
+///     forces (which read the geoms' poses) act;
+///   - qfrc_passive zeroed instead of mj_passive where PassiveForcesVanish and qpos, qvel are
+///     finite (then mj_passive's result is exactly zero).
+class ScratchPosVel {
+ public:
+  /// \param[in] m  the model; must outlive this (its arrays are shared)
+  explicit ScratchPosVel(const mjModel* m);
+  /// ComputePosVel(m, d, with_inertia) but for the geoms' poses (see above).
+  /// \param[in,out] d  data of the model with qpos (dim nq) and qvel (dim nv) set
+  /// \param[in] with_inertia  also compute M, the passive and the bias forces
+  void Compute(mjData* d, bool with_inertia) const;
+
+ private:
+  const mjModel* m_;
+  mjModel kinematic_;  // the shallow copy mj_kinematics runs on (ngeom = 0 when allowed)
+  bool passive_vanish_ = false;
+};
+
 /// Dense M (nv x nv) of the state in `d`; requires ComputePosVel.
 /// \param[in] m  the model
 /// \param[in] d  data after ComputePosVel with inertia

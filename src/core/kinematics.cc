@@ -43,7 +43,33 @@ void EndEffectorPose(const mjData* d, const ArmIndex& arm, Eigen::Vector3d* p, E
                                                                       9 * arm.ee_site);
 }
 
-void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee) {
+void BodyAccelerations(const mjModel* m, mjData* d, int last_body) {
+  // mj_rnePostConstraint's world acceleration and forward pass, its cfrc lines left out:
+  // cacc = cacc_parent + cdof_dot * qvel + cdof * qacc, with mju_mulDofVec written out by the
+  // public kernels it calls (n = 1: mju_scl; n <= 0: zeros; else mju_mulMatTVec)
+  auto mul_dof_vec = [](mjtNum* res, const mjtNum* dof, const mjtNum* vec, int n) {
+    if (n == 1) {
+      mju_scl(res, dof, vec[0], 6);
+    } else if (n <= 0) {
+      mju_zero(res, 6);
+    } else {
+      mju_mulMatTVec(res, dof, vec, n, 6);
+    }
+  };
+  mju_zero(d->cacc, 6);
+  if (!(m->opt.disableflags & mjDSBL_GRAVITY)) mju_scl3(d->cacc + 3, m->opt.gravity, -1);
+  mjtNum cacc[6];
+  for (int i = 1; i <= last_body; ++i) {
+    const int bda = m->body_dofadr[i], n = m->body_dofnum[i];
+    mul_dof_vec(cacc, d->cdof_dot + 6 * bda, d->qvel + bda, n);
+    mju_add(d->cacc + 6 * i, d->cacc + 6 * m->body_parentid[i], cacc, 6);
+    mul_dof_vec(cacc, d->cdof + 6 * bda, d->qacc + bda, n);
+    mju_addTo(d->cacc + 6 * i, cacc, 6);
+  }
+}
+
+void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee,
+                        bool drift_forces) {
   // pose and Jacobian
   EndEffectorPose(d, arm, &ee->p, &ee->R);
   thread_local RowMatrix jac;  // a per-thread buffer: no allocation per call
@@ -54,11 +80,17 @@ void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEff
   // velocity [v; w]
   ee->vel = ee->J * Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
 
-  // drift: site acceleration with qacc = 0 (MuJoCo returns [rot; lin], classical acceleration)
+  // drift: site acceleration with qacc = 0 (MuJoCo returns [rot; lin], classical acceleration);
+  // mj_objectAcceleration reads the site body's cacc (and velocities), nothing else of the
+  // recursion
   mju_zero(d->qacc, m->nv);
   mjtNum acc[6];
   MujocoGuarded("EndEffector drift", [&] {
-    mj_rnePostConstraint(m, d);
+    if (drift_forces) {
+      mj_rnePostConstraint(m, d);
+    } else {
+      BodyAccelerations(m, d, m->site_bodyid[arm.ee_site]);
+    }
     mj_objectAcceleration(m, d, mjOBJ_SITE, arm.ee_site, acc, 0);
   });
   ee->drift << acc[3], acc[4], acc[5], acc[0], acc[1], acc[2];

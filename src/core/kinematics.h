@@ -51,13 +51,28 @@ struct EndEffector {
 };
 
 /// Fills `ee`. Computing the drift writes qacc = 0 and runs mj_rnePostConstraint on `d`, which
-/// must therefore be scratch data.
+/// must therefore be scratch data; with drift_forces = false only the body accelerations it
+/// needs (BodyAccelerations: the same numbers, no forces).
 /// \param[in] m  the model
 /// \param[in,out] d  scratch data after ComputePosVel; its qacc is zeroed and its acceleration
-///                   stage overwritten
+///                   stage overwritten (with drift_forces = false: cacc of the bodies up to the
+///                   site's, the rest of the stage left as it was)
 /// \param[in] arm  the model's arm index (site arm.ee_site)
 /// \param[out] ee  pose, velocity, Jacobian J (6 x model.nv) and drift, world frame
-void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee);
+/// \param[in] drift_forces  leave the recursion's forces (cfrc_int, cfrc_ext) at qacc = 0 in `d`,
+///                          for a reader of the drift's forces (ComputeReactionModel's
+///                          after_drift)
+void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEffector* ee,
+                        bool drift_forces = true);
+
+/// The body accelerations cacc (6 per body, [rot; lin], subtree-COM frame) that MuJoCo 2.2.2's
+/// mj_rnePostConstraint computes at d's qacc, for bodies 0..last_body only, bit for bit (its
+/// forward recursion with the same kernels in the same order), without its forces.
+/// \param[in] m  the model
+/// \param[in,out] d  data after the velocity stage (cdof, cdof_dot, qvel) with qacc set; cacc of
+///                   bodies 0..last_body is written
+/// \param[in] last_body  the last body to compute (bodies come after their parents)
+void BodyAccelerations(const mjModel* m, mjData* d, int last_body);
 
 /// End-effector position and orientation only (requires mj_kinematics or later on `d`).
 /// \param[in] d  data after mj_kinematics

@@ -44,21 +44,13 @@ bool MountSensorsFromCurrentForces(const mjModel* m, mjData* d, const ArmIndex& 
 }  // namespace
 
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
-                                   const BaseCoupling& coupling, bool after_drift) {
-  // w0: one force recursion at qdd_a = 0 (the base still accelerates by g on a floating base);
-  // on a mounted base that is the drift's, qacc = 0, when d still holds it
+                                   const BaseCoupling& coupling, bool after_drift,
+                                   bool linear_floating_w0) {
   ReactionModel out;
-  Wrench w0;
-  if (after_drift && !arm.floating && MountSensorsFromCurrentForces(m, d, arm)) {
-    w0 = MeasuredReaction(d, arm);
-  } else {
-    Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.n());
-    w0 = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, zero));
-  }
-  out.w0 << w0.force, w0.moment;
 
   // B: the acceleration part of -[dP/dt; dL_O/dt] of the arm (link1 subtree), from body COM
   // Jacobians: B_full = -[sum m J_c; sum (c - O) x m J_c + I_world J_w]   (6 x nv)
+  // (positions only: independent of d's acceleration stage, which w0 below may rewrite)
   using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
   Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
   thread_local RowMatrix full, jacp, jacr;  // per-thread buffers: no allocation per call
@@ -81,6 +73,21 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
   out.B.resize(6, arm.n());
   for (int i = 0; i < arm.n(); ++i) out.B.col(i) = full.col(arm.dofs[i]);
   if (arm.floating) out.B += full.middleCols(arm.free_dof, 6) * coupling.G;
+
+  // w0: one force recursion at qdd_a = 0 (the base still accelerates by g on a floating base);
+  // on a mounted base that is the drift's, qacc = 0, when d still holds it; on a floating base
+  // (linear_floating_w0) the drift's plus the base columns times g, as w is linear in qacc
+  Wrench w0;
+  if (after_drift && (!arm.floating || linear_floating_w0) &&
+      MountSensorsFromCurrentForces(m, d, arm)) {
+    w0 = MeasuredReaction(d, arm);
+    out.w0 << w0.force, w0.moment;
+    if (arm.floating) out.w0 += full.middleCols(arm.free_dof, 6) * coupling.g;
+  } else {
+    Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.n());
+    w0 = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, zero));
+    out.w0 << w0.force, w0.moment;
+  }
   return out;
 }
 

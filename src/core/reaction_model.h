@@ -45,12 +45,19 @@ struct ReactionModel {
 /// \param[in] arm  the model's arm index (n = arm.n())
 /// \param[in] coupling  the base coupling at the state (empty when mounted)
 /// \param[in] after_drift  `d`'s acceleration stage is the drift's (ComputeEndEffector at this
-///                        state, qacc = 0, nothing run on `d` since): on a mounted base w0 is
+///                        state with drift_forces, qacc = 0, nothing run on `d` since; a
+///                        rollout's with set_drift_forces(true)): on a mounted base w0 is
 ///                        then read from it instead of rerunning mj_rnePostConstraint (the same
 ///                        numbers)
+/// \param[in] linear_floating_w0  with after_drift on a floating base: w0 = w(qacc = 0), read
+///                                from the drift's forces, + B_full,base g (w is linear in qacc;
+///                                B_full,base: the base columns of B's full 6 x nv form), instead
+///                                of a second force recursion at qacc = [g; 0]; equal to
+///                                rounding, not bit for bit (tests/rollout_exact_test.cc)
 /// \return B (6 x n) and w0 (dim 6), world frame, moment about O
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
-                                   const BaseCoupling& coupling, bool after_drift = false);
+                                   const BaseCoupling& coupling, bool after_drift = false,
+                                   bool linear_floating_w0 = false);
 
 /// The wrench the sensors would measure at the state in `d` with generalized accelerations qacc
 /// (nv); requires ComputePosVel; overwrites qacc and the acceleration stage of `d`.

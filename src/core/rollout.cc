@@ -41,7 +41,10 @@ DataPtr MakeKinematicData(const mjModel* m) {
 }  // namespace
 
 KinematicRollout::KinematicRollout(const PlannerSetup& setup)
-    : setup_(setup), rows_(TaskRows(setup.task)), scratch_(MakeKinematicData(setup.model)) {}
+    : setup_(setup),
+      rows_(TaskRows(setup.task)),
+      scratch_(MakeKinematicData(setup.model)),
+      pos_vel_(setup.model) {}
 
 const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& qpos,
                                                const Eigen::VectorXd& qvel, double dt) {
@@ -53,12 +56,12 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
   // state -> kinematics, dynamics, end-effector
   mju_copy(d->qpos, qpos.data(), m->nq);
   mju_copy(d->qvel, qvel.data(), m->nv);
-  ComputePosVel(m, d, /*with_inertia=*/arm.floating);  // M and bias only for the base coupling
+  pos_vel_.Compute(d, /*with_inertia=*/arm.floating);  // M and bias only for the base coupling
   point_.t = t;
   point_.qd_a.resize(arm.n());
   for (int i = 0; i < arm.n(); ++i) point_.qd_a(i) = qvel(arm.dofs[i]);
   ComputeBaseCoupling(m, d, arm, &point_.coupling);
-  ComputeEndEffector(m, d, arm, &point_.ee);
+  ComputeEndEffector(m, d, arm, &point_.ee, drift_forces_);
   ComputeTaskModel(arm, point_.ee, point_.coupling, rows_, &point_.task);
 
   // commanded task acceleration: xdd_d + kd (xd_d - xd) + kp (x_d - x)

@@ -70,8 +70,15 @@ class KinematicRollout {
   void Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,
            Eigen::VectorXd* qvel, JointPlan* plan, double dt = 0);
 
+  /// Whether Evaluate leaves the drift's force recursion (cfrc_int, cfrc_ext at qacc = 0) in the
+  /// scratch data, for a law that reads it (ComputeReactionModel's after_drift). Default false:
+  /// the drift then computes only the body accelerations it needs (the same drift, bit for bit).
+  /// \param[in] keep  true: run the full mj_rnePostConstraint for the drift
+  void set_drift_forces(bool keep) { drift_forces_ = keep; }
+
   /// Scratch data at the last evaluated point (positions, velocities, M and the end-effector
-  /// computed), for laws that need more quantities there, e.g. the reaction model.
+  /// computed), for laws that need more quantities there, e.g. the reaction model. The geoms'
+  /// poses are not computed (ScratchPosVel), and the drift's forces only with set_drift_forces.
   /// \return the rollout's scratch data (owned by it; valid for its lifetime)
   mjData* scratch() { return scratch_.get(); }
 
@@ -84,6 +91,8 @@ class KinematicRollout {
   const PlannerSetup& setup_;
   std::vector<int> rows_;
   DataPtr scratch_;
+  ScratchPosVel pos_vel_;      // the position and velocity stages on scratch_
+  bool drift_forces_ = false;  // set_drift_forces
   RolloutPoint point_;
   double next_t_ = std::numeric_limits<double>::quiet_NaN();  // the last feedforward's end (s)
   PoseSample next_;                                           // the path there
