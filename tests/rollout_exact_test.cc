@@ -110,9 +110,11 @@ TEST_F(RolloutExactTest, BaseCouplingFromTheSparseInertiaIsTheDenseOnesBitForBit
 }
 
 TEST_F(RolloutExactTest, SolveInPlaceIsSolveBitForBit) {
-  // ComputeBaseCoupling's llt.solveInPlace on the 6 x n type llt.solve(M_ba) evaluates into
+  // llt.solveInPlace on the 6 x n type llt.solve(M_ba) evaluates into, and SolveCouplingLlt
+  // (ComputeBaseCoupling's), against llt.solve; random SPD matrices and right-hand sides of
+  // scales 1e-3..1e3
   std::normal_distribution<double> normal;
-  for (int trial = 0; trial < 2000; ++trial) {
+  for (int trial = 0; trial < 20000; ++trial) {
     const int n = 1 + trial % 12;
     Eigen::Matrix<double, 6, 6> X;
     for (int k = 0; k < 36; ++k) X.data()[k] = normal(rng_);
@@ -125,6 +127,10 @@ TEST_F(RolloutExactTest, SolveInPlaceIsSolveBitForBit) {
     Eigen::Matrix<double, 6, Eigen::Dynamic> in_place = R;
     llt.solveInPlace(in_place);
     Eigen::MatrixXd now = -in_place;
+    ASSERT_TRUE(SameBits(now, old)) << "trial " << trial;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> written_out = R;
+    SolveCouplingLlt(llt, &written_out);
+    now = -written_out;
     ASSERT_TRUE(SameBits(now, old)) << "trial " << trial;
   }
 }

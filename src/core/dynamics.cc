@@ -65,6 +65,59 @@ RowMatrix DenseInertia(const mjModel* m, const mjData* d) {
   return M;
 }
 
+namespace {
+
+// x <- M^-1 x for the 6 x n column-major x (n columns of 6), M = L L^T from `llt`: the very
+// operations of Eigen 3.4's llt.solve(x) for a 6 x Dynamic x, built without FMA (x86-64
+// baseline: gebp_traits' mr = nr = 4, so its triangular_solve_matrix handles the 6 rows as a
+// panel of 4 solved by scalar loops, the other 2 rows updated by one 4-deep block product summed
+// from 0 in k order, then a panel of 2; the transposed solve the same from the bottom), without
+// its packing and blocking. tests/rollout_exact_test.cc compares it with llt.solve bit for bit.
+void SolveLltInPlace(const Eigen::LLT<Eigen::Matrix<double, 6, 6>>& llt, double* x, int n) {
+  const Eigen::Matrix<double, 6, 6>& L = llt.matrixLLT();  // lower triangle
+  double a[6];
+  for (int i = 0; i < 6; ++i) a[i] = 1.0 / L(i, i);
+  for (int j = 0; j < n; ++j) {
+    double* v = x + 6 * j;
+    // L y = x: rows 0-3, then rows 4-5 less the block product, then rows 4-5
+    for (int i = 0; i < 4; ++i) {
+      v[i] *= a[i];
+      for (int r = i + 1; r < 4; ++r) v[r] -= v[i] * L(r, i);
+    }
+    for (int r = 4; r < 6; ++r) {
+      double sum = 0;
+      for (int c = 0; c < 4; ++c) sum += L(r, c) * v[c];
+      v[r] -= sum;
+    }
+    v[4] *= a[4];
+    v[5] -= v[4] * L(5, 4);
+    v[5] *= a[5];
+    // L^T z = y: rows 5-2 (dot products of the rows solved before, summed from 0), then rows
+    // 1-0 less the block product, then rows 1-0
+    for (int i = 5; i >= 2; --i) {
+      double b = 0;
+      for (int c = i + 1; c < 6; ++c) b += L(c, i) * v[c];
+      v[i] = (v[i] - b) * a[i];
+    }
+    for (int r = 0; r < 2; ++r) {
+      double sum = 0;
+      for (int c = 2; c < 6; ++c) sum += L(c, r) * v[c];
+      v[r] -= sum;
+    }
+    double b = 0;
+    v[1] = (v[1] - b) * a[1];
+    b += L(1, 0) * v[1];
+    v[0] = (v[0] - b) * a[0];
+  }
+}
+
+}  // namespace
+
+void SolveCouplingLlt(const Eigen::LLT<Eigen::Matrix<double, 6, 6>>& llt,
+                      Eigen::Matrix<double, 6, Eigen::Dynamic>* x) {
+  SolveLltInPlace(llt, x->data(), static_cast<int>(x->cols()));
+}
+
 void ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm,
                          BaseCoupling* out) {
   if (!arm.floating) {
@@ -75,8 +128,8 @@ void ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm,
   // M_bb and M_ba read straight from MuJoCo's sparse M (the numbers mj_fullM would copy into a
   // dense nv x nv; entries off the dof's ancestor chain are zero there, and here)
   // fixed-size 6 x 6 blocks: the LLT of a dynamic-size matrix costs several times more here;
-  // M_ba solved in place in a per-thread buffer of the type llt.solve(M_ba) evaluates into (so
-  // the same triangular-solve kernel, the same numbers, without its temporary)
+  // M_ba solved in place in a per-thread buffer by SolveCouplingLlt (llt.solve's numbers, without
+  // its temporary, packing and blocking)
   Eigen::Matrix<double, 6, 6> Mbb;
   thread_local Eigen::Matrix<double, 6, Eigen::Dynamic> Mba;
   Mba.setZero(6, arm.n());
@@ -99,7 +152,7 @@ void ComputeBaseCoupling(const mjModel* m, const mjData* d, const ArmIndex& arm,
     }
   }
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(Mbb);
-  llt.solveInPlace(Mba);
+  SolveCouplingLlt(llt, &Mba);
   out->G = -Mba;
   out->g = -llt.solve(cb);
 }

@@ -11,6 +11,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -69,6 +70,14 @@ class ScratchPosVel {
 /// \param[in] d  data after ComputePosVel with inertia
 /// \return M (dim model.nv x model.nv, armature included), row-major
 RowMatrix DenseInertia(const mjModel* m, const mjData* d);
+
+/// x <- M_bb^-1 x in place for the LLT of a 6 x 6 M_bb: the same numbers, bit for bit, as
+/// Eigen 3.4's llt.solve(x) for a 6 x Dynamic x in this build (x86-64 without FMA), with the
+/// operations of its triangular-solve kernel written out (ComputeBaseCoupling's G).
+/// \param[in] llt  the factorization of M_bb
+/// \param[in,out] x  6 x n right-hand sides, overwritten by the solutions
+void SolveCouplingLlt(const Eigen::LLT<Eigen::Matrix<double, 6, 6>>& llt,
+                      Eigen::Matrix<double, 6, Eigen::Dynamic>* x);
 
 /// Base acceleration as an affine function of arm accelerations (empty, 0 x n, when mounted).
 struct BaseCoupling {
