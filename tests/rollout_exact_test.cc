@@ -4,9 +4,11 @@
 // body accelerations without the forces, and the rollout's point; and `rns`'s floating-base w0 from
 // the drift (linear in qacc) against the second force recursion, to rounding.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <string>
@@ -255,6 +257,7 @@ TEST_F(RolloutExactTest, RolloutPointIsTheOldStagesBitForBit) {
 }
 
 TEST_F(RolloutExactTest, FloatingW0FromTheDriftIsTheRecursionsToRounding) {
+  double worst = 0;  // the largest |w0_linear - w0_recursion| / |w0_recursion| seen
   for (const std::string example : {"example3", "example6"}) {
     const PlannerSetup& setup = Setup(example, "floating");
     const ArmIndex& arm = *setup.arm;
@@ -278,8 +281,10 @@ TEST_F(RolloutExactTest, FloatingW0FromTheDriftIsTheRecursionsToRounding) {
           << at << "\n"
           << linear.w0.transpose() << "\n"
           << recursion.w0.transpose();
+      worst = std::max(worst, (linear.w0 - recursion.w0).norm() / recursion.w0.norm());
     }
   }
+  RecordProperty("worst_relative_difference", fmt::format("{:.3g}", worst));
 }
 
 }  // namespace
