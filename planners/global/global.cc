@@ -109,9 +109,8 @@ std::unique_ptr<Planner> MakeGlobalPlanner(const GlobalSettings& settings) {
   std::unique_ptr<Planner> warm;
   if (settings.warm_start != "none") {
     warm = FindPlanner(settings.warm_start).make(settings.warm_settings);
-    // the warm start bit for bit as before issue 26's faster rns: its rounding-level changes
-    // move the search's iterates, by up to 0.8 % of ∫G in mode "free_path" (docs/reproduction.md's
-    // tables, example 5 floating), over the issue's 0.5 %
+    // the warm start on rns's SVD path (its rounding-level changes move the search's iterates:
+    // by up to 0.8 % of ∫G in mode "free_path" with L-BFGS, docs/reproduction.md's tables)
     if (auto* rns = dynamic_cast<RnsPlanner*>(warm.get())) rns->set_exact_svd(true);
   }
   return std::make_unique<GlobalPlanner>(settings, std::move(warm));
@@ -338,10 +337,14 @@ double GlobalPlanner::Objective(const double* y_data, double* grad) {
 Eigen::VectorXd GlobalPlanner::WarmStart() {
   // the warm-start planner open loop on the rollout (it never reports iterations here)
   const Problem& pb = *problem_;
+  // at the search's coarse tick, where it is fitted (on the simulation tick it cost as much as
+  // the search itself on example 6, for a start within 0.05 % of the same cost)
   PlannerSetup setup = setup_;
   setup.on_iteration = nullptr;
+  setup.sim_dt = pb.d;
   warm_->Reset(setup);
-  Eigen::MatrixXd qd = PredictArmVelocities(*warm_, setup, rollout_.get(), pb.T);
+  KinematicRollout coarse(setup);
+  Eigen::MatrixXd qd = PredictArmVelocities(*warm_, setup, &coarse, pb.T);
   if (!qd.allFinite()) throw RunError("non-finite predicted velocities");
 
   // least squares of the free velocity coefficients on the coarse knots
@@ -353,7 +356,7 @@ Eigen::VectorXd GlobalPlanner::WarmStart() {
   for (int j = 0; j < pb.nr; ++j) {
     Eigen::VectorXd target(pb.ticks + 1);
     for (int k = 0; k <= pb.ticks; ++k) {
-      int tick = std::clamp(static_cast<int>(std::lround(k * pb.d / setup_.sim_dt)), 0, last);
+      int tick = std::clamp(static_cast<int>(std::lround(k * pb.d / setup.sim_dt)), 0, last);
       target(k) =
           qd(partition_.redundant[j], tick) - pb.qd_r0(j) * pb.V.col(k).head(pb.first).sum();
     }

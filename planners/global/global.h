@@ -49,8 +49,9 @@
 // knot (and a measured deviation is removed within one tick when the plan is executed).
 //
 // Search. Warm start: the planner `warm_start` (default `rns`; any arm planner, with its
-// settings from the table `warm_settings`) run open loop on the rollout (PredictArmVelocities),
-// its redundant velocities fitted by least squares on the coarse knots; the better of that fit
+// settings from the table `warm_settings`) run open loop on a rollout at the coarse tick d
+// (PredictArmVelocities; on the simulation tick until 2026-12-18), its redundant velocities
+// fitted by least squares on the coarse knots; the better of that fit
 // and rest (all variables zero, which is `unoptimized` in mode "path") starts. The search then
 // minimizes J over the coefficients. Default "LM": Levenberg-Marquardt (optim/least_squares.h)
 // on the residuals, J = |r|^2; or any algorithm of optim/nlopt_solver.h by name (LD_LBFGS, the
