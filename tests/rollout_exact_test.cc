@@ -28,11 +28,12 @@ namespace {
 // Same size and the same bytes (tolerance zero, signed zeros and NaN payloads included).
 template <typename A, typename B>
 bool SameBits(const A& a, const B& b) {
+  // (an empty matrix's data() may be null, which memcmp must not be given)
   return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
 }
 bool SameBits(const double* a, const double* b, int n) {
-  return std::memcmp(a, b, sizeof(double) * n) == 0;
+  return n == 0 || std::memcmp(a, b, sizeof(double) * n) == 0;
 }
 
 // The base coupling as ComputeBaseCoupling computed it before issue 26: a dense M from
