@@ -12,6 +12,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "assembly/prepare_run.h"
@@ -283,6 +284,72 @@ TEST_F(RolloutExactTest, FloatingW0FromTheDriftIsTheRecursionsToRounding) {
           << linear.w0.transpose() << "\n"
           << recursion.w0.transpose();
       worst = std::max(worst, (linear.w0 - recursion.w0).norm() / recursion.w0.norm());
+    }
+  }
+  RecordProperty("worst_relative_difference", fmt::format("{:.3g}", worst));
+}
+
+// The twin of ArmMomentumColumns: the sum over the arm's bodies of their COM Jacobians,
+// -[m J_c; m (c - O) x J_c + I J_w] (6 x nv), as ComputeReactionModel computed B before.
+RowMatrix MomentumColumnsFromBodyJacobians(const mjModel* m, const mjData* d, const ArmIndex& arm) {
+  using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  const Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
+  RowMatrix full = RowMatrix::Zero(6, m->nv), jacp(3, m->nv), jacr(3, m->nv);
+  for (int b = arm.link1_body; b < m->nbody; ++b) {
+    if (!InSubtree(m, b, arm.link1_body)) continue;
+    mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
+    const Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - O;
+    const RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
+    const Eigen::Matrix3d I =
+        R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
+    Eigen::Matrix3d skew;
+    skew << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+    full.topRows<3>() -= m->body_mass[b] * jacp;
+    full.bottomRows<3>() -= m->body_mass[b] * skew * jacp + I * jacr;
+  }
+  return full;
+}
+
+TEST_F(RolloutExactTest, MomentumColumnsAreTheSumOfBodyJacobiansToRounding) {
+  double worst = 0;  // the largest column difference relative to the column's norm
+  for (const std::string example : {"example1", "example3", "example6"}) {
+    for (const std::string base : {"mounted", "floating"}) {
+      const PlannerSetup& setup = Setup(example, base);
+      const mjModel* m = setup.model;
+      const ArmIndex& arm = *setup.arm;
+      Data d(mj_makeData(m));
+      for (int trial = 0; trial < 30; ++trial) {
+        Eigen::VectorXd qpos, qvel;
+        RandomState(setup, &qpos, &qvel);
+        SetState(m, d.get(), qpos, qvel);
+        ComputePosVel(m, d.get());
+        const RowMatrix full = MomentumColumnsFromBodyJacobians(m, d.get(), arm);
+        Eigen::Matrix<double, 6, Eigen::Dynamic> arm_cols;
+        Eigen::Matrix<double, 6, 6> base_cols;
+        ArmMomentumColumns(m, d.get(), arm, &arm_cols, arm.floating ? &base_cols : nullptr);
+        const std::string at = example + " " + base + " trial " + std::to_string(trial);
+        ASSERT_EQ(arm_cols.cols(), arm.n()) << at;
+        std::vector<std::pair<Eigen::Matrix<double, 6, 1>, Eigen::Matrix<double, 6, 1>>> pairs;
+        for (int i = 0; i < arm.n(); ++i)
+          pairs.emplace_back(arm_cols.col(i), full.col(arm.dofs[i]));
+        if (arm.floating) {
+          for (int k = 0; k < 6; ++k)
+            pairs.emplace_back(base_cols.col(k), full.col(arm.free_dof + k));
+        }
+        // rounding relative to the matrix's largest column (a column's own norm can be far below
+        // the terms summed into it: example 6's last roll joint, 1e-3 against ~1)
+        double scale = 0;
+        for (const auto& pair : pairs) scale = std::max(scale, pair.second.norm());
+        ASSERT_GT(scale, 1e-3) << at;
+        for (size_t c = 0; c < pairs.size(); ++c) {
+          // sums of ~nbody products in another order: ~100 ulp of the largest column
+          EXPECT_LE((pairs[c].first - pairs[c].second).norm(), 1e-13 * scale)
+              << at << " column " << c << "\n"
+              << pairs[c].first.transpose() << "\n"
+              << pairs[c].second.transpose();
+          worst = std::max(worst, (pairs[c].first - pairs[c].second).norm() / scale);
+        }
+      }
     }
   }
   RecordProperty("worst_relative_difference", fmt::format("{:.3g}", worst));

@@ -1,6 +1,8 @@
 #include "core/reaction_model.h"
 #include "core/model.h"
 
+#include <vector>
+
 #include "core/rotation.h"
 
 namespace basereact {
@@ -41,38 +43,78 @@ bool MountSensorsFromCurrentForces(const mjModel* m, mjData* d, const ArmIndex& 
   return true;
 }
 
+// MuJoCo's mju_mulInertVec (not exported by 2.2.2): the spatial momentum [angular about the
+// com-based frame's origin; linear] of the inertia i (com-based layout: Ixx Iyy Izz Ixy Ixz Iyz,
+// m c, m) moving with the spatial velocity v = [w; velocity of the origin].
+void MulInertVec(const mjtNum* i, const mjtNum* v, mjtNum* res) {
+  res[0] = i[0] * v[0] + i[3] * v[1] + i[4] * v[2] - i[8] * v[4] + i[7] * v[5];
+  res[1] = i[3] * v[0] + i[1] * v[1] + i[5] * v[2] + i[8] * v[3] - i[6] * v[5];
+  res[2] = i[4] * v[0] + i[5] * v[1] + i[2] * v[2] - i[7] * v[3] + i[6] * v[4];
+  res[3] = i[8] * v[1] - i[7] * v[2] + i[9] * v[3];
+  res[4] = i[6] * v[2] - i[8] * v[0] + i[9] * v[4];
+  res[5] = i[7] * v[0] - i[6] * v[1] + i[9] * v[5];
+}
+
 }  // namespace
+
+void ArmMomentumColumns(const mjModel* m, const mjData* d, const ArmIndex& arm,
+                        Eigen::Matrix<double, 6, Eigen::Dynamic>* arm_cols,
+                        Eigen::Matrix<double, 6, 6>* base_cols) {
+  // composite inertias of the arm's bodies (link1 subtree), com-based frame: children are
+  // numbered after their parents, so one pass from the last body accumulates every subtree
+  const int link1 = arm.link1_body;
+  thread_local std::vector<mjtNum> composite;  // per-thread buffer (nbody x 10)
+  composite.assign(10 * m->nbody, 0);
+  for (int b = link1; b < m->nbody; ++b) {
+    if (InSubtree(m, b, link1)) mju_copy(&composite[10 * b], d->cinert + 10 * b, 10);
+  }
+  for (int b = m->nbody - 1; b > link1; --b) {
+    if (InSubtree(m, b, link1))
+      mju_addTo(&composite[10 * m->body_parentid[b]], &composite[10 * b], 10);
+  }
+  // column of dof j: minus the momentum [p; L_O] of the arm bodies dof j moves, at unit qdd_j
+  // (velocity-independent part): those in body_j's subtree when body_j is an arm body, the whole
+  // arm when the dof is below link1 (the base's, a support's), L_O = L_P + (P - O) x p with P the
+  // com-based frame's origin
+  const Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
+  const Eigen::Vector3d P =
+      Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * m->body_rootid[link1]);
+  auto column = [&](int dof, double* out) {
+    const int body = m->dof_bodyid[dof];
+    const int moved = InSubtree(m, body, link1) ? body : InSubtree(m, link1, body) ? link1 : -1;
+    if (moved < 0) {
+      mju_zero(out, 6);
+      return;
+    }
+    mjtNum h[6];
+    MulInertVec(&composite[10 * moved], d->cdof + 6 * dof, h);
+    const Eigen::Map<const Eigen::Vector3d> L(h), p(h + 3);
+    Eigen::Map<Eigen::Vector3d> force(out), moment(out + 3);
+    force = -p;
+    moment = -(L + (P - O).cross(p));
+  };
+  arm_cols->resize(6, arm.n());
+  for (int i = 0; i < arm.n(); ++i) column(arm.dofs[i], arm_cols->col(i).data());
+  if (base_cols) {
+    for (int k = 0; k < 6; ++k) column(arm.free_dof + k, base_cols->col(k).data());
+  }
+}
 
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    const BaseCoupling& coupling, bool after_drift,
                                    bool linear_floating_w0) {
   ReactionModel out;
 
-  // B: the acceleration part of -[dP/dt; dL_O/dt] of the arm (link1 subtree), from body COM
-  // Jacobians: B_full = -[sum m J_c; sum (c - O) x m J_c + I_world J_w]   (6 x nv)
-  // (positions only: independent of d's acceleration stage, which w0 below may rewrite)
-  using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-  Eigen::Vector3d O = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.mount_site);
-  thread_local RowMatrix full, jacp, jacr;  // per-thread buffers: no allocation per call
-  full.setZero(6, m->nv);
-  jacp.resize(3, m->nv);
-  jacr.resize(3, m->nv);
-  for (int b = arm.link1_body; b < m->nbody; ++b) {
-    if (!InSubtree(m, b, arm.link1_body)) continue;
-    mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
-    double mass = m->body_mass[b];
-    Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b) - O;
-    RowMat3 R = Eigen::Map<const RowMat3>(d->ximat + 9 * b);
-    Eigen::Matrix3d I =
-        R * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
-    full.topRows<3>() -= mass * jacp;
-    full.bottomRows<3>() -= mass * Skew(r) * jacp + I * jacr;
-  }
+  // B: the acceleration part of -[dP/dt; dL_O/dt] of the arm (link1 subtree), one column per
+  // dof from the composite inertia of the arm bodies the dof moves (positions only: independent
+  // of d's acceleration stage, which w0 below may rewrite)
+  thread_local Eigen::Matrix<double, 6, Eigen::Dynamic> arm_cols;  // per-thread buffer
+  Eigen::Matrix<double, 6, 6> base_cols;
+  ArmMomentumColumns(m, d, arm, &arm_cols, arm.floating ? &base_cols : nullptr);
 
   // arm columns, plus the base columns through the coupling on a floating base
-  out.B.resize(6, arm.n());
-  for (int i = 0; i < arm.n(); ++i) out.B.col(i) = full.col(arm.dofs[i]);
-  if (arm.floating) out.B += full.middleCols(arm.free_dof, 6) * coupling.G;
+  out.B = arm_cols;
+  if (arm.floating) out.B += base_cols * coupling.G;
 
   // w0: one force recursion at qdd_a = 0 (the base still accelerates by g on a floating base);
   // on a mounted base that is the drift's, qacc = 0, when d still holds it; on a floating base
@@ -82,7 +124,7 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
       MountSensorsFromCurrentForces(m, d, arm)) {
     w0 = MeasuredReaction(d, arm);
     out.w0 << w0.force, w0.moment;
-    if (arm.floating) out.w0 += full.middleCols(arm.free_dof, 6) * coupling.g;
+    if (arm.floating) out.w0 += base_cols * coupling.g;
   } else {
     Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.n());
     w0 = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, zero));

@@ -7,11 +7,13 @@
 /// because MuJoCo's force recursion is linear in qacc and, on a floating base, the base
 /// acceleration is affine in qdd_a (dynamics.h). B is the (negated) base-arm coupling block of
 /// the floating-base mass matrix; on a mounted base its null space is the reaction null space.
-/// w0 comes from the same pipeline as the sensors (mj_sensorAcc on scratch data); B from body COM
-/// Jacobians as the acceleration part of -[dP/dt; dL_O/dt] of the arm (P, L_O its momentum about
-/// the mount point O), B = -[sum m J_c; sum (c - O) x m J_c + I J_w] (J_c, J_w: 3 x nv, base
-/// columns folded in through the coupling). Tests check predictions against the simulation to
-/// 1e-8 and B against finite differences.
+/// w0 comes from the same pipeline as the sensors (mj_sensorAcc on scratch data); B is the
+/// acceleration part of -[dP/dt; dL_O/dt] of the arm (P, L_O its momentum about the mount point
+/// O), B = -[sum m J_c; sum (c - O) x m J_c + I J_w] over the arm's bodies (J_c, J_w: 3 x nv,
+/// base columns folded in through the coupling), computed one column per dof from the composite
+/// inertia of the bodies the dof moves (ArmMomentumColumns). Tests check predictions against the
+/// simulation to 1e-8, B against finite differences, and the columns against the sum of body COM
+/// Jacobians to 1e-12.
 #ifndef BASEREACT_CORE_REACTION_MODEL_H_
 #define BASEREACT_CORE_REACTION_MODEL_H_
 
@@ -36,6 +38,20 @@ struct ReactionModel {
   /// \return B qdd_a + w0 (N, N m), world frame, moment about the mount point O
   Wrench Predict(const Eigen::VectorXd& qdd_a) const;
 };
+
+/// The columns of B's full form, -[p; L_O] of the arm's bodies (link1 subtree) per unit
+/// acceleration of a dof (its velocity-independent part: p the linear momentum, L_O the angular
+/// momentum about the mount point O), from the composite inertia of the arm bodies the dof moves
+/// and its motion axis (MuJoCo's cinert and cdof): the sum over bodies of
+/// -[m J_c; m (c - O) x J_c + I J_w] in one pass, without a Jacobian per body.
+/// \param[in] m  the model
+/// \param[in] d  data after mj_comPos (cinert, cdof, subtree_com, site_xpos)
+/// \param[in] arm  the model's arm index (n = arm.n())
+/// \param[out] arm_cols  the arm dofs' columns (6 x n), world frame, moment about O
+/// \param[out] base_cols  when not null, the floating base's six dofs' columns (6 x 6)
+void ArmMomentumColumns(const mjModel* m, const mjData* d, const ArmIndex& arm,
+                        Eigen::Matrix<double, 6, Eigen::Dynamic>* arm_cols,
+                        Eigen::Matrix<double, 6, 6>* base_cols);
 
 /// The affine model at the state in `d` (scratch; requires ComputePosVel; qacc and the
 /// acceleration-stage fields of `d` are overwritten). `coupling` from ComputeBaseCoupling.

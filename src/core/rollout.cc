@@ -85,20 +85,23 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
 }
 
 const PoseSample& KinematicRollout::PathSample(double t) {
-  if (cached_path_ != setup_.path || path_cache_.empty()) {
-    path_cache_.assign(size_t{1} << kPathCacheBits, CachedSample{});
+  constexpr size_t kSlots = size_t{1} << kPathCacheBits;
+  if (cached_path_ != setup_.path || !path_cache_) {
+    if (!path_cache_) path_cache_.reset(new PoseSample[kSlots]);  // Eigen members: not zeroed
+    path_keys_.assign(kSlots, 0);
+    path_valid_.assign(kSlots, 0);
     cached_path_ = setup_.path;
   }
   uint64_t key;
   std::memcpy(&key, &t, sizeof key);
   // Fibonacci hashing: the top bits of key * 2^64 / phi (times k dt differ in low mantissa bits)
-  CachedSample& slot = path_cache_[(key * 0x9E3779B97F4A7C15ull) >> (64 - kPathCacheBits)];
-  if (!slot.valid || slot.key != key) {
-    slot.sample = setup_.path->Evaluate(t);
-    slot.key = key;
-    slot.valid = true;
+  const size_t slot = (key * 0x9E3779B97F4A7C15ull) >> (64 - kPathCacheBits);
+  if (!path_valid_[slot] || path_keys_[slot] != key) {
+    path_cache_[slot] = setup_.path->Evaluate(t);
+    path_keys_[slot] = key;
+    path_valid_[slot] = 1;
   }
-  return slot.sample;
+  return path_cache_[slot];
 }
 
 void KinematicRollout::Run(double t0, int ticks, const AccelerationLaw& law, Eigen::VectorXd* qpos,

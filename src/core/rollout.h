@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -104,13 +105,12 @@ class KinematicRollout {
   /// \param[in] t  time (s)
   /// \return the path's sample at t (valid until the next call)
   const PoseSample& PathSample(double t);
-  struct CachedSample {
-    uint64_t key = 0;    // t's bits
-    bool valid = false;  // the slot holds a sample
-    PoseSample sample;
-  };
+  // (the keys and flags apart from the samples: a lookup reads 9 bytes of a 4.6 kB table, not a
+  // slot of the 120 kB one, and nothing of the samples' memory is touched before it is used)
   static constexpr int kPathCacheBits = 9;      // 512 slots, ~120 kB: every coarse knot of global
-  std::vector<CachedSample> path_cache_;        // allocated at the first call
+  std::vector<uint64_t> path_keys_;             // t's bits per slot
+  std::vector<uint8_t> path_valid_;             // the slot holds a sample
+  std::unique_ptr<PoseSample[]> path_cache_;    // allocated at the first call, uninitialized
   const CartesianPath* cached_path_ = nullptr;  // the path the cache holds samples of
   Eigen::VectorXd qdd_, qvel_mid_;  // Run's full acceleration and mid-tick velocity (nv)
 };
