@@ -100,8 +100,8 @@ bool FullRankSplit(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::Ve
       for (int i = j + 1; i < nf; ++i) Q(i, c) -= s * M(i, j);
     }
   }
-  y.noalias() = R_inv.transpose() * b;
-  x->noalias() = Q.leftCols(rows) * y;
+  y.noalias() = R_inv.transpose().lazyProduct(b);
+  x->noalias() = Q.leftCols(rows).lazyProduct(y);
   *N = Q.rightCols(nf - rows);
   return true;
 }
@@ -176,21 +176,22 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
   Eigen::Matrix<double, 6, 1> wdiag;
   wdiag << Eigen::Vector3d::Constant(setup_.w_force), Eigen::Vector3d::Constant(setup_.w_moment);
 
-  // least squares in the self-motion coordinates z
-  zn.noalias() = N.transpose() * qd_f;
+  // least squares in the self-motion coordinates z (coefficient-wise products: the matrices are
+  // at most 6 x 7, where Eigen's gemv/gemm kernels cost more than the arithmetic)
+  zn.noalias() = N.transpose().lazyProduct(qd_f);
   self_motion_speed_ = zn.norm();
   if (N.cols() > 0) {
     const double lambda = Weight(point.t);
-    BN.noalias() = B * N;
-    Eigen::Matrix<double, 6, 1> r0 = B * qdd_f + rm.w0;
-    H.noalias() = BN.transpose() * wdiag.asDiagonal() * BN;
+    BN.noalias() = B.lazyProduct(N);
+    Eigen::Matrix<double, 6, 1> r0 = B.lazyProduct(qdd_f) + rm.w0;
+    H.noalias() = BN.transpose().lazyProduct(wdiag.asDiagonal() * BN);
     H.diagonal().array() += lambda + 1e-12;
-    g = BN.transpose() * (wdiag.asDiagonal() * r0) + lambda * Gain(point.t) * zn;
+    g = BN.transpose().lazyProduct(wdiag.asDiagonal() * r0) + lambda * Gain(point.t) * zn;
     ldlt.compute(H);
     z = -ldlt.solve(g);
-    qdd_f += N * z;
+    qdd_f += N.lazyProduct(z);
   }
-  Eigen::Matrix<double, 6, 1> w = B * qdd_f + rm.w0;
+  Eigen::Matrix<double, 6, 1> w = B.lazyProduct(qdd_f) + rm.w0;
   predicted_cost_ = (wdiag.array() * w.array().square()).sum();
 
   Eigen::VectorXd qdd = Eigen::VectorXd::Zero(arm.n());

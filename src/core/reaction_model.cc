@@ -124,7 +124,7 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
       MountSensorsFromCurrentForces(m, d, arm)) {
     w0 = MeasuredReaction(d, arm);
     out.w0 << w0.force, w0.moment;
-    if (arm.floating) out.w0 += base_cols * coupling.g;
+    if (arm.floating) out.w0 += base_cols.lazyProduct(coupling.g);
   } else {
     Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.n());
     w0 = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, zero));
