@@ -9,8 +9,8 @@
 # tick, planning excluded); the runs stay in OUT/1..REPEATS.
 # Comparing two builds: run them interleaved (BASEREACT=... for each, one repeat at a time). A
 # rebuild alone can move a cell by up to +-30 % with the measured code unchanged (code layout;
-# docs/planning-cost.md, "Round 4"), so a few percent is no evidence; perf's sample counts for
-# the same work are (the same doc).
+# docs/planning-cost.md, "Round 4"), so a few percent is no evidence; a profile's drop in the
+# functions a change touched is (the same doc).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 out="${1:-runs/planning-cost}"
