@@ -23,8 +23,6 @@ namespace {
 
 // |coefficient| bound (rad/s, m or rad): far outside any useful motion.
 constexpr double kCoefficientBound = 1e3;
-// The Levenberg-Marquardt choice of `algorithm` (the others are NLopt's).
-constexpr const char* kLevenbergMarquardt = "LM";
 
 // Cubic splines: continuous accelerations of the redundant joints and of the path offsets.
 constexpr int kDegree = 3;
@@ -40,8 +38,7 @@ const EnumNames<GlobalContinuity> kContinuityNames = {
 
 const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
   using S = GlobalSettings;
-  std::vector<std::string> algorithms = {kLevenbergMarquardt};
-  for (const std::string& name : optim::NloptAlgorithmNames()) algorithms.push_back(name);
+  const std::vector<std::string> algorithms = optim::LeastSquaresOrNloptNames();
   static const SettingsDeclaration<S> declaration =
       SettingsDeclaration<S>("global")
           .Enum("mode", &S::mode, kModeNames,
@@ -393,7 +390,7 @@ int GlobalPlanner::Search(const Eigen::VectorXd& x, double f, const Eigen::Matri
     lower(i) = (-kCoefficientBound - x(i)) * scale_(i);
     upper(i) = (kCoefficientBound - x(i)) * scale_(i);
   }
-  if (settings_.algorithm == kLevenbergMarquardt) {
+  if (settings_.algorithm == optim::kLevenbergMarquardt) {
     int status = LeastSquaresSearch(J, r, lower, upper);
     start_gradient_.resize(0);
     if (budget_hit_) status = optim::kNloptMaxevalReached;

@@ -17,10 +17,6 @@
 namespace basereact {
 namespace {
 
-// The search algorithms: "LM" (Levenberg-Marquardt on the wrench residuals, optim/least_squares.h)
-// or any NLopt algorithm of optim/nlopt_solver.h (LD_* get forward-difference gradients).
-constexpr const char* kLevenbergMarquardt = "LM";
-
 // Fewest coarse ticks per knot interval of the profile in the cost rollouts.
 constexpr int kTicksPerSegment = 4;
 
@@ -34,8 +30,7 @@ constexpr double kStartMargin = 0.99;
 
 const SettingsDeclaration<HorizonSettings>& HorizonSettings::Declaration() {
   using S = HorizonSettings;
-  std::vector<std::string> algorithms = {kLevenbergMarquardt};
-  for (const std::string& name : optim::NloptAlgorithmNames()) algorithms.push_back(name);
+  const std::vector<std::string> algorithms = optim::LeastSquaresOrNloptNames();
   static const SettingsDeclaration<S> declaration =
       SettingsDeclaration<S>("horizon")
           .Integer("horizon_steps", &S::horizon_steps, Closed(0, 1000000), "planner steps",
@@ -368,7 +363,8 @@ int HorizonPlanner::Search(const Problem& problem, const std::vector<double>& z,
     Cost(problem, z.data());
     return optim::kNloptSuccess;
   }
-  if (settings_.algorithm == kLevenbergMarquardt) return LeastSquares(problem, z, budget - evals_);
+  if (settings_.algorithm == optim::kLevenbergMarquardt)
+    return LeastSquares(problem, z, budget - evals_);
   return NloptSearch(problem, z, budget, warm);
 }
 

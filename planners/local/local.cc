@@ -17,9 +17,6 @@
 namespace basereact {
 namespace {
 
-// The Levenberg-Marquardt choice of `algorithm` (the others are NLopt's).
-constexpr const char* kLevenbergMarquardt = "LM";
-
 double Factorial(int k) {
   double f = 1;
   for (int i = 2; i <= k; ++i) f *= i;
@@ -58,8 +55,7 @@ const EnumNames<LocalFirstColumn> kFirstColumnNames = {{LocalFirstColumn::kMeasu
 
 const SettingsDeclaration<LocalSettings>& LocalSettings::Declaration() {
   using S = LocalSettings;
-  std::vector<std::string> algorithms = {kLevenbergMarquardt};
-  for (const std::string& name : optim::NloptAlgorithmNames()) algorithms.push_back(name);
+  const std::vector<std::string> algorithms = optim::LeastSquaresOrNloptNames();
   static const SettingsDeclaration<S> declaration =
       SettingsDeclaration<S>("local")
           .Choice("algorithm", &S::algorithm, algorithms,
@@ -174,7 +170,7 @@ void LocalPlanner::Reset(const PlannerSetup& setup) {
 
   // one optimizer for the run: the number of variables is fixed
   solver_.reset();
-  least_squares_ = settings_.algorithm == kLevenbergMarquardt;
+  least_squares_ = settings_.algorithm == optim::kLevenbergMarquardt;
   const int nvar = redundancy * (m_ - first_free_);
   if (nvar > 0 && !least_squares_) {
     solver_ = std::make_unique<optim::NloptSolver>(settings_.algorithm, nvar);
@@ -270,21 +266,20 @@ void LocalPlanner::AppendWrench(const Wrench& w, double weight) {
 void LocalPlanner::AppendLimits(const double* qpos) {
   // |appended|^2 = limit_weight LimitViolation(qpos)
   const double scale = std::sqrt(settings_.limit_weight);
-  for (int i : limited_) {
-    int jnt = setup_.arm->joints[i];
-    double q = qpos[setup_.arm->qpos[i]];
-    double lo = setup_.model->jnt_range[2 * jnt], hi = setup_.model->jnt_range[2 * jnt + 1];
-    residuals_.push_back(scale * (q < lo ? lo - q : (q > hi ? q - hi : 0)));
-  }
+  for (int i : limited_) residuals_.push_back(scale * JointViolation(i, qpos));
+}
+
+double LocalPlanner::JointViolation(int i, const double* qpos) const {
+  const int jnt = setup_.arm->joints[i];
+  const double q = qpos[setup_.arm->qpos[i]];
+  const double lo = setup_.model->jnt_range[2 * jnt], hi = setup_.model->jnt_range[2 * jnt + 1];
+  return q < lo ? lo - q : (q > hi ? q - hi : 0);
 }
 
 double LocalPlanner::LimitViolation(const double* qpos) const {
   double sum = 0;
   for (int i : limited_) {
-    int jnt = setup_.arm->joints[i];
-    double q = qpos[setup_.arm->qpos[i]];
-    double lo = setup_.model->jnt_range[2 * jnt], hi = setup_.model->jnt_range[2 * jnt + 1];
-    double v = q < lo ? lo - q : (q > hi ? q - hi : 0);
+    const double v = JointViolation(i, qpos);
     sum += v * v;
   }
   return sum;

@@ -186,6 +186,8 @@ class LocalPlanner : public Planner {
   void AppendWrench(const Wrench& w, double weight);
   // Appends to residuals_ sqrt(limit_weight) x each limited joint's violation at qpos (rad).
   void AppendLimits(const double* qpos);
+  // Violation of arm joint i's range at qpos (rad, >= 0).
+  double JointViolation(int i, const double* qpos) const;
   // Squared violation of the limited joints' ranges at qpos (rad^2).
   double LimitViolation(const double* qpos) const;
   // J for coefficients R (one coarse rollout of the step).

@@ -37,6 +37,12 @@ Eigen::VectorXd DampedStep(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, d
 
 }  // namespace
 
+std::vector<std::string> LeastSquaresOrNloptNames() {
+  std::vector<std::string> names = {kLevenbergMarquardt};
+  for (const std::string& name : NloptAlgorithmNames()) names.push_back(name);
+  return names;
+}
+
 LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, Eigen::VectorXd* x,
                                       const LeastSquaresOptions& options) {
   // its n evaluations are counted by the overload below

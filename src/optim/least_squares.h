@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "optim/finite_difference.h"
 
@@ -33,6 +35,13 @@ struct LeastSquaresOptions {
 // evaluations of r against max_evals.
 using JacobianFunction =
     std::function<Eigen::MatrixXd(const Eigen::VectorXd& x, const Eigen::VectorXd& r)>;
+
+// The value of a planner's `algorithm` setting that selects LevenbergMarquardt (ours) where the
+// setting also takes NLopt's algorithm names.
+inline constexpr char kLevenbergMarquardt[] = "LM";
+
+// The choices of such a setting: kLevenbergMarquardt, then NloptAlgorithmNames().
+std::vector<std::string> LeastSquaresOrNloptNames();
 
 struct LeastSquaresResult {
   int status = -1;  // NLopt result code (optim::NloptStatus)
