@@ -248,6 +248,67 @@ TEST(LeastSquaresJacobianTest, CallersJacobianAndPerVariableBounds) {
 }
 INSTANTIATE_TEST_SUITE_P(Eigen, LeastSquaresTest, ::testing::Values("eigen"));
 
+// Broyden updates between forward-difference Jacobians. On a nearly affine problem (the planners'
+// case: wrenches nearly affine in the variables): at tight tolerances the same minimum with fewer
+// Jacobians; at a planner's tolerance (1e-3, horizon's) fewer evaluations of r and a cost within
+// 1e-4 of the plain one's (the stopping test may fire on an updated Jacobian's step; measured
+// 9 -> 6 evaluations, +1.9e-5). On Rosenbrock's curved valley, where updated Jacobians' steps
+// fail, the re-evaluation after a failed step still reaches the minimum, even with unlimited
+// updates.
+TEST(LeastSquaresBroydenTest, FewerJacobiansSameMinimum) {
+  LinearProblem linear;
+  const optim::ResidualFunction nearly_affine = [&](const Eigen::VectorXd& x, Eigen::VectorXd* r) {
+    *r = linear.A * x - linear.b;
+    for (int i = 0; i < r->size(); ++i) (*r)(i) += 0.2 * std::sin(x(i % 3));
+    return r->squaredNorm();
+  };
+  LeastSquaresOptions options;
+  options.max_evals = 500;
+  options.fd.step = 1e-7;
+  struct Outcome {
+    Eigen::VectorXd x;
+    LeastSquaresResult result;
+    int jacobians = 0;
+  };
+  auto solve = [&](const optim::ResidualFunction& f, Eigen::VectorXd x, int updates, double tol) {
+    Outcome out;
+    const optim::JacobianFunction fd = [&](const Eigen::VectorXd& xj, const Eigen::VectorXd& r) {
+      ++out.jacobians;
+      return optim::ForwardDifferenceJacobian(f, xj, r, options.fd);
+    };
+    LeastSquaresOptions o = options;
+    o.ftol_rel = o.xtol_rel = tol;
+    o.broyden_updates = updates;
+    out.result = optim::LevenbergMarquardt(f, fd, &x, o);
+    out.x = x;
+    return out;
+  };
+
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(3);
+  const Outcome plain = solve(nearly_affine, zero, 0, 1e-14);
+  const Outcome broyden = solve(nearly_affine, zero, 3, 1e-14);
+  EXPECT_GT(plain.result.status, 0);
+  EXPECT_GT(broyden.result.status, 0);
+  EXPECT_LT((broyden.x - plain.x).norm(), 1e-6) << broyden.x.transpose();
+  EXPECT_NEAR(broyden.result.cost, plain.result.cost, 1e-10);
+  EXPECT_LT(broyden.jacobians, plain.jacobians);
+
+  const Outcome plain_loose = solve(nearly_affine, zero, 0, 1e-3);
+  const Outcome broyden_loose = solve(nearly_affine, zero, 3, 1e-3);
+  EXPECT_LT(broyden_loose.result.evals, plain_loose.result.evals);
+  EXPECT_LT(broyden_loose.result.cost, plain_loose.result.cost * (1 + 1e-4));
+
+  Eigen::VectorXd start(2);
+  start << -1.2, 1;
+  for (int updates : {3, 1000}) {
+    const Outcome rosenbrock = solve(RosenbrockResiduals, start, updates, 1e-14);
+    EXPECT_GT(rosenbrock.result.status, 0) << updates;
+    EXPECT_NEAR(rosenbrock.x(0), 1, 1e-4) << updates;
+    EXPECT_NEAR(rosenbrock.x(1), 1, 2e-4) << updates;
+    EXPECT_LE(rosenbrock.result.evals, options.max_evals);
+  }
+}
+
 TEST(FiniteDifferenceTest, ForwardJacobianOfAKnownFunction) {
   // r = [x0^2 x1, sin(x1)]: J = [[2 x0 x1, x0^2], [0, cos(x1)]]
   optim::ResidualFunction f = [](const Eigen::VectorXd& x, Eigen::VectorXd* r) {

@@ -62,6 +62,9 @@ const SettingsDeclaration<HorizonSettings>& HorizonSettings::Declaration() {
               "> initial_step and > warm_step")
           .Number("fd_step", &S::fd_step, Above(0), "rad/s^2",
                   "forward-difference step (relative to |z_k| above 1)")
+          .Integer("broyden_updates", &S::broyden_updates, Closed(0, 1000), "",
+                   "LM: steps in a row on a Broyden-updated Jacobian before forward differences "
+                   "again; 0 = none")
           .Number("accel_weight", &S::accel_weight, AtLeast(0), "N^2 s^4 / rad^2",
                   "weight of |qdd_r|^2 next to G in the integrand")
           .Bool("continuous", &S::continuous,
@@ -175,6 +178,7 @@ int HorizonPlanner::LeastSquares(const Problem& problem, const std::vector<doubl
   options.xtol_rel = settings_.xtol_rel;
   options.bound = settings_.accel_bound;
   options.fd.step = settings_.fd_step;
+  options.broyden_updates = settings_.broyden_updates;
   optim::ResidualFunction residuals = [&](const Eigen::VectorXd& x, Eigen::VectorXd* r) {
     return Cost(problem, x.data(), r);
   };
@@ -438,6 +442,7 @@ std::vector<std::pair<std::string, std::string>> HorizonPlanner::Info() const {
       {"initial_step", fmt::format("{} (warm {})", settings_.initial_step, settings_.warm_step)},
       {"accel_bound", fmt::format("{}", settings_.accel_bound)},
       {"fd_step", fmt::format("{}", settings_.fd_step)},
+      {"broyden_updates", std::to_string(settings_.broyden_updates)},
       {"accel_weight", fmt::format("{}", settings_.accel_weight)},
   };
 }

@@ -45,12 +45,16 @@
 // Gauss-Newton steps converge in a few iterations. It reaches the cost NLopt's LN_BOBYQA reaches
 // with several times fewer rollouts, and fewer than Eigen's MINPACK Levenberg-Marquardt
 // (bench/least_squares_bench.cc; measured: docs/), so it is the default; every NLopt algorithm of
-// optim/nlopt_solver.h can be selected by name. Stops after `max_evals` cost evaluations
-// (`first_max_evals` for the cold start), when a step lowers J by less than ftol_rel J, or moves
-// z by less than xtol_rel |z|. Bounds |z_k| <= accel_bound. The outcome, as an NLopt result code
-// for every algorithm, is the diagnostic `nlopt_status`; a failed search still applies the best
-// profile it evaluated. Failed candidates cost optim::kFailedEvaluation (the layer's one
-// policy), and the objective never throws.
+// optim/nlopt_solver.h can be selected by name. After an accepted step the Jacobian is updated by
+// Broyden's rank-one formula instead of evaluated again, `broyden_updates` (3) steps in a row (one
+// rollout per iteration instead of n + 1); a step of an updated Jacobian that does not lower J has
+// it evaluated again: 0.67-0.96x the planning of evaluating it at every iteration on the default
+// bench, int G within -0.4 % / +0.1 % (docs/planning-cost.md, Round 5). Stops after `max_evals`
+// cost evaluations (`first_max_evals` for the cold start), when a step lowers J by less than
+// ftol_rel J, or moves z by less than xtol_rel |z|. Bounds |z_k| <= accel_bound. The outcome, as
+// an NLopt result code for every algorithm, is the diagnostic `nlopt_status`; a failed search
+// still applies the best profile it evaluated. Failed candidates cost optim::kFailedEvaluation
+// (the layer's one policy), and the objective never throws.
 //
 // Apply. The first planner step is rolled out at the simulation tick into the JointPlan; the
 // run loop calls again at the next step boundary with the measured state (receding horizon).
@@ -94,6 +98,7 @@ struct HorizonSettings {
   double warm_step = 0.5;        // rad/s^2: the same for warm starts
   double accel_bound = 200;      // rad/s^2: |z_k| <= accel_bound
   double fd_step = 1e-4;         // rad/s^2 (relative to |z_k| above 1): forward differences
+  int broyden_updates = 3;       // LM: Broyden updates of the Jacobian between forward differences
   std::vector<int> redundant;    // 1-based joints; empty = BestPartition at the start
 
   static const SettingsDeclaration<HorizonSettings>& Declaration();

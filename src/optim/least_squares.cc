@@ -77,12 +77,21 @@ LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, const JacobianF
   };
   if (Failed(cost)) return finish(kNloptFailure);
   double mu = kInitialDamping;
-  while (counted.evals + n + 1 <= budget) {
-    Eigen::MatrixXd J = jacobian(x, r);
-    counted.evals += n;
-    Eigen::VectorXd g = J.transpose() * r;
-    Eigen::MatrixXd H = J.transpose() * J;
-    // damped steps until one lowers the cost
+  Eigen::MatrixXd J;
+  bool fresh = false;    // J evaluated at x (not updated since)
+  bool usable = false;   // J evaluated at x or updated onto it
+  int updates_left = 0;  // steps after which J may still be updated instead of evaluated
+  while (true) {
+    if (!usable) {
+      if (counted.evals + n + 1 > budget) break;
+      J = jacobian(x, r);
+      counted.evals += n;
+      fresh = usable = true;
+      updates_left = options.broyden_updates;
+    }
+    const Eigen::VectorXd g = J.transpose() * r;
+    const Eigen::MatrixXd H = J.transpose() * J;
+    // damped steps until one lowers the cost; an updated J that fails is evaluated instead
     bool accepted = false;
     double trial = cost;
     while (counted.evals < budget) {
@@ -93,12 +102,26 @@ LeastSquaresResult LevenbergMarquardt(const ResidualFunction& f, const JacobianF
         mu = std::max(mu / kDampingDown, kMinDamping);
         break;
       }
+      if (!fresh) break;
       mu *= kDampingUp;
       if (mu > kMaxDamping) break;
     }
+    if (!accepted && !fresh && counted.evals < budget) {
+      usable = false;
+      continue;
+    }
     if (!accepted) return finish(mu > kMaxDamping ? kNloptXtolReached : kNloptMaxevalReached);
-    const double step_norm = (xs - x).norm();
+    const Eigen::VectorXd step = xs - x;
+    const double step_norm = step.norm();
     const double decrease = cost - trial;
+    if (updates_left > 0 && step_norm > 0) {
+      // Broyden's rank-one update: the secant condition J step = r(xs) - r(x)
+      J += (r_trial - r - J * step) * (step.transpose() / step.squaredNorm());
+      --updates_left;
+    } else {
+      usable = false;
+    }
+    fresh = false;
     x = xs;
     r = r_trial;
     cost = trial;

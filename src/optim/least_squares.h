@@ -1,5 +1,6 @@
 // Nonlinear least squares, min |r(x)|^2, by Levenberg-Marquardt with a forward-difference
-// Jacobian (n + 1 evaluations of r per iteration).
+// Jacobian (n + 1 evaluations of r per iteration; one for an iteration on a Broyden-updated
+// Jacobian, LeastSquaresOptions::broyden_updates, ours only).
 //
 // Two implementations behind one interface: LevenbergMarquardt (ours: Marquardt's diagonal
 // scaling, the damping divided by 3 on success and multiplied by 4 on failure, steps projected
@@ -29,6 +30,11 @@ struct LeastSquaresOptions {
   // per-variable bounds lower_i <= x_i <= upper_i instead of bound (ours only; both or neither)
   Eigen::VectorXd lower, upper;
   FiniteDifference fd;
+  // Ours only: after an accepted step the Jacobian is updated by Broyden's rank-one formula
+  // (the secant condition on the step) instead of evaluated, up to this many steps in a row; a
+  // step of an updated Jacobian that does not lower the cost has it evaluated again at the same
+  // point. 0: evaluated at every iteration.
+  int broyden_updates = 0;
 };
 
 // The Jacobian of r at x (r.size() x x.size()), where r = f(x) is known; it counts as x.size()
