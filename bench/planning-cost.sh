@@ -5,8 +5,10 @@
 # cores' contention out of them), then the median of each run's ratios.
 #   bash bench/planning-cost.sh [OUT] [REPEATS] [bench options...]
 #   bash bench/planning-cost.sh /tmp/cost 3 example6 --planners rns,global
-# Prints plan_cost_steps_per_tick (planning per maneuver tick) and loop_cost_steps (the loop per
-# tick, planning excluded); the runs stay in OUT/1..REPEATS.
+# Prints plan_cost_steps_per_tick (planning per maneuver tick), loop_cost_steps (the loop per
+# tick, planning excluded) and plan_rollout_ticks_per_tick (the planning's rollout ticks per
+# maneuver tick: counted, not timed, so neither the machine nor the build moves it); the runs stay
+# in OUT/1..REPEATS.
 # Comparing two builds: run them interleaved (BASEREACT=... for each, one repeat at a time). A
 # rebuild alone can move a cell by up to +-30 % with the measured code unchanged (code layout;
 # docs/planning-cost.md, "Round 4"), so a few percent is no evidence; a profile's drop in the
@@ -27,3 +29,6 @@ python3 "$here/scripts/planning-cost.py" "${results[@]}"
 echo
 echo "## loop_cost_steps (median of $repeats, --jobs 1)"
 python3 "$here/scripts/planning-cost.py" "${results[@]}" --column loop_cost_steps
+echo
+echo "## plan_rollout_ticks_per_tick (counted: the same in every run)"
+python3 "$here/scripts/planning-cost.py" "${results[@]}" --column plan_rollout_ticks_per_tick

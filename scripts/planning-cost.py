@@ -5,7 +5,8 @@ usage: planning-cost.py RESULTS.csv [RESULTS.csv ...] [--column plan_cost_steps_
 
 Prints Markdown: one row per planner, one column per scenario and base, each cell the run's
 --column (default plan_cost_steps_per_tick: planning time per maneuver tick over one bare
-mj_step; loop_cost_steps: the loop's time per tick over one mj_step); "-" for runs not ok. With
+mj_step; loop_cost_steps: the loop's time per tick over one mj_step; plan_rollout_ticks_per_tick:
+the rollout ticks of planning per maneuver tick, counted, the same in every run); "-" for runs not ok. With
 several results files (the same bench repeated, e.g. by bench/planning-cost.sh) each cell is the
 median over them. Then the row of one bare mj_step (µs) per scenario and base (median over that
 column's runs).

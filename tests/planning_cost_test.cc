@@ -1,7 +1,8 @@
 // The planning cost in mj_steps (RunResult::mj_step_us, plan_cost_steps_per_tick,
 // loop_cost_steps; docs/planning-cost.md): the fields exist and are sane, and a planner made k
 // mj_steps slower per tick reports a plan cost about k higher. Only ratios measured within this
-// process are compared: no timed assertions.
+// process are compared: no timed assertions. The counted work (plan_rollout_ticks_per_tick) is
+// exact: checked against planners whose rollout ticks are known.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -90,6 +91,40 @@ TEST_F(PlanningCostTest, PlanCostGrowsWithExtraStepsPerTick) {
       << r0.plan_cost_steps_per_tick << " -> " << rk.plan_cost_steps_per_tick;
   EXPECT_LT(growth, 1.6 * expected)
       << r0.plan_cost_steps_per_tick << " -> " << rk.plan_cost_steps_per_tick;
+}
+
+// The rollout ticks of planning per maneuver tick, counted: none for a planner without a rollout;
+// exactly one per control tick for `rns` (it plans every tick, one point each, ticks 0..T); for
+// `horizon`, fewer with its Broyden updates than with the Jacobian evaluated every iteration (the
+// count is the same from run to run, unlike the times).
+TEST_F(PlanningCostTest, RolloutTicksAreCounted) {
+  auto hold = PrepareRun(LoadScenario("example2"));
+  SteppingHoldPlanner planner(hold->setup.model, 0);
+  const RunResult none = basereact::Run(hold->setup, planner, {});
+  ASSERT_TRUE(none.ok) << none.reason;
+  EXPECT_EQ(none.plan_rollout_ticks_per_tick, 0);
+
+  auto rns = PrepareRun(LoadScenario("example2", {"planner=rns"}));
+  SummaryStats stats;
+  const RunResult r = basereact::Run(rns->setup, *rns->planner, {&stats});
+  ASSERT_TRUE(r.ok) << r.reason;
+  const double maneuver_ticks =
+      std::round(rns->setup.planner.path->duration() / rns->setup.planner.sim_dt);
+  EXPECT_EQ(r.plan_calls, r.ticks);
+  EXPECT_DOUBLE_EQ(r.plan_rollout_ticks_per_tick * maneuver_ticks, r.ticks);
+  EXPECT_DOUBLE_EQ(stats.ToJson()["plan_rollout_ticks_per_tick"].get<double>(),
+                   r.plan_rollout_ticks_per_tick);
+
+  auto counted = [](const std::string& broyden) {
+    auto run = PrepareRun(LoadScenario(
+        "example1", {"planner=horizon", "planners.horizon.broyden_updates=" + broyden}));
+    const RunResult result = basereact::Run(run->setup, *run->planner, {});
+    EXPECT_TRUE(result.ok) << result.reason;
+    return result.plan_rollout_ticks_per_tick;
+  };
+  const double every = counted("0"), broyden = counted("3");
+  EXPECT_LT(broyden, every);
+  EXPECT_EQ(counted("3"), broyden);  // counted, not timed: the same in every run
 }
 
 }  // namespace

@@ -40,6 +40,12 @@ DataPtr MakeKinematicData(const mjModel* m) {
 
 }  // namespace
 
+namespace {
+thread_local long rollout_evaluations = 0;  // RolloutEvaluationsOnThisThread
+}  // namespace
+
+long RolloutEvaluationsOnThisThread() { return rollout_evaluations; }
+
 KinematicRollout::KinematicRollout(const PlannerSetup& setup)
     : setup_(setup),
       rows_(TaskRows(setup.task)),
@@ -49,6 +55,7 @@ KinematicRollout::KinematicRollout(const PlannerSetup& setup)
 const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& qpos,
                                                const Eigen::VectorXd& qvel, double dt) {
   if (dt == 0) dt = setup_.sim_dt;
+  ++rollout_evaluations;
   const mjModel* m = setup_.model;
   const ArmIndex& arm = *setup_.arm;
   mjData* d = scratch_.get();

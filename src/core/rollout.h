@@ -41,6 +41,12 @@ struct RolloutPoint {
 /// Arm joint accelerations (n) for a point; must be zero on locked joints.
 using AccelerationLaw = std::function<Eigen::VectorXd(const RolloutPoint&)>;
 
+/// Point evaluations (KinematicRollout::Evaluate calls, each one tick of a rollout) made on the
+/// calling thread since it started: the planners' work in a unit that neither the machine nor the
+/// build changes (the run's plan_rollout_ticks_per_tick, docs/planning-cost.md).
+/// \return the count (>= 0)
+long RolloutEvaluationsOnThisThread();
+
 /// Integrates an acceleration law from a state on scratch data (the formulas above).
 class KinematicRollout {
  public:

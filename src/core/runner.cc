@@ -21,6 +21,7 @@
 #include "core/interrupt.h"
 #include "core/kinematics.h"
 #include "core/model.h"
+#include "core/rollout.h"
 #include "core/rotation.h"
 
 namespace basereact {
@@ -236,6 +237,7 @@ class RunLoop {
   double calibration_s_ = 0;                      // wall time spent calibrating (s)
   double calibration_cpu_s_ = 0;                  // the same, thread CPU time (s)
   double plan_cpu_s_ = 0, loop_cpu_s_ = 0;        // Reset + Plan; the tick loop less those (s)
+  long plan_rollout_ticks_ = 0;                   // rollout ticks in Reset + Plan
 };
 
 RunResult RunLoop::Execute() {
@@ -337,10 +339,11 @@ void RunLoop::Calibrate() {
 
 // The planning and loop costs in mj_steps (RunResult).
 void RunLoop::FinishCosts() {
+  const double maneuver_ticks = std::max(1.0, std::round(ps_.path->duration() / dt_));
+  result_.plan_rollout_ticks_per_tick = plan_rollout_ticks_ / maneuver_ticks;
   result_.mj_step_us = Median(calibration_us_);
   if (result_.mj_step_us <= 0) return;
   const double step_s = 1e-6 * result_.mj_step_us;
-  const double maneuver_ticks = std::max(1.0, std::round(ps_.path->duration() / dt_));
   result_.plan_cost_steps_per_tick = plan_cpu_s_ / maneuver_ticks / step_s;
   if (result_.ticks > 0) result_.loop_cost_steps = loop_cpu_s_ / result_.ticks / step_s;
 }
@@ -384,9 +387,11 @@ void RunLoop::ResetCompensator() {
 void RunLoop::ResetPlanner() {
   Clock::time_point t0 = Clock::now();
   const double t0_cpu = ThreadCpuSeconds();
+  const long t0_ticks = RolloutEvaluationsOnThisThread();
   planner_.Reset(ps_);  // InputError propagates: bad settings are bad input
   result_.reset_wall_s = Seconds(Clock::now() - t0);
   plan_cpu_s_ += ThreadCpuSeconds() - t0_cpu;
+  plan_rollout_ticks_ += RolloutEvaluationsOnThisThread() - t0_ticks;
   for (int i = 1; i <= ps_.plan_steps; ++i) step_ends_[ps_.StepEndTick(i)] = i;
 }
 
@@ -435,9 +440,11 @@ void RunLoop::Replan() {
   }
   Clock::time_point p0 = Clock::now();
   const double p0_cpu = ThreadCpuSeconds();
+  const long p0_ticks = RolloutEvaluationsOnThisThread();
   planner_.Plan(state_, &plan_);
   result_.plan_wall_s += Seconds(Clock::now() - p0);
   plan_cpu_s_ += ThreadCpuSeconds() - p0_cpu;
+  plan_rollout_ticks_ += RolloutEvaluationsOnThisThread() - p0_ticks;
   if (setup_.check_planner_isolation &&
       std::memcmp(snapshot_.data(), d_->buffer, d_->nbuffer) != 0) {
     throw RunError("the planner changed the simulated mjData at t = " + std::to_string(d_->time));

@@ -115,7 +115,10 @@ struct RunResult {
   double mj_step_us = 0;                // one bare mj_step: median of the calibration batches (µs)
   double plan_cost_steps_per_tick = 0;  // (Reset + Plan CPU time) / maneuver ticks / mj_step_us
   double loop_cost_steps = 0;           // the loop's CPU time less Plan / ticks run / mj_step_us
-  long ticks = 0;                       // control ticks run
+  // Planning work independent of the machine and the build: the rollout ticks (point
+  // evaluations, RolloutEvaluationsOnThisThread) made in Reset + Plan / maneuver ticks.
+  double plan_rollout_ticks_per_tick = 0;
+  long ticks = 0;  // control ticks run
   int plan_calls = 0;
   long sim_steps = 0;
   long saturated_ticks = 0;  // ticks in which a device saturated

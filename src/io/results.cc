@@ -47,6 +47,8 @@ const std::vector<std::string>& ResultColumns() {
       // worst-band and transient margins (dB), 1 when every site complies
       "station_peak_ug", "station_band_margin_db", "station_transient_margin_db",
       "station_compliant",
+      // planning work counted (rollout ticks per maneuver tick), not timed: no timing column
+      "plan_rollout_ticks_per_tick",
       // timings (kTimingColumns)
       "wall_s", "plan_reset_ms", "plan_time_per_step_us", "sim_steps_per_s",
       // the same in mj_steps of the machine (planning-cost.md)

@@ -372,6 +372,8 @@ nlohmann::json SummaryStats::ToJson() const {
   j["mj_step_us"] = result_.mj_step_us;
   j["plan_cost_steps_per_tick"] = result_.plan_cost_steps_per_tick;
   j["loop_cost_steps"] = result_.loop_cost_steps;
+  // the same work counted, not timed: rollout ticks of planning per maneuver tick
+  j["plan_rollout_ticks_per_tick"] = result_.plan_rollout_ticks_per_tick;
   return j;
 }
 
