@@ -10,9 +10,10 @@
 # maneuver tick: counted, not timed, so neither the machine nor the build moves it); the runs stay
 # in OUT/1..REPEATS.
 # Comparing two builds: run them interleaved (BASEREACT=... for each, one repeat at a time). A
-# rebuild alone can move a cell by up to +-30 % with the measured code unchanged (code layout;
-# docs/planning-cost.md, "Round 4"), so a few percent is no evidence; a profile's drop in the
-# functions a change touched is (the same doc).
+# rebuild once moved a cell by up to +-30 % with the measured code unchanged (docs/planning-cost.md,
+# "Round 4"; a code shift did not reproduce it, "Round 5"), and the runs of one binary spread by up
+# to 1.2-1.7x, so a few percent is no evidence; a profile's drop in the functions a change touched
+# is, and so is the counted table, which is exact.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 out="${1:-runs/planning-cost}"
