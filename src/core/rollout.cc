@@ -38,10 +38,8 @@ DataPtr MakeKinematicData(const mjModel* m) {
   return DataPtr(d);
 }
 
-}  // namespace
-
-namespace {
 thread_local long rollout_evaluations = 0;  // RolloutEvaluationsOnThisThread
+
 }  // namespace
 
 long RolloutEvaluationsOnThisThread() { return rollout_evaluations; }
