@@ -44,6 +44,42 @@ double ThreadCpuSeconds() {
 constexpr int kCalibrationSteps = 100;
 constexpr long kCalibrationEvery = 2000;  // ~3% of a run: a tick is ~1.5 mj_steps
 
+// What planning costs, measured around Planner::Reset and Planner::Plan calls: their wall time,
+// the thread's CPU time and the rollout ticks counted on this thread.
+struct PlanningWork {
+  double wall_s = 0, cpu_s = 0;
+  long rollout_ticks = 0;
+
+  PlanningWork& operator+=(const PlanningWork& other) {
+    wall_s += other.wall_s;
+    cpu_s += other.cpu_s;
+    rollout_ticks += other.rollout_ticks;
+    return *this;
+  }
+};
+
+// Starts measuring when made; Elapsed() is the planning work since.
+class PlanningMeter {
+ public:
+  PlanningMeter()
+      : wall0_(Clock::now()),
+        cpu0_s_(ThreadCpuSeconds()),
+        ticks0_(RolloutEvaluationsOnThisThread()) {}
+
+  PlanningWork Elapsed() const {
+    PlanningWork work;
+    work.wall_s = Seconds(Clock::now() - wall0_);
+    work.cpu_s = ThreadCpuSeconds() - cpu0_s_;
+    work.rollout_ticks = RolloutEvaluationsOnThisThread() - ticks0_;
+    return work;
+  }
+
+ private:
+  Clock::time_point wall0_;
+  double cpu0_s_;
+  long ticks0_;
+};
+
 double Median(std::vector<double> x) {
   if (x.empty()) return 0;
   std::sort(x.begin(), x.end());
@@ -236,8 +272,8 @@ class RunLoop {
   std::vector<double> calibration_us_;            // per-step time of each batch (µs)
   double calibration_s_ = 0;                      // wall time spent calibrating (s)
   double calibration_cpu_s_ = 0;                  // the same, thread CPU time (s)
-  double plan_cpu_s_ = 0, loop_cpu_s_ = 0;        // Reset + Plan; the tick loop less those (s)
-  long plan_rollout_ticks_ = 0;                   // rollout ticks in Reset + Plan
+  PlanningWork planning_;                         // Reset + Plan, summed
+  double loop_cpu_s_ = 0;                         // the tick loop less planning and calibration (s)
 };
 
 RunResult RunLoop::Execute() {
@@ -281,7 +317,7 @@ RunResult RunLoop::Execute() {
 
   for (int i = 0; i < 2; ++i) Calibrate();
   const double calibration_before_s = calibration_s_, calibration_before_cpu_s = calibration_cpu_s_;
-  const double plan_before_cpu_s = plan_cpu_s_, loop_start_cpu_s = ThreadCpuSeconds();
+  const double plan_before_cpu_s = planning_.cpu_s, loop_start_cpu_s = ThreadCpuSeconds();
   Clock::time_point loop_start = Clock::now();
   try {
     long k = 0;
@@ -301,7 +337,7 @@ RunResult RunLoop::Execute() {
   }
   result_.loop_wall_s = Seconds(Clock::now() - loop_start) - result_.plan_wall_s -
                         (calibration_s_ - calibration_before_s);
-  loop_cpu_s_ = ThreadCpuSeconds() - loop_start_cpu_s - (plan_cpu_s_ - plan_before_cpu_s) -
+  loop_cpu_s_ = ThreadCpuSeconds() - loop_start_cpu_s - (planning_.cpu_s - plan_before_cpu_s) -
                 (calibration_cpu_s_ - calibration_before_cpu_s);
   for (int i = 0; i < 2; ++i) Calibrate();
   result_.wall_s = Seconds(Clock::now() - run_start) - calibration_s_;
@@ -340,11 +376,11 @@ void RunLoop::Calibrate() {
 // The planning and loop costs in mj_steps (RunResult).
 void RunLoop::FinishCosts() {
   const double maneuver_ticks = std::max(1.0, std::round(ps_.path->duration() / dt_));
-  result_.plan_rollout_ticks_per_tick = plan_rollout_ticks_ / maneuver_ticks;
+  result_.plan_rollout_ticks_per_tick = planning_.rollout_ticks / maneuver_ticks;
   result_.mj_step_us = Median(calibration_us_);
   if (result_.mj_step_us <= 0) return;
   const double step_s = 1e-6 * result_.mj_step_us;
-  result_.plan_cost_steps_per_tick = plan_cpu_s_ / maneuver_ticks / step_s;
+  result_.plan_cost_steps_per_tick = planning_.cpu_s / maneuver_ticks / step_s;
   if (result_.ticks > 0) result_.loop_cost_steps = loop_cpu_s_ / result_.ticks / step_s;
 }
 
@@ -385,13 +421,11 @@ void RunLoop::ResetCompensator() {
 }
 
 void RunLoop::ResetPlanner() {
-  Clock::time_point t0 = Clock::now();
-  const double t0_cpu = ThreadCpuSeconds();
-  const long t0_ticks = RolloutEvaluationsOnThisThread();
+  const PlanningMeter meter;
   planner_.Reset(ps_);  // InputError propagates: bad settings are bad input
-  result_.reset_wall_s = Seconds(Clock::now() - t0);
-  plan_cpu_s_ += ThreadCpuSeconds() - t0_cpu;
-  plan_rollout_ticks_ += RolloutEvaluationsOnThisThread() - t0_ticks;
+  const PlanningWork work = meter.Elapsed();
+  result_.reset_wall_s = work.wall_s;
+  planning_ += work;
   for (int i = 1; i <= ps_.plan_steps; ++i) step_ends_[ps_.StepEndTick(i)] = i;
 }
 
@@ -438,13 +472,11 @@ void RunLoop::Replan() {
     snapshot_.assign(static_cast<const char*>(d_->buffer),
                      static_cast<const char*>(d_->buffer) + d_->nbuffer);
   }
-  Clock::time_point p0 = Clock::now();
-  const double p0_cpu = ThreadCpuSeconds();
-  const long p0_ticks = RolloutEvaluationsOnThisThread();
+  const PlanningMeter meter;
   planner_.Plan(state_, &plan_);
-  result_.plan_wall_s += Seconds(Clock::now() - p0);
-  plan_cpu_s_ += ThreadCpuSeconds() - p0_cpu;
-  plan_rollout_ticks_ += RolloutEvaluationsOnThisThread() - p0_ticks;
+  const PlanningWork work = meter.Elapsed();
+  result_.plan_wall_s += work.wall_s;
+  planning_ += work;
   if (setup_.check_planner_isolation &&
       std::memcmp(snapshot_.data(), d_->buffer, d_->nbuffer) != 0) {
     throw RunError("the planner changed the simulated mjData at t = " + std::to_string(d_->time));
