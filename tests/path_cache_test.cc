@@ -1,6 +1,8 @@
 // KinematicRollout's path-sample cache (src/core/rollout.h, PathSample): a rollout that has
 // evaluated thousands of times (so that the cache's slots collide and are overwritten) returns,
-// at every time, bit for bit the point of a fresh rollout that evaluates the path directly.
+// at every time, bit for bit the point of a fresh rollout that evaluates the path directly. The
+// first, forward pass evaluates the path directly too (the cache is made when a rollout goes
+// back: the reverse pass), so the comparison covers both.
 
 #include <gtest/gtest.h>
 

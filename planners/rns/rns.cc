@@ -170,8 +170,9 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
   // (the rollout's Evaluate just computed the drift, with its forces, on its scratch data:
   // after_drift; on a floating base w0 from them and the base's g, but with exact_svd, as
   // before, from a second recursion)
-  ReactionModel rm = ComputeReactionModel(m, rollout_->scratch(), arm, point.coupling, true,
-                                          /*linear_floating_w0=*/!exact_svd_);
+  thread_local ReactionModel rm;
+  ComputeReactionModel(m, rollout_->scratch(), arm, point.coupling, true,
+                       /*linear_floating_w0=*/!exact_svd_, &rm);
   CopyColumns(rm.B, free_, &B);
   Eigen::Matrix<double, 6, 1> wdiag;
   wdiag << Eigen::Vector3d::Constant(setup_.w_force), Eigen::Vector3d::Constant(setup_.w_moment);
@@ -202,12 +203,13 @@ Eigen::VectorXd RnsPlanner::Law(const RolloutPoint& point) {
 void RnsPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   // one tick, from the measured state
   plan->Reset(state.time, setup_.sim_dt, setup_.arm->n());
-  Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
+  qpos_ = state.qpos;  // (the planner's buffers: no allocation per tick)
+  qvel_ = state.qvel;
   // the law reads the drift's forces (ComputeReactionModel's after_drift) but where it reruns
   // the recursion (floating, exact_svd)
   rollout_->set_drift_forces(!setup_.arm->floating || !exact_svd_);
   rollout_->Run(
-      state.time, 1, [this](const RolloutPoint& p) { return Law(p); }, &qpos, &qvel, plan);
+      state.time, 1, [this](const RolloutPoint& p) { return Law(p); }, &qpos_, &qvel_, plan);
 }
 
 std::vector<std::string> RnsPlanner::DiagnosticNames() const {

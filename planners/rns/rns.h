@@ -74,6 +74,7 @@ class RnsPlanner : public Planner {
   PlannerSetup setup_;
   std::unique_ptr<KinematicRollout> rollout_;
   std::vector<int> free_;
+  Eigen::VectorXd qpos_, qvel_;  // Plan's copy of the measured state (the rollout advances it)
   double self_motion_speed_ = 0, predicted_cost_ = 0;
   bool exact_svd_ = false;
 };

@@ -24,11 +24,15 @@ const SettingsDeclaration<UnoptimizedSettings>& UnoptimizedSettings::Declaration
 
 Eigen::VectorXd UnoptimizedPlanner::Law(const RolloutPoint& point, const std::vector<int>& solving,
                                         Eigen::MatrixXd* An) {
+  // (into the planner's buffers, as Columns and partialPivLu() would: no allocation per tick)
   const int ns = static_cast<int>(solving.size());
-  *An = Columns(point.task.A, solving);
-  Eigen::VectorXd qdd_n = An->partialPivLu().solve(point.xdd_cmd - point.task.h);
+  An->resize(point.task.A.rows(), ns);
+  for (int c = 0; c < ns; ++c) An->col(c) = point.task.A.col(solving[c]);
+  lu_.compute(*An);
+  rhs_ = point.xdd_cmd - point.task.h;
+  qdd_n_ = lu_.solve(rhs_);
   Eigen::VectorXd qdd = Eigen::VectorXd::Zero(setup_.arm->n());
-  for (int c = 0; c < ns; ++c) qdd(solving[c]) = qdd_n(c);
+  for (int c = 0; c < ns; ++c) qdd(solving[c]) = qdd_n_(c);
   return qdd;
 }
 

@@ -9,6 +9,7 @@
 #ifndef BASEREACT_PLANNERS_UNOPTIMIZED_UNOPTIMIZED_H_
 #define BASEREACT_PLANNERS_UNOPTIMIZED_UNOPTIMIZED_H_
 
+#include <Eigen/LU>
 #include <memory>
 #include <string>
 #include <utility>
@@ -53,8 +54,10 @@ class UnoptimizedPlanner : public Planner {
   std::unique_ptr<KinematicRollout> rollout_;
   std::vector<int> held_, solving_;
   std::string choice_;
-  KnotSeries sigma_min_;           // smallest singular value of A_n, per knot
-  Eigen::MatrixXd an_;             // A_n of the last law call (scratch)
+  KnotSeries sigma_min_;                     // smallest singular value of A_n, per knot
+  Eigen::MatrixXd an_;                       // A_n of the last law call (scratch)
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  // Law's buffers
+  Eigen::VectorXd rhs_, qdd_n_;
   SigmaMinTracker sigma_tracker_;  // the diagnostic's sigma_min, tick by tick
   ExactMinimum score_min_;         // Score's minimum over the maneuver
 };

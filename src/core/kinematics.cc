@@ -78,7 +78,7 @@ void ComputeEndEffector(const mjModel* m, mjData* d, const ArmIndex& arm, EndEff
   ee->J = jac;
 
   // velocity [v; w]
-  ee->vel = ee->J * Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+  ee->vel.noalias() = ee->J * Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
 
   // drift: site acceleration with qacc = 0 (MuJoCo returns [rot; lin], classical acceleration);
   // mj_objectAcceleration reads the site body's cacc (and velocities), nothing else of the
@@ -106,14 +106,19 @@ Vector6d PoseError(const PoseSample& desired, const Eigen::Vector3d& p, const Ei
 void ComputeTaskModel(const ArmIndex& arm, const EndEffector& ee, const BaseCoupling& coupling,
                       const std::vector<int>& rows, TaskModel* out) {
   // 6 x n arm columns (plus base columns through the coupling); per-thread buffers
-  thread_local Eigen::MatrixXd A6, Jb;
+  // (the products into buffers first and then added: what Eigen's aliasing-safe `+=` does, bit
+  // for bit, without its heap temporaries)
+  thread_local Eigen::MatrixXd A6, Jb, JbG;
   A6.resize(6, arm.n());
   for (int i = 0; i < arm.n(); ++i) A6.col(i) = ee.J.col(arm.dofs[i]);
   Vector6d h6 = ee.drift;
   if (arm.floating) {
     Jb = ee.J.middleCols(arm.free_dof, 6);
-    A6 += Jb * coupling.G;
-    h6 += Jb * coupling.g;
+    JbG.noalias() = Jb * coupling.G;
+    A6 += JbG;
+    Vector6d Jbg;
+    Jbg.noalias() = Jb * coupling.g;
+    h6 += Jbg;
   }
 
   // select task rows

@@ -100,11 +100,9 @@ void ArmMomentumColumns(const mjModel* m, const mjData* d, const ArmIndex& arm,
   }
 }
 
-ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
-                                   const BaseCoupling& coupling, bool after_drift,
-                                   bool linear_floating_w0) {
-  ReactionModel out;
-
+void ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
+                          const BaseCoupling& coupling, bool after_drift, bool linear_floating_w0,
+                          ReactionModel* out) {
   // B: the acceleration part of -[dP/dt; dL_O/dt] of the arm (link1 subtree), one column per
   // dof from the composite inertia of the arm bodies the dof moves (positions only: independent
   // of d's acceleration stage, which w0 below may rewrite)
@@ -112,9 +110,15 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
   Eigen::Matrix<double, 6, 6> base_cols;
   ArmMomentumColumns(m, d, arm, &arm_cols, arm.floating ? &base_cols : nullptr);
 
-  // arm columns, plus the base columns through the coupling on a floating base
-  out.B = arm_cols;
-  if (arm.floating) out.B += base_cols * coupling.G;
+  // arm columns, plus the base columns through the coupling on a floating base (the product
+  // into a buffer first and then added: what Eigen's aliasing-safe `+=` does, bit for bit,
+  // without its heap temporary)
+  out->B = arm_cols;
+  if (arm.floating) {
+    thread_local Eigen::Matrix<double, 6, Eigen::Dynamic> base_part;
+    base_part.noalias() = base_cols * coupling.G;
+    out->B += base_part;
+  }
 
   // w0: one force recursion at qdd_a = 0 (the base still accelerates by g on a floating base);
   // on a mounted base that is the drift's, qacc = 0, when d still holds it; on a floating base
@@ -123,13 +127,20 @@ ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& 
   if (after_drift && (!arm.floating || linear_floating_w0) &&
       MountSensorsFromCurrentForces(m, d, arm)) {
     w0 = MeasuredReaction(d, arm);
-    out.w0 << w0.force, w0.moment;
-    if (arm.floating) out.w0 += base_cols.lazyProduct(coupling.g);
+    out->w0 << w0.force, w0.moment;
+    if (arm.floating) out->w0 += base_cols.lazyProduct(coupling.g);
   } else {
     Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.n());
     w0 = ReactionAt(m, d, arm, FullAcceleration(m, arm, coupling, zero));
-    out.w0 << w0.force, w0.moment;
+    out->w0 << w0.force, w0.moment;
   }
+}
+
+ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
+                                   const BaseCoupling& coupling, bool after_drift,
+                                   bool linear_floating_w0) {
+  ReactionModel out;
+  ComputeReactionModel(m, d, arm, coupling, after_drift, linear_floating_w0, &out);
   return out;
 }
 

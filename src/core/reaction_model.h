@@ -74,6 +74,12 @@ void ArmMomentumColumns(const mjModel* m, const mjData* d, const ArmIndex& arm,
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    const BaseCoupling& coupling, bool after_drift = false,
                                    bool linear_floating_w0 = false);
+/// The same into `out` (its storage reused: no allocation once sized, for a law called every
+/// tick).
+/// \param[out] out  B (6 x n) and w0 (dim 6) as above
+void ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
+                          const BaseCoupling& coupling, bool after_drift, bool linear_floating_w0,
+                          ReactionModel* out);
 
 /// The wrench the sensors would measure at the state in `d` with generalized accelerations qacc
 /// (nv); requires ComputePosVel; overwrites qacc and the acceleration stage of `d`.

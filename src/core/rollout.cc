@@ -91,11 +91,23 @@ const RolloutPoint& KinematicRollout::Evaluate(double t, const Eigen::VectorXd& 
 
 const PoseSample& KinematicRollout::PathSample(double t) {
   constexpr size_t kSlots = size_t{1} << kPathCacheBits;
-  if (cached_path_ != setup_.path || !path_cache_) {
-    if (!path_cache_) path_cache_.reset(new PoseSample[kSlots]);  // Eigen members: not zeroed
+  if (cached_path_ != setup_.path) {  // the first call, or another path: nothing known of it
+    cached_path_ = setup_.path;
+    latest_path_t_ = -std::numeric_limits<double>::infinity();
+    path_valid_.assign(path_valid_.size(), 0);
+  }
+  // a forward pass asks for every time once: the cache is made when a rollout goes back (by
+  // more than half a tick: consecutive calls of a forward pass meet at the same time up to
+  // rounding, state.time = k dt against t0 + j dt)
+  if (!path_cache_ && t > latest_path_t_ - 0.5 * setup_.sim_dt) {
+    latest_path_t_ = std::max(latest_path_t_, t);
+    uncached_ = setup_.path->Evaluate(t);
+    return uncached_;
+  }
+  if (!path_cache_) {
+    path_cache_.reset(new PoseSample[kSlots]);  // Eigen members: not zeroed
     path_keys_.assign(kSlots, 0);
     path_valid_.assign(kSlots, 0);
-    cached_path_ = setup_.path;
   }
   uint64_t key;
   std::memcpy(&key, &t, sizeof key);

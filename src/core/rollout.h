@@ -107,7 +107,12 @@ class KinematicRollout {
   /// The path at time t (s), from a direct-mapped cache keyed by t's exact bits: optimizing
   /// planners roll out at the same knot times again and again (global: 121 coarse knots per
   /// rollout), and CartesianPath::Evaluate (sines, cosines, a rotation) is pure, so a hit returns
-  /// the very numbers a new evaluation would.
+  /// the very numbers a new evaluation would. A single forward pass (rns, pseudoinverse, the
+  /// execution rollout) asks for every time once, so the cache is only made when a rollout goes
+  /// back, to a time more than half a tick before the latest one asked for (a search rolling
+  /// out again from its start): until then a sample is
+  /// evaluated directly, and the cache's 120 kB are never touched (their first-touch page faults
+  /// were 6 % of the execution rollout's time: docs/planning-cost.md, Round 6).
   /// \param[in] t  time (s)
   /// \return the path's sample at t (valid until the next call)
   const PoseSample& PathSample(double t);
@@ -118,6 +123,8 @@ class KinematicRollout {
   std::vector<uint8_t> path_valid_;             // the slot holds a sample
   std::unique_ptr<PoseSample[]> path_cache_;    // allocated at the first call, uninitialized
   const CartesianPath* cached_path_ = nullptr;  // the path the cache holds samples of
+  double latest_path_t_ = 0;                    // before the cache: the latest time asked (s)
+  PoseSample uncached_;                         // before the cache: the latest sample
   Eigen::VectorXd qdd_, qvel_mid_;  // Run's full acceleration and mid-tick velocity (nv)
 };
 
