@@ -74,9 +74,16 @@ void ArmMomentumColumns(const mjModel* m, const mjData* d, const ArmIndex& arm,
 ReactionModel ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
                                    const BaseCoupling& coupling, bool after_drift = false,
                                    bool linear_floating_w0 = false);
+
 /// The same into `out` (its storage reused: no allocation once sized, for a law called every
 /// tick).
-/// \param[out] out  B (6 x n) and w0 (dim 6) as above
+/// \param[in] m  the model
+/// \param[in,out] d  as above
+/// \param[in] arm  the model's arm index (n = arm.n())
+/// \param[in] coupling  as above
+/// \param[in] after_drift  as above
+/// \param[in] linear_floating_w0  as above
+/// \param[out] out  B (6 x n) and w0 (dim 6), world frame, moment about O
 void ComputeReactionModel(const mjModel* m, mjData* d, const ArmIndex& arm,
                           const BaseCoupling& coupling, bool after_drift, bool linear_floating_w0,
                           ReactionModel* out);
