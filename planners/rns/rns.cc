@@ -106,13 +106,6 @@ bool FullRankSplit(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::Ve
   return true;
 }
 
-// dst = the columns `cols` of src (into dst's storage).
-template <typename Dst, typename Src>
-void CopyColumns(const Src& src, const std::vector<int>& cols, Dst* dst) {
-  dst->resize(src.rows(), static_cast<Eigen::Index>(cols.size()));
-  for (size_t c = 0; c < cols.size(); ++c) dst->col(c) = src.col(cols[c]);
-}
-
 }  // namespace
 
 double RnsPlanner::Weight(double t) const {

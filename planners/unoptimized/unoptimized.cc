@@ -26,8 +26,7 @@ Eigen::VectorXd UnoptimizedPlanner::Law(const RolloutPoint& point, const std::ve
                                         Eigen::MatrixXd* An) {
   // (into the planner's buffers, as Columns and partialPivLu() would: no allocation per tick)
   const int ns = static_cast<int>(solving.size());
-  An->resize(point.task.A.rows(), ns);
-  for (int c = 0; c < ns; ++c) An->col(c) = point.task.A.col(solving[c]);
+  CopyColumns(point.task.A, solving, An);
   lu_.compute(*An);
   rhs_ = point.xdd_cmd - point.task.h;
   qdd_n_ = lu_.solve(rhs_);

@@ -9,8 +9,8 @@
 namespace basereact {
 
 Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& cols) {
-  Eigen::MatrixXd out(A.rows(), cols.size());
-  for (size_t c = 0; c < cols.size(); ++c) out.col(c) = A.col(cols[c]);
+  Eigen::MatrixXd out;
+  CopyColumns(A, cols, &out);
   return out;
 }
 

@@ -44,6 +44,17 @@ Partition PartitionWithRedundant(const Eigen::MatrixXd& A, const std::vector<int
 /// \return the columns, in the order of `cols` (rows x k)
 Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& cols);
 
+/// The same into `dst`'s storage (no allocation once it has the size: for laws called every
+/// tick), from any dense matrix.
+/// \param[in] src  a matrix (rows x n)
+/// \param[in] cols  0-based column indices (dim k)
+/// \param[out] dst  the columns, in the order of `cols` (rows x k)
+template <typename Dst, typename Src>
+void CopyColumns(const Src& src, const std::vector<int>& cols, Dst* dst) {
+  dst->resize(src.rows(), static_cast<Eigen::Index>(cols.size()));
+  for (size_t c = 0; c < cols.size(); ++c) dst->col(c) = src.col(cols[c]);
+}
+
 /// Arm accelerations (n) with the redundant joints' set to qdd_r (|redundant|) and the
 /// non-redundant ones solving the task, qdd_n = A_n^-1 (xdd - h - A_r qdd_r) (A: rows x n, h and
 /// xdd: rows; rad/s^2, task units /s^2); joints in neither set (locked) get zero.

@@ -110,21 +110,22 @@ class KinematicRollout {
   /// the very numbers a new evaluation would. A single forward pass (rns, pseudoinverse, the
   /// execution rollout) asks for every time once, so the cache is only made when a rollout goes
   /// back, to a time more than half a tick before the latest one asked for (a search rolling
-  /// out again from its start): until then a sample is
-  /// evaluated directly, and the cache's 120 kB are never touched (their first-touch page faults
-  /// were 6 % of the execution rollout's time: docs/planning-cost.md, Round 6).
+  /// out again from its start): until then a sample is evaluated directly, and the cache's
+  /// 120 kB are never touched (their first-touch page faults were 6 % of the execution
+  /// rollout's time: docs/planning-cost.md, Round 6).
   /// \param[in] t  time (s)
   /// \return the path's sample at t (valid until the next call)
   const PoseSample& PathSample(double t);
   // (the keys and flags apart from the samples: a lookup reads 9 bytes of a 4.6 kB table, not a
   // slot of the 120 kB one, and nothing of the samples' memory is touched before it is used)
-  static constexpr int kPathCacheBits = 9;      // 512 slots, ~120 kB: every coarse knot of global
-  std::vector<uint64_t> path_keys_;             // t's bits per slot
-  std::vector<uint8_t> path_valid_;             // the slot holds a sample
-  std::unique_ptr<PoseSample[]> path_cache_;    // allocated at the first call, uninitialized
+  static constexpr int kPathCacheBits = 9;    // 512 slots, ~120 kB: every coarse knot of global
+  std::vector<uint64_t> path_keys_;           // t's bits per slot
+  std::vector<uint8_t> path_valid_;           // the slot holds a sample
+  std::unique_ptr<PoseSample[]> path_cache_;  // made when a rollout first goes back; uninitialized
   const CartesianPath* cached_path_ = nullptr;  // the path the cache holds samples of
-  double latest_path_t_ = 0;                    // before the cache: the latest time asked (s)
-  PoseSample uncached_;                         // before the cache: the latest sample
+  // before the cache: the latest time asked (s) and its sample
+  double latest_path_t_ = -std::numeric_limits<double>::infinity();
+  PoseSample uncached_;
   Eigen::VectorXd qdd_, qvel_mid_;  // Run's full acceleration and mid-tick velocity (nv)
 };
 
