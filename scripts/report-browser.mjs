@@ -52,7 +52,11 @@ const browser = spawn(chromium, [
 ], {stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'], detached: true});  // its own group
 const exited = new Promise(resolve => browser.on('exit', resolve));
 // the browser and its helper processes (its process group, which only it is in)
-const killBrowser = () => { try { process.kill(-browser.pid, 'SIGKILL'); } catch (e) { /* gone */ } };
+// (no pid when the spawn failed: then nothing is signalled, never a group of -0 or -1)
+const killBrowser = () => {
+  if (!(browser.pid > 0)) return;
+  try { process.kill(-browser.pid, 'SIGKILL'); } catch (e) { /* gone */ }
+};
 let browserLog = '';
 browser.stderr.on('data', d => { browserLog = (browserLog + d).slice(-4000); });
 let nextId = 1, input = Buffer.alloc(0);

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -24,6 +26,7 @@ struct CliResult {
 inline CliResult RunCli(const std::string& args) {
   std::string command = std::string(BASEREACT_CLI) + " " + args + " 2>&1";
   std::FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return {-1, std::string("popen: ") + std::strerror(errno)};
   std::string output;
   std::array<char, 4096> buffer;
   while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))

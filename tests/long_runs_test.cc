@@ -3,8 +3,6 @@
 // inside a long planning call. Every test spawns build/basereact as a user would. No timed
 // assertions: waits have generous bounds (a run that should stop within a second gets 20 s).
 #include <gtest/gtest.h>
-#include <poll.h>
-#include <pty.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/child_process.h"
 #include "tests/cli_util.h"
 #include "tests/fixture.h"
 
@@ -41,31 +40,6 @@ const std::vector<std::string> kLongRun = {"run",   "example1",    "--set", "sim
 std::vector<std::string> With(std::vector<std::string> args, const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
   return args;
-}
-
-// Starts `basereact ARGS` in its own process group, stdout in `out`, stderr in `err`.
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);
-    if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr)) {
-      _exit(127);
-    }
-    std::vector<char*> argv = {const_cast<char*>(BASEREACT_CLI)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(BASEREACT_CLI, argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-// The exit status, or -signal when it died of one.
-int WaitExit(pid_t pid) {
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
 }
 
 // Waits until `ready()` (at most `seconds`).
@@ -109,41 +83,11 @@ std::vector<pid_t> ChildrenOf(pid_t parent) {
   return children;
 }
 
-// Runs `basereact ARGS` on a pseudo-terminal (its stdout and stderr), sends SIGTERM once its
-// output holds `until` (or after `seconds`), and returns everything it wrote and its status.
-CliResult RunOnTerminal(const std::vector<std::string>& args, const std::string& until,
-                        double seconds) {
-  int master = -1;
-  pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
-  if (pid == 0) {
-    std::vector<char*> argv = {const_cast<char*>(BASEREACT_CLI)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(BASEREACT_CLI, argv.data());
-    _exit(127);
-  }
-  std::string output;
-  bool signalled = false;
-  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-  char buffer[4096];
-  for (;;) {
-    if (!signalled && (output.find(until) != std::string::npos || Clock::now() > deadline)) {
-      kill(pid, SIGTERM);
-      signalled = true;
-    }
-    pollfd p{master, POLLIN, 0};
-    if (poll(&p, 1, 100) <= 0) continue;
-    const ssize_t n = read(master, buffer, sizeof buffer);
-    if (n <= 0) break;  // EIO once the child and its terminal are gone
-    output.append(buffer, static_cast<size_t>(n));
-  }
-  close(master);
-  return {WaitExit(pid), output};
-}
-
 TEST(LongRunsTest, ProgressOnATerminalIsOneRefreshedLine) {
   const fs::path dir = TempDir("tty");
-  CliResult r = RunOnTerminal(With(kLongRun, {"--out", (dir / "run").string()}), "ETA", 120);
+  TerminalRun r = RunOnTerminal(With(kLongRun, {"--out", (dir / "run").string()}), "ETA", 120);
+  if (!r.no_terminal.empty()) GTEST_SKIP() << r.no_terminal;
+  ASSERT_EQ(r.error, "");
   EXPECT_EQ(r.status, 128 + SIGTERM) << r.output;
   // a carriage return before the line, erased to its end: redrawn in place
   EXPECT_NE(r.output.find("\rrun: t "), std::string::npos) << r.output;
@@ -155,8 +99,9 @@ TEST(LongRunsTest, ProgressOnATerminalIsOneRefreshedLine) {
 
   // --quiet: no progress in the same time (the run is stopped well after the progress delay,
   // kProgressDelaySeconds = 3 s)
-  CliResult quiet = RunOnTerminal(With(kLongRun, {"--quiet", "--out", (dir / "quiet").string()}),
-                                  "never printed", 6);
+  TerminalRun quiet = RunOnTerminal(With(kLongRun, {"--quiet", "--out", (dir / "quiet").string()}),
+                                    "never printed", 6);
+  ASSERT_EQ(quiet.no_terminal + quiet.error, "");
   EXPECT_EQ(quiet.status, 128 + SIGTERM) << quiet.output;
   EXPECT_EQ(quiet.output.find("run: t "), std::string::npos) << quiet.output;
   EXPECT_EQ(quiet.output.find("ETA"), std::string::npos) << quiet.output;
@@ -164,12 +109,13 @@ TEST(LongRunsTest, ProgressOnATerminalIsOneRefreshedLine) {
 
 TEST(LongRunsTest, ProgressOffATerminalIsALineEveryTenSeconds) {
   const fs::path dir = TempDir("log");
-  pid_t pid = Spawn(With(kLongRun, {"--out", (dir / "run").string()}), dir / "stdout.txt",
-                    dir / "stderr.txt");
+  const Child run = SpawnCli(With(kLongRun, {"--out", (dir / "run").string()}),
+                             Writing(dir / "stdout.txt", dir / "stderr.txt"));
+  ASSERT_TRUE(run.started()) << run.error;
   // the first line after kProgressLineSeconds = 10 s
   const bool printed = WaitUntil([&] { return Contains(dir / "stderr.txt", "ETA"); }, 120);
-  kill(pid, SIGTERM);
-  EXPECT_EQ(WaitExit(pid), 128 + SIGTERM);
+  Signal(run, SIGTERM);
+  EXPECT_EQ(WaitExit(run), 128 + SIGTERM);
   ASSERT_TRUE(printed) << ReadText(dir / "stderr.txt");
   const std::string err = ReadText(dir / "stderr.txt");
   EXPECT_EQ(err.rfind("run: t ", 0), 0u) << err;        // a whole line, from the start
@@ -211,15 +157,16 @@ TEST(LongRunsTest, RunsBeyondTheDiskLimitAreRefusedBeforeWriting) {
 TEST(LongRunsTest, ASecondWriterOfADirectoryIsRefused) {
   const fs::path dir = TempDir("lock");
   const fs::path out = dir / "same";
-  pid_t first =
-      Spawn(With(kLongRun, {"--out", out.string()}), dir / "first.txt", dir / "first.txt");
+  const Child first = SpawnCli(With(kLongRun, {"--out", out.string()}), Writing(dir / "first.txt"));
+  ASSERT_TRUE(first.started()) << first.error;
   ASSERT_TRUE(WaitUntil([&] { return fs::exists(out / "log.csv"); }, 60))
       << ReadText(dir / "first.txt");
   const std::string scenario = ReadText(out / "scenario.toml");
   CliResult second = RunCli("run example1 --out " + out.string());
   EXPECT_EQ(second.status, 2) << second.output;
   EXPECT_NE(second.output.find(out.string() + " is in use"), std::string::npos) << second.output;
-  EXPECT_NE(second.output.find("pid " + std::to_string(first)), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("pid " + std::to_string(first.pid)), std::string::npos)
+      << second.output;
   CliResult bench = RunCli(
       "bench example1 --planners unoptimized --bases mounted --no-figures "
       "--out " +
@@ -229,7 +176,7 @@ TEST(LongRunsTest, ASecondWriterOfADirectoryIsRefused) {
   // the first is unharmed: its files are its own, and it ends with complete outputs
   EXPECT_EQ(ReadText(out / "scenario.toml"), scenario);
   EXPECT_FALSE(fs::exists(out / "scenario.toml.tmp"));
-  kill(first, SIGTERM);
+  Signal(first, SIGTERM);
   EXPECT_EQ(WaitExit(first), 128 + SIGTERM) << ReadText(dir / "first.txt");
   const nlohmann::json s = ReadJson(out / "summary.json");
   EXPECT_EQ(s["status"], "interrupted");
@@ -247,21 +194,23 @@ TEST(LongRunsTest, ABenchKilledTwiceLeavesNoChildRunning) {
   const fs::path out = dir / "bench";
   // two runs at once, each holding 3000 s after its maneuver (3 million ticks, minutes of wall
   // time): they run until killed
-  pid_t bench = Spawn({"bench", "example1", "example2", "--planners", "pseudoinverse", "--bases",
-                       "mounted", "--jobs", "2", "--no-figures", "--set", "sim.hold=3000", "--set",
-                       "sim.log_every=1000", "--out", out.string()},
-                      dir / "bench.txt", dir / "bench.txt");
+  const Child bench =
+      SpawnCli({"bench", "example1", "example2", "--planners", "pseudoinverse", "--bases",
+                "mounted", "--jobs", "2", "--no-figures", "--set", "sim.hold=3000", "--set",
+                "sim.log_every=1000", "--out", out.string()},
+               Writing(dir / "bench.txt"));
+  ASSERT_TRUE(bench.started()) << bench.error;
   for (const char* run : {"example1-pseudoinverse-mounted", "example2-pseudoinverse-mounted"}) {
     ASSERT_TRUE(WaitUntil([&] { return fs::exists(out / "runs" / run / "log.csv"); }, 60))
         << ReadText(dir / "bench.txt");
   }
-  const std::vector<pid_t> children = ChildrenOf(bench);
+  const std::vector<pid_t> children = ChildrenOf(bench.pid);
   ASSERT_EQ(children.size(), 2u) << ReadText(dir / "bench.txt");
   for (pid_t child : children) EXPECT_EQ(getpgid(child), child);  // a group of its own
   // two signals back to back (of two kinds: a second SIGTERM still pending would merge with the
   // first): the second kills at once, before the first's stop is relayed to the runs
-  kill(bench, SIGTERM);
-  kill(bench, SIGINT);
+  Signal(bench, SIGTERM);
+  Signal(bench, SIGINT);
   const int status = WaitExit(bench);  // killed by whichever came second
   EXPECT_TRUE(status == -SIGINT || status == -SIGTERM) << status << ReadText(dir / "bench.txt");
   for (pid_t child : children) {
@@ -280,18 +229,19 @@ TEST(LongRunsTest, SigtermDuringALongPlanningCallEndsTheRun) {
   const fs::path dir = TempDir("planning");
   const fs::path out = dir / "run";
   // a 10-ns tick: the planner's first call plans 3.8 million knots (about a minute unstopped)
-  pid_t pid = Spawn({"run", "example1", "--set", "sim.dt=1e-8", "--set", "sim.log_every=100000000",
-                     "--out", out.string()},
-                    dir / "run.txt", dir / "run.txt");
+  const Child run = SpawnCli({"run", "example1", "--set", "sim.dt=1e-8", "--set",
+                              "sim.log_every=100000000", "--out", out.string()},
+                             Writing(dir / "run.txt"));
+  ASSERT_TRUE(run.started()) << run.error;
   ASSERT_TRUE(WaitUntil([&] { return fs::exists(out / "log.csv"); }, 60))
       << ReadText(dir / "run.txt");
   std::this_thread::sleep_for(std::chrono::seconds(1));  // inside the first planning call
   const auto sent = Clock::now();
-  kill(pid, SIGTERM);
-  const bool ended = WaitUntil([&] { return ProcessState(pid) == 'Z'; }, 20);
+  Signal(run, SIGTERM);
+  const bool ended = WaitUntil([&] { return ProcessState(run.pid) == 'Z'; }, 20);
   const double latency = std::chrono::duration<double>(Clock::now() - sent).count();
-  if (!ended) kill(pid, SIGKILL);
-  EXPECT_EQ(WaitExit(pid), 128 + SIGTERM) << ReadText(dir / "run.txt");
+  if (!ended) Signal(run, SIGKILL);
+  EXPECT_EQ(WaitExit(run), 128 + SIGTERM) << ReadText(dir / "run.txt");
   ASSERT_TRUE(ended) << "still planning 20 s after SIGTERM";
   std::cout << "stop latency in planning: " << latency << " s\n";
   const nlohmann::json s = ReadJson(out / "summary.json");

@@ -29,6 +29,7 @@
 #include "io/run_log.h"
 #include "io/scenario.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
+#include "tests/child_process.h"
 #include "tests/cli_util.h"
 #include "tests/fixture.h"
 
@@ -317,29 +318,6 @@ TEST_F(FaultTest, SameScenarioTwiceGivesIdenticalLogs) {
 
 // ---- signals through the CLI ----------------------------------------------------------------
 
-// Starts `basereact ARGS` in the background with its output in `log`; returns its pid.
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& log, const fs::path& cwd = {}) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);  // its own group: a signal to it is not one to the test
-    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
-    std::FILE* f = std::freopen(log.c_str(), "w", stdout);
-    if (!f || dup2(fileno(stdout), 2) < 0) _exit(127);
-    std::vector<char*> argv = {const_cast<char*>(BASEREACT_CLI)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(BASEREACT_CLI, argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int WaitExit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-}
-
 // Waits until `file` exists (at most `seconds`).
 bool WaitFor(const fs::path& file, double seconds) {
   for (auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -353,13 +331,14 @@ bool WaitFor(const fs::path& file, double seconds) {
 TEST(SignalTest, SigtermEndsARunWithCompleteOutputs) {
   const fs::path out = TempDir("sigterm_run");
   // a long hold after the maneuver: the run is still going when the signal comes
-  pid_t pid =
-      Spawn({"run", "example1", "--planner", "rns", "--set", "sim.hold=600", "--out", out.string()},
-            out.parent_path() / "basereact_reliability_sigterm_run.log");
+  const Child run = SpawnCli(
+      {"run", "example1", "--planner", "rns", "--set", "sim.hold=600", "--out", out.string()},
+      Writing(out.parent_path() / "basereact_reliability_sigterm_run.log"));
+  ASSERT_TRUE(run.started()) << run.error;
   ASSERT_TRUE(WaitFor(out / "log.csv", 30));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  kill(pid, SIGTERM);
-  EXPECT_EQ(WaitExit(pid), 128 + SIGTERM);
+  Signal(run, SIGTERM);
+  EXPECT_EQ(WaitExit(run), 128 + SIGTERM);
   nlohmann::json s = ReadJson(out / "summary.json");
   EXPECT_EQ(s["status"], "interrupted");
   EXPECT_NE(s["reason"].get<std::string>().find("interrupted by SIGTERM"), std::string::npos);
@@ -375,11 +354,12 @@ TEST(SignalTest, InterruptedBenchResumes) {
       "--bases", "mounted",    "--jobs",   "1",          "--no-figures",
       "--set",   "sim.hold=3", "--out",    out.string()};
   const fs::path log = out.parent_path() / "basereact_reliability_bench.log";
-  pid_t pid = Spawn(args, log);
+  const Child bench = SpawnCli(args, Writing(log));
+  ASSERT_TRUE(bench.started()) << bench.error;
   // after the first run finished
   ASSERT_TRUE(WaitFor(out / "runs" / "example1-unoptimized-mounted" / "summary.json", 60));
-  kill(pid, SIGINT);
-  EXPECT_EQ(WaitExit(pid), 128 + SIGINT) << ReadText(log);
+  Signal(bench, SIGINT);
+  EXPECT_EQ(WaitExit(bench), 128 + SIGINT) << ReadText(log);
   ASSERT_TRUE(fs::exists(out / "results.csv"));
   std::vector<std::string> finished;
   const std::string csv = ReadText(out / "results.csv");
@@ -429,8 +409,12 @@ TEST(SignalTest, NoMujocoLogInTheWorkingDirectory) {
   for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
            {"run", "example3", "--planner", "local", "--set", "plan.steps=10", "--out", "a"},
            {"run", small.string(), "--out", "b"}}) {
-    pid_t pid = Spawn(args, cwd / "out.log", cwd);
-    const int status = WaitExit(pid);
+    ChildOptions options;
+    options.out = cwd / "out.log";
+    options.cwd = cwd;
+    const Child run = SpawnCli(args, options);
+    ASSERT_TRUE(run.started()) << run.error;
+    const int status = WaitExit(run);
     EXPECT_TRUE(status == 1 || status == 2) << status << " " << ReadText(cwd / "out.log");
     EXPECT_FALSE(fs::exists(cwd / "MUJOCO_LOG.TXT")) << args[1];
   }

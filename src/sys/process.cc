@@ -79,10 +79,10 @@ pid_t SpawnPiped(const std::vector<std::string>& argv, bool own_group, int pipe_
 
 void KillChildGroups() {
   for (std::atomic<pid_t>& slot : g_child_groups) {
-    if (pid_t pid = slot.load()) kill(-pid, SIGKILL);
+    if (const pid_t pid = slot.load(); pid > 0) kill(-pid, SIGKILL);  // its group's own id
   }
   for (std::atomic<pid_t>& slot : g_child_groups) {
-    if (pid_t pid = slot.load()) {
+    if (const pid_t pid = slot.load(); pid > 0) {
       while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
       }
     }
@@ -122,7 +122,7 @@ ProgramResult RunProgram(const std::vector<std::string>& argv, double timeout_s,
   // 1. spawn it, its stdout + stderr into a pipe
   int pipe_fd[2];
   const pid_t pid = SpawnPiped(argv, own_group, pipe_fd);
-  if (pid < 0) {
+  if (pid <= 0) {  // never signalled or waited for: kill(-1, ...) would reach every process
     result.found = pid != -2;
     return result;
   }
