@@ -106,8 +106,9 @@ std::unique_ptr<Planner> MakeGlobalPlanner(const GlobalSettings& settings) {
   std::unique_ptr<Planner> warm;
   if (settings.warm_start != "none") {
     warm = FindPlanner(settings.warm_start).make(settings.warm_settings);
-    // the warm start on rns's SVD path (its rounding-level changes move the search's iterates:
-    // by up to 0.8 % of ∫G in mode "free_path" with L-BFGS, docs/reproduction.md's tables)
+    // the warm start on rns's SVD path: its rounding-level changes would move the search's
+    // iterates, in mode "free_path" to another local optimum (docs/planning-cost.md, "global's
+    // warm start on the QR")
     if (auto* rns = dynamic_cast<RnsPlanner*>(warm.get())) rns->set_exact_svd(true);
   }
   return std::make_unique<GlobalPlanner>(settings, std::move(warm));
@@ -334,8 +335,8 @@ double GlobalPlanner::Objective(const double* y_data, double* grad) {
 Eigen::VectorXd GlobalPlanner::WarmStart() {
   // the warm-start planner open loop on the rollout (it never reports iterations here)
   const Problem& pb = *problem_;
-  // at the search's coarse tick, where it is fitted (on the simulation tick it cost as much as
-  // the search itself on example 6, for a start within 0.05 % of the same cost)
+  // at the search's coarse tick, where it is fitted (on the simulation tick it costs many more
+  // rollout ticks for nearly the same start: docs/planning-cost.md)
   PlannerSetup setup = setup_;
   setup.on_iteration = nullptr;
   setup.sim_dt = pb.d;

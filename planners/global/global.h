@@ -50,24 +50,21 @@
 //
 // Search. Warm start: the planner `warm_start` (default `rns`; any arm planner, with its
 // settings from the table `warm_settings`) run open loop on a rollout at the coarse tick d
-// (PredictArmVelocities; on the simulation tick until 2026-12-18), its redundant velocities
-// fitted by least squares on the coarse knots; the better of that fit
-// and rest (all variables zero, which is `unoptimized` in mode "path") starts. The search then
-// minimizes J over the coefficients. Default "LM": Levenberg-Marquardt (optim/least_squares.h)
-// on the residuals, J = |r|^2; or any algorithm of optim/nlopt_solver.h by name (LD_LBFGS, the
-// default until 2026-12-18, with the gradient dJ/dx = 2 J_r^T r). Both use the forward-
+// (PredictArmVelocities), its redundant velocities fitted by least squares on the coarse knots;
+// the better of that fit and rest (all variables zero, which is `unoptimized` in mode "path")
+// starts. The search then minimizes J over the coefficients. Default "LM": Levenberg-Marquardt
+// (optim/least_squares.h) on the residuals, J = |r|^2; or any algorithm of optim/nlopt_solver.h
+// by name (e.g. LD_LBFGS, with the gradient dJ/dx = 2 J_r^T r). Both use the forward-
 // difference residual Jacobian J_r (optim::ForwardDifferenceJacobianByColumn, n + 1 rollouts;
 // the step fd_step max(1, |x_i|)); the gradient from it drops the O(h) term of the cost's own
 // curvature that differencing J would carry (that of the residuals, O(h) r . r'', remains). LM
-// needs J_r once per accepted step, where L-BFGS needs the gradient at every point it tries:
-// on the default bench it costs 0.3-0.6x L-BFGS's planning (ftol_rel 1e-9 then) on examples 2,
-// 4, 5 and 6, 0.9-1.1x on 3 and 1.2x on 1, with int G the same to 1e-4 relative, and 4 % lower
-// on example 3 (L-BFGS stops at a worse point there; docs/planning-cost.md). With `scaling`
-// (default) the search sees y_i = s_i (x_i - x0_i), s_i = |column i of J_r| at the stage's start
-// (the square root of the Gauss-Newton Hessian's diagonal), so that a unit step in any y_i
-// changes J alike. It matters where metres of offset meet rad/s (mode "free_path": about half
-// the rollouts), not in mode "path", where all coefficients are rad/s; full whitening by the
-// Hessian (L^-T) did no better (measured: docs/).
+// needs J_r once per accepted step, where L-BFGS needs the gradient at every point it tries
+// (the two compared: docs/planners.md, "Measured notes on the optimizing planners"). With
+// `scaling` (default) the search sees y_i = s_i (x_i - x0_i), s_i = |column i of J_r| at the
+// stage's start (the square root of the Gauss-Newton Hessian's diagonal), so that a unit step in
+// any y_i changes J alike. It matters where metres of offset meet rad/s (mode "free_path"), not
+// in mode "path", where all coefficients are rad/s (measured, and full whitening by the
+// Hessian, L^-T, against it: the same docs section).
 // xtol_rel applies to y, i.e. to the change from the stage's start; initial_step (the
 // derivative-free algorithms' first step) is in the coefficients' own units (rad/s, m, rad). In
 // mode "free_path" the search runs twice: over the redundant coefficients alone (mode "path"),
@@ -86,8 +83,8 @@
 // (ReactionObjective::EvaluateFrom, on the same knot times), the residuals before k_i the base
 // point's. The same arithmetic on the same inputs: the Jacobian, the search and every output are
 // bit-identical to rolling every column out from t = 0 (tests/global_jacobian_test.cc), for
-// about 70 % of its rollouts' ticks (S = 8). evals counts evaluations as before, a column
-// or the best point served from memory included, so the budget max_evals is unchanged.
+// fewer rollout ticks. evals counts evaluations as before, a column or the best point served
+// from memory included, so the budget max_evals is unchanged.
 //
 // Convergence (optim::IterationObserver): one PlannerIteration per NLopt objective call
 // (line-search trial points included; best_cost is the monotone curve; the start is iteration 0,
@@ -136,10 +133,10 @@ struct GlobalSettings {
   bool scaling = true;             // scale the variables by the Gauss-Newton Hessian diagonal
   bool free_orientation = true;    // free_path: offset the orientation rows too
   int max_evals = 4000;            // cost rollouts for the whole search
-  double ftol_rel = 1e-6, xtol_rel = 1e-8;  // ftol_rel 1e-9 until 2026-12-18
-  double fd_step = 1e-6;                    // forward-difference step, relative to max(1, |x_i|)
-  double accel_weight = 0;                  // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
-  std::vector<int> redundant;               // 1-based joints; empty = BestPartition at the start
+  double ftol_rel = 1e-6, xtol_rel = 1e-8;
+  double fd_step = 1e-6;       // forward-difference step, relative to max(1, |x_i|)
+  double accel_weight = 0;     // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
+  std::vector<int> redundant;  // 1-based joints; empty = BestPartition at the start
 
   // The table `warm_settings` follows the declaration of the planner warm_start names.
   static const SettingsDeclaration<GlobalSettings>& Declaration();

@@ -30,9 +30,9 @@
 // would measure at every tick, trapezoid rule. Within a tick the acceleration is the profile's
 // mean over the tick, so any tick reproduces the profile's velocity change exactly. The small
 // effort term tames what pure G invites on the 2-redundant arms (on example 5 the G optimum
-// builds internal motion and stops it hard in the last steps): it changes the measured integral
-// of G by a few percent, lowers that peak acceleration and the floating-base simulation's RK4
-// momentum drift (measured: docs/).
+// builds internal motion and stops it hard in the last steps): it lowers that peak acceleration
+// and the floating-base simulation's RK4 momentum drift at a small change of the integral of G
+// (docs/planners.md, "Measured notes on the optimizing planners").
 //
 // Search, warm-started from the previous solution resampled at the new knot times (the applied
 // step shifted away) and projected onto the new velocity condition; cold, from the better of
@@ -43,14 +43,14 @@
 // sqrt(accel_weight) qdd_r,k] (w_k the trapezoid weights), with the forward-difference Jacobian
 // (n + 1 rollouts per iteration): J is a sum of squares of quantities nearly affine in z, so
 // Gauss-Newton steps converge in a few iterations. It reaches the cost NLopt's LN_BOBYQA reaches
-// with several times fewer rollouts, and fewer than Eigen's MINPACK Levenberg-Marquardt
-// (bench/least_squares_bench.cc; measured: docs/), so it is the default; every NLopt algorithm of
-// optim/nlopt_solver.h can be selected by name. After an accepted step the Jacobian is updated by
-// Broyden's rank-one formula instead of evaluated again, `broyden_updates` (3) steps in a row (one
-// rollout per iteration instead of n + 1); a step of an updated Jacobian that does not lower J has
-// it evaluated again: 0.67-0.96x the planning of evaluating it at every iteration on the default
-// bench, int G within -0.4 % / +0.1 % (docs/planning-cost.md, Round 5). Stops after `max_evals`
-// cost evaluations (`first_max_evals` for the cold start), when a step lowers J by less than
+// with fewer rollouts, and with fewer than Eigen's MINPACK Levenberg-Marquardt
+// (bench/least_squares_bench.cc; docs/planners.md, "Measured notes on the optimizing planners"),
+// so it is the default; every NLopt algorithm of optim/nlopt_solver.h can be selected by name.
+// After an accepted step the Jacobian is updated by Broyden's rank-one formula instead of
+// evaluated again, `broyden_updates` steps in a row (one rollout per iteration instead of n + 1);
+// a step of an updated Jacobian that does not lower J has it evaluated again (what that saves:
+// docs/planning-cost.md, "horizon's Broyden updates"). Stops after `max_evals` cost
+// evaluations (`first_max_evals` for the cold start), when a step lowers J by less than
 // ftol_rel J, or moves z by less than xtol_rel |z|. Bounds |z_k| <= accel_bound. The outcome, as
 // an NLopt result code for every algorithm, is the diagnostic `nlopt_status`; a failed search
 // still applies the best profile it evaluated. Failed candidates cost optim::kFailedEvaluation

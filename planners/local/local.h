@@ -62,24 +62,22 @@
 //    LN_BOBYQA, LN_NEWUOA_BOUND: derivative-free, Powell-like; NEWUOA_BOUND spends much more
 //    time per evaluation inside NLopt), or "LM": Levenberg-Marquardt (optim/least_squares.h)
 //    on the residuals whose squares sum to J (each sampled wrench weighted, the limit
-//    violations, the rest term), its Jacobian by forward differences as above: 0.3-0.7x
-//    L-BFGS's planning cost on the paper's examples, but eq. 21 leaves a flat valley, so it
-//    lands elsewhere in it: int G moves by up to 15 % on examples 1 and 2, and its chaotic
-//    examples 3 and 5 fail on a floating base (docs/planning-cost.md). The variables are the
-//    free columns of R
-//    scaled to their contribution to qdd_r at the step end, y_c = R_c dt^(c-1) / (c-1)! (rad/s^2
-//    each, so they are comparable; a free first column as y_0 = R_0 / dt, rad/s^2 too, its warm
-//    start the measured qd_r); bounds +-bound on each; warm start from the previous step's
-//    coefficients (re-scaled; after a partition change zeros, except the acceleration column,
-//    which starts from the previous plan's end acceleration). xtol_rel defaults to 1e-4, not
-//    1e-6: on every example with rest_weight the runs' int G and step-sum G are unchanged in
-//    their first digits and a step needs fewer evaluations. Every NLopt outcome is a
-//    diagnostic, never a crash (NLOPT_FAILURE and ROUNDOFF_LIMITED are common with finite
-//    differences): the point used is the best the objective saw (NLopt's result is one of them),
-//    or the initial guess when no evaluation succeeded. The objective never throws (NLopt would
-//    swallow it): an exception forces NLopt to stop; a cost that is non-finite or at least
-//    optim::kFailedEvaluation counts as kFailedEvaluation (the layer's one policy) and is never
-//    the best point.
+//    violations, the rest term), its Jacobian by forward differences as above: cheaper than
+//    L-BFGS, but eq. 21 leaves a flat valley, so it lands elsewhere in it (int G and the
+//    chaotic examples' outcome change: docs/planning-cost.md). The variables are the free
+//    columns of R scaled to their contribution to qdd_r at the step end,
+//    y_c = R_c dt^(c-1) / (c-1)! (rad/s^2 each, so they are comparable; a free first column as
+//    y_0 = R_0 / dt, rad/s^2 too, its warm start the measured qd_r); bounds +-bound on each; warm
+//    start from the previous step's coefficients (re-scaled; after a partition change zeros,
+//    except the acceleration column, which starts from the previous plan's end acceleration).
+//    xtol_rel defaults to 1e-4, not 1e-6: the runs' int G and step-sum G keep their first digits
+//    and a step needs fewer evaluations (docs/planners.md, "Measured notes on the optimizing
+//    planners"). Every NLopt outcome is a diagnostic, never a crash (NLOPT_FAILURE and
+//    ROUNDOFF_LIMITED are common with finite differences): the point used is the best the
+//    objective saw (NLopt's result is one of them), or the initial guess when no evaluation
+//    succeeded. The objective never throws (NLopt would swallow it): an exception forces NLopt
+//    to stop; a cost that is non-finite or at least optim::kFailedEvaluation counts as
+//    kFailedEvaluation (the layer's one policy) and is never the best point.
 //
 // 5. The optimal R is rolled out at the simulation tick into the JointPlan.
 //
@@ -97,8 +95,8 @@
 // path; its int G stays above the better baseline's, its step-sum G far below theirs on
 // example 3 (the paper's claim, on the paper's metric: the reaction dips at the step ends and
 // peaks in between). Without it no reading reproduces example 3 (every partition x first_column
-// x the rollout's path gains at 1x and 0.1x: never at rest at the end, unoptimized / local
-// step-sum at best 18.7 mounted, 32 floating; docs/local-example3.md).
+// x the rollout's path gains at 1x and 0.1x: never at rest at the end, and the ratio
+// unoptimized / local of the step-sum at best far below the paper's 100; docs/local-example3.md).
 //
 // Diagnostics per plan (constant over its knots): nlopt_status (NLopt result code; 0 when there
 // is nothing to optimize), evals (cost rollouts of the step, finite-difference ones included),

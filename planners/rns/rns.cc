@@ -48,7 +48,8 @@ namespace {
 // (threshold 1e-10) would find the same rank, and the caller uses it instead. The same
 // quantities as the SVD's to rounding (N is another basis of the same space: the law's result
 // does not depend on which). The Householder QR is written out on the small matrices (6 x 7 on
-// example 6): Eigen's blocked, dynamic-size one and its householderQ cost ~4x more here.
+// example 6): Eigen's blocked, dynamic-size one and its householderQ cost several times more
+// here (docs/planning-cost.md).
 bool FullRankSplit(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd* x,
                    Eigen::MatrixXd* N) {
   const int rows = static_cast<int>(A.rows()), nf = static_cast<int>(A.cols());

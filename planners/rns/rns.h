@@ -60,8 +60,8 @@ class RnsPlanner : public Planner {
   double Gain(double t) const;
 
   // true: the path constraint's A^+ b and null space from Eigen's JacobiSVD at every tick, as
-  // before issue 26 (bit for bit); false (default): from a QR of A^T, ~10x cheaper, equal to
-  // rounding (the SVD still where A may be rank deficient). `global` keeps its rns warm start
+  // before the QR path existed (bit for bit); false (default): from a QR of A^T, cheaper, equal
+  // to rounding (the SVD still where A may be rank deficient). `global` keeps its rns warm start
   // on the SVD so that its search's iterates do not change; tests/rns_qr_test.cc compares them.
   // The same flag keeps, on a floating base, the reaction model's w0 from its own force
   // recursion (false: from the drift's and the base's g, to rounding; reaction_model.h).

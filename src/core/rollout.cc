@@ -20,8 +20,8 @@ namespace {
 
 // Scratch data for kinematics only: mj_makeData of a shallow copy of the model whose
 // constraint and contact capacities are 0 and whose stack is small. The full data of an arm model
-// is ~3 MB of buffer and ~10 MB of stack (njmax 500, nconmax 100), and zeroing it costs ~2 ms,
-// 100-200 mj_steps, at every planner Reset; this one is ~20 kB. The kinematic stages the
+// is ~3 MB of buffer and ~10 MB of stack (njmax 500, nconmax 100), zeroed at every planner
+// Reset (its cost: docs/planning-cost.md); this one is ~20 kB. The kinematic stages the
 // rollouts and reaction models call (mj_kinematics .. mj_rne, mj_rnePostConstraint,
 // mj_sensorAcc, the Jacobians) use no constraint or contact arrays (the scratch data's nefc and
 // ncon stay 0) and a stack of a few (nv + nbody) x 6 numbers; MuJoCo checks the stack against

@@ -111,8 +111,8 @@ class KinematicRollout {
   /// execution rollout) asks for every time once, so the cache is only made when a rollout goes
   /// back, to a time more than half a tick before the latest one asked for (a search rolling
   /// out again from its start): until then a sample is evaluated directly, and the cache's
-  /// 120 kB are never touched (their first-touch page faults were 6 % of the execution
-  /// rollout's time: docs/planning-cost.md, Round 6).
+  /// 120 kB are never touched (no first-touch page faults in a forward pass;
+  /// docs/planning-cost.md).
   /// \param[in] t  time (s)
   /// \return the path's sample at t (valid until the next call)
   const PoseSample& PathSample(double t);

@@ -7,9 +7,9 @@
 //   2. mjv_updateScene from the chosen camera;
 //   3. optional overlays (the desired path, time-lapse poses) appended as decor geoms;
 //   4. mjr_render into the offscreen framebuffer, mjr_readPixels, flip rows to top-down.
-// Shadows, reflections and the skybox are off: they cost 3-5x in llvmpipe and add nothing to a
-// kinematic picture. One renderer per thread; several renderers may share a thread (each makes
-// its own context current before drawing).
+// Shadows, reflections and the skybox are off: they are expensive in llvmpipe
+// (docs/pictures.md) and add nothing to a kinematic picture. One renderer per thread; several
+// renderers may share a thread (each makes its own context current before drawing).
 #ifndef BASEREACT_RENDER_OFFSCREEN_H_
 #define BASEREACT_RENDER_OFFSCREEN_H_
 

@@ -1,4 +1,4 @@
-// Figures of what the laboratory feels (issue 18): per accelerometer site of a run with
+// Figures of what the laboratory feels (docs/microgravity.md): per accelerometer site of a run with
 // base = "station", the one-third-octave band RMS against the ISS vibratory limit, the
 // acceleration time history and the residual vibration after the maneuver. Drawn by gnuplot as
 // render/plot.h's figures are, each with its .dat and .gp beside it.
