@@ -170,5 +170,29 @@ TEST(DocsTest, GeneratedTablesAreMarkedWithTheirCommand) {
   EXPECT_GE(marks, 9);  // the Section V reproduction's tables (docs/reproduction.md)
 }
 
+// Headers and source comments state contracts (what is computed, units, frames, equations,
+// invariants); the history of how the code got there (an issue's number, a round of work) and
+// its measurements belong in docs/ (docs/planning-cost.md, docs/planners.md, ...), where they
+// can be dated and kept up to date. Every file under src/ and planners/, case-insensitive.
+TEST(DocsTest, CodeCommentsCarryNoIssueOrRoundNumbers) {
+  const std::regex history(R"(\b(issue|round) ?#?[0-9])", std::regex::icase);
+  int files = 0;
+  for (const char* dir : {"src", "planners"}) {
+    for (const auto& entry : fs::recursive_directory_iterator(kRoot / dir)) {
+      if (!entry.is_regular_file()) continue;
+      ++files;
+      const fs::path file = fs::relative(entry.path(), kRoot);
+      const std::vector<std::string> lines = ReadLines(kRoot / file);
+      for (size_t k = 0; k < lines.size(); ++k) {
+        std::smatch m;
+        EXPECT_FALSE(std::regex_search(lines[k], m, history))
+            << file.generic_string() << ":" << k + 1 << ": \"" << m.str(0) << "\" in \"" << lines[k]
+            << "\": say what is meant, and put history and measurements in docs/";
+      }
+    }
+  }
+  EXPECT_GT(files, 50);  // the tree was found
+}
+
 }  // namespace
 }  // namespace basereact

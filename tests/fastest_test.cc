@@ -1,5 +1,5 @@
-// `basereact fastest` (issue 19): the search against known answers, the verdict of a summary, the
-// time-scaled path, and the command as a user runs it on the station base.
+// `basereact fastest` (docs/fastest.md): the search against known answers, the verdict of a
+// summary, the time-scaled path, and the command as a user runs it on the station base.
 #include "assembly/fastest.h"
 
 #include <fmt/format.h>

@@ -1,6 +1,6 @@
-// Long runs through the CLI (issue 25): progress on a terminal and off one, the disk estimate's
-// refusal, one writer per directory, no orphans of a bench killed twice, and stops honoured
-// inside a long planning call. Every test spawns build/basereact as a user would. No timed
+// Long runs through the CLI (docs/running.md): progress on a terminal and off one, the disk
+// estimate's refusal, one writer per directory, no orphans of a bench killed twice, and stops
+// honoured inside a long planning call. Every test spawns build/basereact as a user would. No timed
 // assertions: waits have generous bounds (a run that should stop within a second gets 20 s).
 #include <gtest/gtest.h>
 #include <poll.h>

@@ -1,8 +1,8 @@
-// The shared rollout's cheaper stages (issue 26) give the numbers of the stages they replace, bit
-// for bit (tolerance zero, compared as bytes: a -0.0 for a +0.0 would fail): the base coupling from
-// MuJoCo's sparse M, ScratchPosVel (no geoms, no mj_passive where its forces vanish), the drift's
-// body accelerations without the forces, and the rollout's point; and `rns`'s floating-base w0 from
-// the drift (linear in qacc) against the second force recursion, to rounding.
+// The shared rollout's cheaper stages (docs/planning-cost.md) give the numbers of the stages they
+// replace, bit for bit (tolerance zero, compared as bytes: a -0.0 for a +0.0 would fail): the base
+// coupling from MuJoCo's sparse M, ScratchPosVel (no geoms, no mj_passive where its forces vanish),
+// the drift's body accelerations without the forces, and the rollout's point; and `rns`'s
+// floating-base w0 from the drift (linear in qacc) against the second force recursion, to rounding.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -37,7 +37,7 @@ bool SameBits(const double* a, const double* b, int n) {
   return n == 0 || std::memcmp(a, b, sizeof(double) * n) == 0;
 }
 
-// The base coupling as ComputeBaseCoupling computed it before issue 26: a dense M from
+// The base coupling as ComputeBaseCoupling computed it before the sparse-M stage: a dense M from
 // mj_fullM, then -M_bb^-1 [M_ba, c_b].
 BaseCoupling CouplingFromDenseM(const mjModel* m, const mjData* d, const ArmIndex& arm) {
   RowMatrix M(m->nv, m->nv);
