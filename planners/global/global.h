@@ -121,22 +121,24 @@ namespace basereact {
 enum class GlobalMode { kPath, kFreePath };                // "path" (a) | "free_path" (b)
 enum class GlobalContinuity { kVelocity, kAcceleration };  // also qdd_r = 0 at 0, T
 
+// The keys of [planners.global], one field each. What each means, its unit and range: its entry
+// in Declaration() (global.cc), listed in docs/settings.md; the symbols are the ones above.
 struct GlobalSettings {
   GlobalMode mode = GlobalMode::kPath;
-  int intervals = 8;  // S: B-spline intervals over the maneuver
+  int intervals = 8;  // S
   GlobalContinuity continuity = GlobalContinuity::kVelocity;
-  int eval_ticks = 120;            // coarse rollout ticks over the maneuver for the cost
-  std::string warm_start = "rns";  // an arm planner's name, or "none" (rest)
-  std::any warm_settings;          // the warm-start planner's parsed settings (planners.h)
-  std::string algorithm = "LM";    // Levenberg-Marquardt, or any NLopt algorithm
-  double initial_step = 0.1;       // derivative-free algorithms' first step (rad/s, m, rad)
-  bool scaling = true;             // scale the variables by the Gauss-Newton Hessian diagonal
-  bool free_orientation = true;    // free_path: offset the orientation rows too
-  int max_evals = 4000;            // cost rollouts for the whole search
-  double ftol_rel = 1e-6, xtol_rel = 1e-8;
-  double fd_step = 1e-6;       // forward-difference step, relative to max(1, |x_i|)
-  double accel_weight = 0;     // N^2 s^4 / rad^2: weight of |qdd_r|^2 in the integrand
-  std::vector<int> redundant;  // 1-based joints; empty = BestPartition at the start
+  int eval_ticks = 120;                     // T / d
+  std::string warm_start = "rns";           // an arm planner's name, or "none" (rest)
+  std::any warm_settings;                   // the warm-start planner's parsed settings (planners.h)
+  std::string algorithm = "LM";             // "LM" or an NLopt name
+  double initial_step = 0.1;                // rad/s, m, rad (the coefficients' units)
+  bool scaling = true;                      // y_i = s_i (x_i - x0_i)
+  bool free_orientation = true;             // mode "free_path" only
+  int max_evals = 4000;                     // rollouts, whole search
+  double ftol_rel = 1e-6, xtol_rel = 1e-8;  // xtol_rel on y
+  double fd_step = 1e-6;                    // relative to max(1, |x_i|)
+  double accel_weight = 0;                  // N^2 s^4 / rad^2
+  std::vector<int> redundant;               // 1-based; empty = BestPartition
 
   // The table `warm_settings` follows the declaration of the planner warm_start names.
   static const SettingsDeclaration<GlobalSettings>& Declaration();

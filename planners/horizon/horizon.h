@@ -83,23 +83,25 @@
 
 namespace basereact {
 
+// The keys of [planners.horizon], one field each. What each means, its unit and range: its entry
+// in Declaration() (horizon.cc), listed in docs/settings.md; the symbols are the ones above.
 struct HorizonSettings {
-  int horizon_steps = 0;         // look-ahead in planner steps; 0 = the rest of the maneuver
-  int knots = 6;                 // control values of each redundant qdd_r(t) over the horizon, >= 3
-  bool continuous = false;       // c_0 = the previous plan's qdd_r(t_i) (no jump at replanning)
-  int eval_substeps = 3;         // coarse ticks per planner step in the cost rollouts
-  double accel_weight = 0.05;    // N^2 s^4 / rad^2: weight of |qdd_r|^2 next to G in the integrand
-  std::string algorithm = "LM";  // "LM" (Levenberg-Marquardt) or an NLopt name (LN_BOBYQA, ...)
-  int max_evals = 120;           // cost evaluations per planning call (warm start)
-  int first_max_evals = 400;     // ... for the first call (cold start over the maneuver)
-  double xtol_rel = 1e-3;        // stop when a step moves z by less than this relative amount
-  double ftol_rel = 1e-3;        // stop when a step lowers J by less than this relative amount
-  double initial_step = 2;       // rad/s^2: NLopt's initial step (cold start); LM ignores it
-  double warm_step = 0.5;        // rad/s^2: the same for warm starts
-  double accel_bound = 200;      // rad/s^2: |z_k| <= accel_bound
-  double fd_step = 1e-4;         // rad/s^2 (relative to |z_k| above 1): forward differences
-  int broyden_updates = 3;       // LM: Broyden updates of the Jacobian between forward differences
-  std::vector<int> redundant;    // 1-based joints; empty = BestPartition at the start
+  int horizon_steps = 0;         // planner steps; 0 = to T
+  int knots = 6;                 // K
+  bool continuous = false;       // c_0 fixed
+  int eval_substeps = 3;         // dt_c ~ step / eval_substeps
+  double accel_weight = 0.05;    // N^2 s^4 / rad^2
+  std::string algorithm = "LM";  // "LM" or an NLopt name
+  int max_evals = 120;           // warm-started calls
+  int first_max_evals = 400;     // the cold first call
+  double xtol_rel = 1e-3;        // on z
+  double ftol_rel = 1e-3;        // on J
+  double initial_step = 2;       // rad/s^2
+  double warm_step = 0.5;        // rad/s^2
+  double accel_bound = 200;      // rad/s^2
+  double fd_step = 1e-4;         // rad/s^2
+  int broyden_updates = 3;       // LM only
+  std::vector<int> redundant;    // 1-based; empty = BestPartition
 
   static const SettingsDeclaration<HorizonSettings>& Declaration();
 };

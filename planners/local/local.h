@@ -125,22 +125,24 @@ enum class LocalContinuity { kVelocity, kAcceleration };
 enum class LocalCost { kEnd, kIntegral };
 enum class LocalFirstColumn { kMeasured, kPlanned, kFree };
 
+// The keys of [planners.local], one field each. What each means, its unit and range: its entry
+// in Declaration() (local.cc), listed in docs/settings.md; the symbols are the ones above.
 struct LocalSettings {
-  std::string algorithm = "LD_LBFGS";  // LM | LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
-  int shape_functions = 3;             // m >= 2
-  LocalContinuity continuity = LocalContinuity::kVelocity;      // acceleration needs m >= 3
-  LocalCost cost = LocalCost::kEnd;                             // end (eq. 21) | integral
-  LocalFirstColumn first_column = LocalFirstColumn::kMeasured;  // measured | planned | free
-  int eval_substeps = 4;    // coarse rollout ticks per step for the cost
-  double fd_step = 1e-4;    // forward-difference step, scaled by max(1, |x|)
-  double bound = 1e3;       // |y| <= bound (rad/s^2, scaled variables)
-  double initial_step = 1;  // derivative-free algorithms' first step (rad/s^2)
+  std::string algorithm = "LD_LBFGS";  // "LM" or an NLopt name
+  int shape_functions = 3;             // m
+  LocalContinuity continuity = LocalContinuity::kVelocity;
+  LocalCost cost = LocalCost::kEnd;
+  LocalFirstColumn first_column = LocalFirstColumn::kMeasured;
+  int eval_substeps = 4;    // d = dt / eval_substeps
+  double fd_step = 1e-4;    // relative to max(1, |x|)
+  double bound = 1e3;       // rad/s^2, on |y|
+  double initial_step = 1;  // rad/s^2
   double xtol_rel = 1e-4, ftol_rel = 1e-10;
-  int max_evals = 200;          // objective calls per step (NLopt's maxeval; LM's evaluations)
-  double rechoose_ratio = 0.5;  // keep the partition while sigma >= ratio x best's
+  int max_evals = 200;          // per step
+  double rechoose_ratio = 0.5;  // of the best sigma_min(A_n)
   std::vector<int> redundant;   // 1-based; empty = automatic partition
   double limit_weight = 1e6;    // N^2 / rad^2
-  double rest_weight = 0;       // N^2 s^2 / rad^2; 0 = the paper's method
+  double rest_weight = 0;       // N^2 s^2 / rad^2 (N^2 s^3 / rad^2 with cost "integral")
 
   static const SettingsDeclaration<LocalSettings>& Declaration();
 };

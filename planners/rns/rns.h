@@ -35,12 +35,14 @@
 
 namespace basereact {
 
+// The keys of [planners.rns], one field each. What each means, its unit and range: its entry in
+// Declaration() (rns.cc), listed in docs/settings.md; the symbols are the ones above.
 struct RnsSettings {
-  double damping = 1.0;        // lambda, N^2 s^4 / rad^2 (0 = the pure optimum)
-  double gain = 3.0;           // k, 1/s: rate at which the stabilizer damps self-motion
-  double rest_fraction = 0.2;  // share of the maneuver, at its end, over which lambda grows
-  double rest_boost = 10.0;    // lambda grows to damping * (1 + rest_boost)
-  double rest_rate = 2.0;      // in the rest phase k >= rest_rate / (time to go): stopped at T
+  double damping = 1.0;        // lambda outside the rest phase, N^2 s^4 / rad^2
+  double gain = 3.0;           // k, 1/s
+  double rest_fraction = 0.2;  // of the maneuver, at its end
+  double rest_boost = 10.0;    // lambda -> damping (1 + rest_boost) at T
+  double rest_rate = 2.0;      // k >= rest_rate / (T - t) in the rest phase
 
   static const SettingsDeclaration<RnsSettings>& Declaration();
 };
