@@ -62,24 +62,22 @@
 //    LN_BOBYQA, LN_NEWUOA_BOUND: derivative-free, Powell-like; NEWUOA_BOUND spends much more
 //    time per evaluation inside NLopt), or "LM": Levenberg-Marquardt (optim/least_squares.h)
 //    on the residuals whose squares sum to J (each sampled wrench weighted, the limit
-//    violations, the rest term), its Jacobian by forward differences as above: 0.3-0.7x
-//    L-BFGS's planning cost on the paper's examples, but eq. 21 leaves a flat valley, so it
-//    lands elsewhere in it: int G moves by up to 15 % on examples 1 and 2, and its chaotic
-//    examples 3 and 5 fail on a floating base (docs/planning-cost.md). The variables are the
-//    free columns of R
-//    scaled to their contribution to qdd_r at the step end, y_c = R_c dt^(c-1) / (c-1)! (rad/s^2
-//    each, so they are comparable; a free first column as y_0 = R_0 / dt, rad/s^2 too, its warm
-//    start the measured qd_r); bounds +-bound on each; warm start from the previous step's
-//    coefficients (re-scaled; after a partition change zeros, except the acceleration column,
-//    which starts from the previous plan's end acceleration). xtol_rel defaults to 1e-4, not
-//    1e-6: on every example with rest_weight the runs' int G and step-sum G are unchanged in
-//    their first digits and a step needs fewer evaluations. Every NLopt outcome is a
-//    diagnostic, never a crash (NLOPT_FAILURE and ROUNDOFF_LIMITED are common with finite
-//    differences): the point used is the best the objective saw (NLopt's result is one of them),
-//    or the initial guess when no evaluation succeeded. The objective never throws (NLopt would
-//    swallow it): an exception forces NLopt to stop; a cost that is non-finite or at least
-//    optim::kFailedEvaluation counts as kFailedEvaluation (the layer's one policy) and is never
-//    the best point.
+//    violations, the rest term), its Jacobian by forward differences as above: cheaper than
+//    L-BFGS, but eq. 21 leaves a flat valley, so it lands elsewhere in it (int G and the
+//    chaotic examples' outcome change: docs/planning-cost.md). The variables are the free
+//    columns of R scaled to their contribution to qdd_r at the step end,
+//    y_c = R_c dt^(c-1) / (c-1)! (rad/s^2 each, so they are comparable; a free first column as
+//    y_0 = R_0 / dt, rad/s^2 too, its warm start the measured qd_r); bounds +-bound on each; warm
+//    start from the previous step's coefficients (re-scaled; after a partition change zeros,
+//    except the acceleration column, which starts from the previous plan's end acceleration).
+//    xtol_rel defaults to 1e-4, not 1e-6: the runs' int G and step-sum G keep their first digits
+//    and a step needs fewer evaluations (docs/planners.md, "Measured notes on the optimizing
+//    planners"). Every NLopt outcome is a diagnostic, never a crash (NLOPT_FAILURE and
+//    ROUNDOFF_LIMITED are common with finite differences): the point used is the best the
+//    objective saw (NLopt's result is one of them), or the initial guess when no evaluation
+//    succeeded. The objective never throws (NLopt would swallow it): an exception forces NLopt
+//    to stop; a cost that is non-finite or at least optim::kFailedEvaluation counts as
+//    kFailedEvaluation (the layer's one policy) and is never the best point.
 //
 // 5. The optimal R is rolled out at the simulation tick into the JointPlan.
 //
@@ -97,8 +95,8 @@
 // path; its int G stays above the better baseline's, its step-sum G far below theirs on
 // example 3 (the paper's claim, on the paper's metric: the reaction dips at the step ends and
 // peaks in between). Without it no reading reproduces example 3 (every partition x first_column
-// x the rollout's path gains at 1x and 0.1x: never at rest at the end, unoptimized / local
-// step-sum at best 18.7 mounted, 32 floating; docs/local-example3.md).
+// x the rollout's path gains at 1x and 0.1x: never at rest at the end, and the ratio
+// unoptimized / local of the step-sum at best far below the paper's 100; docs/local-example3.md).
 //
 // Diagnostics per plan (constant over its knots): nlopt_status (NLopt result code; 0 when there
 // is nothing to optimize), evals (cost rollouts of the step, finite-difference ones included),
@@ -127,22 +125,24 @@ enum class LocalContinuity { kVelocity, kAcceleration };
 enum class LocalCost { kEnd, kIntegral };
 enum class LocalFirstColumn { kMeasured, kPlanned, kFree };
 
+// The keys of [planners.local], one field each. What each means, its unit and range: its entry
+// in Declaration() (local.cc), listed in docs/settings.md; the symbols are the ones above.
 struct LocalSettings {
-  std::string algorithm = "LD_LBFGS";  // LM | LD_LBFGS | LD_SLSQP | LN_BOBYQA | LN_NEWUOA_BOUND
-  int shape_functions = 3;             // m >= 2
-  LocalContinuity continuity = LocalContinuity::kVelocity;      // acceleration needs m >= 3
-  LocalCost cost = LocalCost::kEnd;                             // end (eq. 21) | integral
-  LocalFirstColumn first_column = LocalFirstColumn::kMeasured;  // measured | planned | free
-  int eval_substeps = 4;    // coarse rollout ticks per step for the cost
-  double fd_step = 1e-4;    // forward-difference step, scaled by max(1, |x|)
-  double bound = 1e3;       // |y| <= bound (rad/s^2, scaled variables)
-  double initial_step = 1;  // derivative-free algorithms' first step (rad/s^2)
+  std::string algorithm = "LD_LBFGS";  // "LM" or an NLopt name
+  int shape_functions = 3;             // m
+  LocalContinuity continuity = LocalContinuity::kVelocity;
+  LocalCost cost = LocalCost::kEnd;
+  LocalFirstColumn first_column = LocalFirstColumn::kMeasured;
+  int eval_substeps = 4;    // d = dt / eval_substeps
+  double fd_step = 1e-4;    // relative to max(1, |x|)
+  double bound = 1e3;       // rad/s^2, on |y|
+  double initial_step = 1;  // rad/s^2
   double xtol_rel = 1e-4, ftol_rel = 1e-10;
-  int max_evals = 200;          // objective calls per step (NLopt's maxeval; LM's evaluations)
-  double rechoose_ratio = 0.5;  // keep the partition while sigma >= ratio x best's
+  int max_evals = 200;          // per step
+  double rechoose_ratio = 0.5;  // of the best sigma_min(A_n)
   std::vector<int> redundant;   // 1-based; empty = automatic partition
   double limit_weight = 1e6;    // N^2 / rad^2
-  double rest_weight = 0;       // N^2 s^2 / rad^2; 0 = the paper's method
+  double rest_weight = 0;       // N^2 s^2 / rad^2 (N^2 s^3 / rad^2 with cost "integral")
 
   static const SettingsDeclaration<LocalSettings>& Declaration();
 };
