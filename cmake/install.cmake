@@ -16,9 +16,9 @@ include(CMakePackageConfigHelpers)
 set(BASEREACT_PUBLIC_HEADERS
   app/main.h
   core/arm.h core/build_info.h core/cancellation.h core/compensator.h core/dynamics.h
-  core/errors.h core/joint_plan.h core/kinematics.h core/model.h core/planner.h core/reaction.h
+  core/joint_plan.h core/kinematics.h core/model.h core/planner.h core/reaction.h
   core/reaction_model.h core/redundancy.h core/rollout.h core/settings.h core/strategies.h
-  core/trajectory.h
+  core/trajectory.h sys/errors.h
   planners/planners.h planners/compensated.h planners/pseudoinverse/pseudoinverse.h)
 foreach(header ${BASEREACT_PUBLIC_HEADERS})
   get_filename_component(dir ${header} DIRECTORY)

@@ -20,11 +20,11 @@
 
 #include "assembly/prepare_run.h"
 #include "core/arm.h"
-#include "core/errors.h"
 #include "core/model.h"
 #include "io/params.h"
 #include "io/scenario.h"
 #include "render/frames.h"
+#include "sys/errors.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 #include "planners/compensated.h"
 
-#include "core/errors.h"
 #include "planners/planners.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

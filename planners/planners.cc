@@ -4,7 +4,6 @@
 
 #include "core/realism.h"
 
-#include "core/errors.h"
 #include "planners/balancing_arm/balancing_arm.h"
 #include "planners/base_actuators/base_actuators.h"
 #include "planners/global/global.h"
@@ -13,6 +12,7 @@
 #include "planners/pseudoinverse/pseudoinverse.h"
 #include "planners/rns/rns.h"
 #include "planners/unoptimized/unoptimized.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The include layers of the library, lowest first: src/sys (only core/errors.h of ours), src/core,
+# The include layers of the library, lowest first: src/sys (nothing of ours), src/core,
 # src/io, src/optim, planners, src/assembly, then render and app. Fails listing every include that runs
 # upward (ctest: LayeringHolds).
 set -euo pipefail
@@ -14,9 +14,7 @@ check() {  # check DIR FORBIDDEN-REGEX: no file under DIR includes a matching "p
     status=1
   fi
 }
-check src/sys 'io|optim|planners|assembly|render|app'
-hits=$(grep -rnE '^#include "core/' src/sys | grep -v '"core/errors.h"' || true)
-if [ -n "$hits" ]; then echo "src/sys may include only core/errors.h of core:"; echo "$hits"; status=1; fi
+check src/sys 'core|io|optim|planners|assembly|render|app'
 check src/core 'io|optim|planners|assembly|render|app'
 check src/io 'optim|planners|assembly|render|app'
 check src/optim 'io|planners|assembly|render|app'

@@ -16,10 +16,10 @@
 #include <vector>
 
 #include "core/arm.h"
-#include "core/errors.h"
 #include "core/model.h"
 #include "core/realism.h"
 #include "render/image.h"
+#include "sys/errors.h"
 #include "tests/cli_util.h"
 #include "tests/fixture.h"
 

@@ -13,10 +13,12 @@
 #include <vector>
 
 #include "core/arm.h"
-#include "core/errors.h"
 #include "core/reaction.h"
 #include "io/log_reader.h"
+#include "io/scenario.h"
+#include "planners/planners.h"
 #include "render/image.h"
+#include "sys/errors.h"
 #include "tests/cli_util.h"
 #include "tests/fixture.h"
 
@@ -221,6 +223,27 @@ TEST(CliTest, ListAndHelp) {
   EXPECT_EQ(RunCli("--help").status, 0);
   EXPECT_EQ(RunCli("run --help").status, 0);
   EXPECT_EQ(RunCli("list --help").status, 0);
+}
+
+// `list --json`: the planner list a program reads (the report generators), the registry's own
+// order and flags, nothing else in its output.
+TEST(CliTest, ListAsJsonIsTheRegistry) {
+  CliResult list = RunCli("list --json");
+  ASSERT_EQ(list.status, 0) << list.output;
+  const nlohmann::json j = nlohmann::json::parse(list.output);
+  std::vector<std::string> planners;
+  for (const nlohmann::json& p : j["planners"]) {
+    planners.push_back(p["name"]);
+    EXPECT_EQ(p["compensated"].get<bool>(), FindPlanner(p["name"]).compensated()) << p["name"];
+  }
+  std::vector<std::string> registry;
+  for (const PlannerEntry& e : PlannerList()) registry.push_back(e.name);
+  EXPECT_EQ(planners, registry);
+  ASSERT_EQ(j["scenarios"].size(), BuiltinScenarios().size());
+  EXPECT_EQ(j["scenarios"][0]["name"], "example1");
+  EXPECT_EQ(j["bases"], nlohmann::json({"mounted", "floating", "station"}));
+  EXPECT_FALSE(j["robots"].empty());
+  EXPECT_GT(j["robots"][0]["joints"].get<int>(), 0);
 }
 
 TEST(CliTest, BadInputExitsWithTwo) {

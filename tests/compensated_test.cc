@@ -11,12 +11,12 @@
 
 #include "assembly/prepare_run.h"
 #include "core/dynamics.h"
-#include "core/errors.h"
 #include "core/reaction.h"
 #include "core/reaction_model.h"
 #include "core/runner.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "cli_util.h"
-#include "core/errors.h"
 #include "core/trajectory.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

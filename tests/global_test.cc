@@ -15,11 +15,11 @@
 
 #include "assembly/prepare_run.h"
 #include "core/bspline.h"
-#include "core/errors.h"
 #include "core/runner.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

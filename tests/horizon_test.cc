@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "assembly/prepare_run.h"
-#include "core/errors.h"
 #include "core/runner.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "core/arm.h"
-#include "core/errors.h"
 #include "core/model.h"
 #include "core/random.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

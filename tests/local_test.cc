@@ -16,13 +16,13 @@
 #include <vector>
 
 #include "assembly/prepare_run.h"
-#include "core/errors.h"
 #include "core/joint_plan.h"
 #include "core/planner.h"
 #include "core/runner.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
 #include "optim/nlopt_solver.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

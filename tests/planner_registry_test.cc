@@ -14,10 +14,10 @@
 
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
-#include "core/errors.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

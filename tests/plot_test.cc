@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "assembly/run_scenario.h"
-#include "core/errors.h"
 #include "io/scenario.h"
 #include "render/image.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

@@ -14,13 +14,13 @@
 #include <fmt/format.h>
 
 #include "assembly/run_scenario.h"
-#include "core/errors.h"
 #include "core/model.h"
 #include "fixture.h"
 #include "io/scenario.h"
 #include "render/frames.h"
 #include "render/offscreen.h"
 #include "render/timelapse.h"
+#include "sys/errors.h"
 #include "sys/process.h"
 
 namespace basereact {

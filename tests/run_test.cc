@@ -13,7 +13,6 @@
 
 #include "assembly/prepare_run.h"
 #include "core/compensator.h"
-#include "core/errors.h"
 #include "core/reaction.h"
 #include "core/rollout.h"
 #include "core/runner.h"
@@ -21,6 +20,7 @@
 #include "io/scenario.h"
 #include "planners/planners.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "assembly/prepare_run.h"
-#include "core/errors.h"
 #include "core/rotation.h"
 #include "io/scenario.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

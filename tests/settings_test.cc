@@ -10,7 +10,6 @@
 #include <sstream>
 #include <string>
 
-#include "core/errors.h"
 #include "io/params.h"
 #include "io/scenario.h"
 #include "planners/balancing_arm/balancing_arm.h"
@@ -19,6 +18,7 @@
 #include "planners/local/local.h"
 #include "planners/planners.h"
 #include "planners/rns/rns.h"
+#include "sys/errors.h"
 #include "tests/cli_util.h"
 #include "tests/fixture.h"
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "core/errors.h"
 #include "core/random.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "assembly/station_monitor.h"
-#include "core/errors.h"
 #include "core/microgravity_limits.h"
 #include "core/runner.h"
 #include "core/station.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -16,9 +16,9 @@
 #include <fmt/format.h>
 #include <Eigen/Core>
 
-#include "core/errors.h"
 #include "core/microgravity_limits.h"
 #include "render/image.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {

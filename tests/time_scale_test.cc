@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "assembly/run_scenario.h"
-#include "core/errors.h"
 #include "core/planner.h"
 #include "io/scenario.h"
+#include "sys/errors.h"
 #include "tests/cli_util.h"
 #include "tests/fixture.h"
 

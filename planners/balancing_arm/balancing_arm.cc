@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <limits>
 
-#include "core/errors.h"
 #include "optim/least_squares.h"
 #include "optim/nlopt_solver.h"
 #include "planners/pseudoinverse/pseudoinverse.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -9,10 +9,10 @@
 #include <limits>
 
 #include "core/dynamics.h"
-#include "core/errors.h"
 #include "core/reaction_model.h"
 #include "optim/finite_difference.h"
 #include "optim/least_squares.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/errors.h"
 #include "core/redundancy.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

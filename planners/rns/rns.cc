@@ -8,9 +8,9 @@
 #include <cmath>
 #include <limits>
 
-#include "core/errors.h"
 #include "core/reaction_model.h"
 #include "core/redundancy.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

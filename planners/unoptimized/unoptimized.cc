@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/errors.h"
 #include "core/redundancy.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

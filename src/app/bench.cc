@@ -18,7 +18,6 @@
 #include "app/run_matrix.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
-#include "core/errors.h"
 #include "core/interrupt.h"
 #include "io/distributions.h"
 #include "io/params.h"
@@ -26,6 +25,7 @@
 #include "io/scenario.h"
 #include "planners/planners.h"
 #include "render/plot.h"
+#include "sys/errors.h"
 #include "sys/files.h"
 #include "sys/process.h"
 

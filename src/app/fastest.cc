@@ -17,12 +17,12 @@
 #include "assembly/fastest.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
-#include "core/errors.h"
 #include "core/interrupt.h"
 #include "core/microgravity_limits.h"
 #include "core/station.h"
 #include "io/results.h"
 #include "io/scenario.h"
+#include "sys/errors.h"
 #include "sys/files.h"
 #include "sys/process.h"
 

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -22,12 +23,12 @@
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
 #include "core/build_info.h"
-#include "core/errors.h"
 #include "core/interrupt.h"
 #include "core/robot_model.h"
 #include "io/params.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
+#include "sys/errors.h"
 #include "sys/files.h"
 
 namespace {
@@ -56,6 +57,30 @@ int List() {
             << "  floating       free-floating base (free joint); reaction = wrench on the base\n"
             << "  station        the mounted arm on a simulated free station (optionally a rack);\n"
             << "                 accelerations at its sites in µg (docs/microgravity.md)\n";
+  return 0;
+}
+
+// `list --json`: the same lists as `List`, for programs (the report generators read the planner
+// list from here, never from a copy): {"scenarios": [{"name", "description"}], "planners":
+// [{"name", "summary", "compensated"}], "robots": [{"name", "joints"}], "bases": [names]}.
+int ListJson() {
+  nlohmann::json out;
+  out["scenarios"] = nlohmann::json::array();
+  for (const std::string& name : BuiltinScenarios()) {
+    out["scenarios"].push_back({{"name", name}, {"description", LoadScenario(name).description}});
+  }
+  out["planners"] = nlohmann::json::array();
+  for (const PlannerEntry& e : PlannerList()) {
+    out["planners"].push_back(
+        {{"name", e.name}, {"summary", e.summary}, {"compensated", e.compensated()}});
+  }
+  out["robots"] = nlohmann::json::array();
+  for (const std::string& name : ShippedRobots(fs::path(DataDirectory()) / "models")) {
+    ModelPtr m = LoadModel(fs::path(DataDirectory()) / "models" / (name + "_mounted.xml"));
+    out["robots"].push_back({{"name", name}, {"joints", IndexArm(m.get()).n()}});
+  }
+  out["bases"] = {"mounted", "floating", "station"};
+  std::cout << out.dump(2) << "\n";
   return 0;
 }
 
@@ -391,6 +416,8 @@ int basereact::Main(int argc, char** argv) {
           ->expected(0, 1);
   list->add_flag("--markdown", settings_markdown,
                  "with --settings: markdown tables (docs/settings.md is this output)");
+  bool list_json = false;
+  list->add_flag("--json", list_json, "the lists as JSON, for programs (the report generators)");
 
   CompareArgs cmp;
   CLI::App* compare = AddCompareCommand(&app, &cmp);
@@ -414,7 +441,7 @@ int basereact::Main(int argc, char** argv) {
     if (list->parsed() && list_settings->count()) {
       return ListSettings(settings_of, settings_markdown);
     }
-    if (list->parsed()) return List();
+    if (list->parsed()) return list_json ? ListJson() : List();
     if (compare->parsed()) return Compare(cmp);
     if (bench->parsed()) return Bench(bench_args);
     if (reproduce->parsed()) return Reproduce(rep);

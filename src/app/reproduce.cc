@@ -15,10 +15,10 @@
 
 #include "app/report.h"
 #include "app/run_matrix.h"
-#include "core/errors.h"
 #include "core/interrupt.h"
 #include "io/results.h"
 #include "io/scenario.h"
+#include "sys/errors.h"
 #include "sys/files.h"
 
 namespace basereact {

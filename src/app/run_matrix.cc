@@ -17,9 +17,9 @@
 
 #include "app/progress.h"
 #include "core/build_info.h"
-#include "core/errors.h"
 #include "core/interrupt.h"
 #include "io/scenario.h"
+#include "sys/errors.h"
 #include "sys/process.h"
 
 namespace basereact {

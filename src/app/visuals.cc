@@ -9,13 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/errors.h"
 #include "core/model.h"
 #include "io/params.h"
 #include "render/frames.h"
 #include "render/plot.h"
 #include "render/station_plot.h"
 #include "render/timelapse.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -9,11 +9,11 @@
 
 #include "assembly/strategy.h"
 #include "core/actuation.h"
-#include "core/errors.h"
 #include "core/inertia.h"
 #include "core/kinematics.h"
 #include "core/rotation.h"
 #include "core/station.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -8,11 +8,11 @@
 
 #include "assembly/station_monitor.h"
 #include "core/build_info.h"
-#include "core/errors.h"
 #include "core/interrupt.h"
 #include "core/microgravity_limits.h"
 #include "core/model.h"
 #include "io/run_log.h"
+#include "sys/errors.h"
 #include "sys/files.h"
 
 namespace basereact {

@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "core/errors.h"
 #include "core/microgravity_limits.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

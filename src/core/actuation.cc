@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

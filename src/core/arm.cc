@@ -3,8 +3,8 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "core/errors.h"
 #include "core/model.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

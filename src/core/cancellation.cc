@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "core/dynamics.h"
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

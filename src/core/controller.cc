@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "core/dynamics.h"
-#include "core/errors.h"
 #include "core/reaction_model.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

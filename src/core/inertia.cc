@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "core/errors.h"
 #include "core/model.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

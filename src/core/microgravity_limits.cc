@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -13,7 +13,7 @@
 #include <optional>
 #include <string>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

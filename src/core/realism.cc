@@ -1,6 +1,6 @@
 #include "core/realism.h"
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -1,7 +1,7 @@
 // The realism presets. Every number of "flight" is sourced in docs/realism.md ("Presets"):
 // a data sheet or paper, or marked there as an estimate with its reasoning.
-#include "core/errors.h"
 #include "core/realism.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

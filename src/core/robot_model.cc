@@ -11,8 +11,8 @@
 #include <set>
 
 #include "core/arm.h"
-#include "core/errors.h"
 #include "core/model.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -11,8 +11,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/errors.h"
 #include "core/interrupt.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -14,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.h"
 #include "core/friction.h"
 #include "core/hardware.h"
 #include "core/integration.h"
@@ -23,6 +22,7 @@
 #include "core/model.h"
 #include "core/rollout.h"
 #include "core/rotation.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

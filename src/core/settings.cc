@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -7,7 +7,7 @@
 #include <complex>
 #include <string>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -8,8 +8,8 @@
 #include <regex>
 #include <set>
 
-#include "core/errors.h"
 #include "core/model.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "core/errors.h"
 #include "core/interrupt.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <fstream>
 
-#include "core/errors.h"
 #include "core/microgravity_limits.h"
 #include "core/reaction.h"
 #include "core/station.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "core/build_info.h"
-#include "core/errors.h"
 #include "core/rotation.h"
 #include "core/strategies.h"
 #include "io/params.h"
+#include "sys/errors.h"
 #include "sys/files.h"
 
 namespace basereact {

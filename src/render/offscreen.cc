@@ -9,7 +9,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -20,10 +20,10 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "core/errors.h"
 #include "core/interrupt.h"
 #include "io/log_reader.h"
 #include "render/plot_internal.h"
+#include "sys/errors.h"
 #include "sys/files.h"
 #include "sys/process.h"
 

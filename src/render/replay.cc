@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <fstream>
 
-#include "core/errors.h"
 #include "core/rotation.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace fs = std::filesystem;

@@ -14,10 +14,10 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "core/errors.h"
 #include "core/microgravity_limits.h"
 #include "core/spectrum.h"
 #include "render/plot_internal.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/errors.h"
 #include "render/overlay.h"
+#include "sys/errors.h"
 
 namespace basereact {
 namespace {

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "core/errors.h"
+#include "sys/errors.h"
 
 namespace basereact {
 

@@ -1,5 +1,5 @@
 // Writing files so that a reader never sees half of one (run directories, bench tables, plot
-// data). Low layer (src/sys): includes nothing of basereact but core/errors.h.
+// data). Low layer (src/sys): includes nothing of basereact but sys/.
 #ifndef BASEREACT_SYS_FILES_H_
 #define BASEREACT_SYS_FILES_H_
 

@@ -1,5 +1,5 @@
 // Running an external program (gnuplot, ffmpeg, a `basereact run` child of bench) without a
-// shell. Low layer (src/sys): includes nothing of basereact but core/errors.h.
+// shell. Low layer (src/sys): includes nothing of basereact but sys/.
 #ifndef BASEREACT_SYS_PROCESS_H_
 #define BASEREACT_SYS_PROCESS_H_
 

@@ -1,7 +1,8 @@
 /// \file
-/// Error kinds that the command line maps to exit statuses.
-#ifndef BASEREACT_CORE_ERRORS_H_
-#define BASEREACT_CORE_ERRORS_H_
+/// Error kinds that the command line maps to exit statuses: the lowest layer's, thrown by every
+/// layer above it.
+#ifndef BASEREACT_SYS_ERRORS_H_
+#define BASEREACT_SYS_ERRORS_H_
 
 #include <stdexcept>
 #include <string>
@@ -23,4 +24,4 @@ class RunError : public std::runtime_error {
 
 }  // namespace basereact
 
-#endif  // BASEREACT_CORE_ERRORS_H_
+#endif  // BASEREACT_SYS_ERRORS_H_
