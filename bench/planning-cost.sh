@@ -25,11 +25,14 @@ for i in $(seq 1 "$repeats"); do
   "$bin" bench --no-figures --jobs 1 --quiet --out "$out/$i" "$@" >/dev/null
   results+=("$out/$i/results.csv")
 done
+report() {  # the planning-cost table of the benches (python/basereact/reports/planning_cost.py)
+  PYTHONPATH="$here/python" BASEREACT_CLI="$bin" python3 -m basereact.reports planning-cost "$@"
+}
 echo "## plan_cost_steps_per_tick (median of $repeats, --jobs 1)"
-python3 "$here/scripts/planning-cost.py" "${results[@]}"
+report "${results[@]}"
 echo
 echo "## loop_cost_steps (median of $repeats, --jobs 1)"
-python3 "$here/scripts/planning-cost.py" "${results[@]}" --column loop_cost_steps
+report "${results[@]}" --column loop_cost_steps
 echo
 echo "## plan_rollout_ticks_per_tick (counted: the same in every run)"
-python3 "$here/scripts/planning-cost.py" "${results[@]}" --column plan_rollout_ticks_per_tick
+report "${results[@]}" --column plan_rollout_ticks_per_tick

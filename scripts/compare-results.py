@@ -1,71 +1,9 @@
 #!/usr/bin/env python3
-"""Compares two bench results.csv files row by row, timing columns aside.
-
-usage: compare-results.py BEFORE.csv AFTER.csv [--rtol 1e-9] [--planners a,b] [--column int_G]
-
-Rows are matched by (scenario, sweep, planner, base). Prints every differing value with its
-relative difference; exits 1 when a row is missing or a value differs beyond --rtol.
-The timing columns are the last seven numeric ones (ResultColumns, kTimingColumns = 7): any
-column whose name ends in _s, _ms, _us or _per_s, and the costs in mj_steps (*_cost_*).
-"""
-import argparse
-import csv
-import math
+"""Shim: `python3 -m basereact.reports compare-results` (python/basereact/reports/)."""
+import pathlib
 import sys
 
-KEY = ("scenario", "sweep", "planner", "base")
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python"))
+from basereact.reports.__main__ import main  # noqa: E402
 
-
-def load(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    return {tuple(r.get(k, "") for k in KEY): r for r in rows}, (rows[0].keys() if rows else [])
-
-
-def timing(column):
-    return column.endswith(("_s", "_ms", "_us", "_per_s")) or column in (
-        "wall_s", "plan_cost_steps_per_tick", "loop_cost_steps")
-
-
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("before")
-    ap.add_argument("after")
-    ap.add_argument("--rtol", type=float, default=1e-9)
-    ap.add_argument("--planners", default="")
-    ap.add_argument("--column", action="append", default=[])
-    a = ap.parse_args()
-    before, columns = load(a.before)
-    after, _ = load(a.after)
-    wanted = set(filter(None, a.planners.split(",")))
-    bad = 0
-    for key, rb in before.items():
-        if wanted and key[2] not in wanted:
-            continue
-        ra = after.get(key)
-        if ra is None:
-            print("missing in after:", key)
-            bad += 1
-            continue
-        for c in columns:
-            if c in KEY or c == "id" or timing(c) or (a.column and c not in a.column):
-                continue
-            vb, va = rb.get(c, ""), ra.get(c, "")
-            if vb == va:
-                continue
-            try:
-                fb, fa = float(vb), float(va)
-                rel = abs(fa - fb) / max(abs(fb), abs(fa), 1e-300)
-                if math.isnan(fb) and math.isnan(fa):
-                    continue
-            except ValueError:
-                rel = math.inf
-            if rel > a.rtol:
-                print(f"{'/'.join(key)} {c}: {vb} -> {va} (rel {rel:.3g})")
-                bad += 1
-    print(f"compare-results: {bad} difference(s) beyond rtol {a.rtol}")
-    sys.exit(1 if bad else 0)
-
-
-if __name__ == "__main__":
-    main()
+sys.exit(main(["compare-results"] + sys.argv[1:]))

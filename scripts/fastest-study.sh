@@ -20,6 +20,6 @@ for realism in ideal flight; do
     echo "$realism $rack (tol $tol): $(( $(date +%s) - start )) s" | tee -a "$out/times.txt"
   done
 done
-python3 scripts/fastest-report.py "$out/ideal-hard" "$out/ideal-isolated" \
-  "$out/flight-hard" "$out/flight-isolated" > "$out/tables.md"
+PYTHONPATH=python BASEREACT_CLI="$bin" python3 -m basereact.reports fastest \
+  "$out/ideal-hard" "$out/ideal-isolated" "$out/flight-hard" "$out/flight-isolated" > "$out/tables.md"
 echo "tables: $out/tables.md"

@@ -1,6 +1,6 @@
 #!/bin/bash
 # The robustness sweeps of docs/monte-carlo.md: Monte Carlo benches (`basereact bench --seeds N`)
-# over model error and payload, then their tables and figures (scripts/robustness-report.py).
+# over model error and payload, then their tables and figures (basereact.reports robustness).
 #
 #   bash scripts/robustness-sweeps.sh [OUT] [SEEDS]     (default OUT runs/robustness, SEEDS 10)
 #
@@ -53,4 +53,5 @@ done
 total_s=$(($(date +%s) - start))
 echo "robustness: gain sweep ${gain_s} s, compensator sweep $((total_s - gain_s)) s;" \
   "disk $(du -sh "$out" | cut -f1)"
-python3 scripts/robustness-report.py "$out" | tee "$out/report.md"
+PYTHONPATH=python BASEREACT_CLI="$bin" python3 -m basereact.reports robustness \
+  "$out" | tee "$out/report.md"

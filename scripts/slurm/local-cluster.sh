@@ -316,8 +316,8 @@ compare_tables() {
   local a=$S/local/results.csv b=$S/out/merged/results.csv
   say "merged vs local results.csv ($(($(wc -l <"$a") - 1)) and $(($(wc -l <"$b") - 1)) rows)"
   # --rtol 0: every value equal as text or as a number; both ways, so no row is extra on a side
-  if ! python3 "$repo/scripts/compare-results.py" "$a" "$b" --rtol 0 ||
-    ! python3 "$repo/scripts/compare-results.py" "$b" "$a" --rtol 0; then
+  local compare=(env PYTHONPATH="$repo/python" python3 -m basereact.reports compare-results)
+  if ! "${compare[@]}" "$a" "$b" --rtol 0 || ! "${compare[@]}" "$b" "$a" --rtol 0; then
     fail "the merged results differ from the local bench's"
   fi
   [[ $(wc -l <"$a") == $(wc -l <"$b") ]] || fail "row counts differ"
