@@ -13,6 +13,7 @@ packages=(
   libosmesa6-dev liblodepng-dev zlib1g-dev       # offscreen rendering, PNG (src/render)
   gnuplot-nox fonts-dejavu-core                  # plots (pngcairo, svg); one fixed font
   python3                                        # tests: the generated models are up to date
+  python3-pytest                                 # tests: the reports (python/tests, ctest PythonReports)
   clang-format-14 clang-tidy-14                  # style checks (scripts/check-format.sh, check-tidy.sh)
   doxygen                                        # the public headers' docs (scripts/check-docs.sh)
   chromium nodejs                                # tests: report.html in a headless browser (ReportBrowser)

@@ -46,3 +46,12 @@ set_tests_properties(DocsTablesFresh PROPERTIES LABELS reproduce TIMEOUT 600)
 add_test(NAME ReportBrowser
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:basereact> ${CMAKE_SOURCE_DIR})
 set_tests_properties(ReportBrowser PROPERTIES LABELS browser TIMEOUT 300)
+
+# The report generators (python/basereact/reports, docs/reports.md) on the fixture benches of
+# python/tests/fixtures (pytest; Debian's python3-pytest). pytest exits non-zero (5) when it
+# collects no test, and --strict-markers refuses an unknown mark: neither passes silently.
+add_test(NAME PythonReports
+  COMMAND python3 -m pytest -q -p no:cacheprovider --strict-markers ${CMAKE_SOURCE_DIR}/python/tests)
+set_tests_properties(PythonReports PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;BASEREACT_CLI=$<TARGET_FILE:basereact>"
+  LABELS reports TIMEOUT 120)
