@@ -5,8 +5,10 @@ from pathlib import Path
 
 import pytest
 
+import basereact
+
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
-PYTHON = Path(__file__).resolve().parents[1]
+PYTHON = Path(basereact.__file__).resolve().parents[1]  # the package under test's directory
 
 # What `basereact list --json` answers about the fixtures' planners, in an order that is not the
 # benches' (so a test sees the sort); tests pass it instead of asking the binary.
