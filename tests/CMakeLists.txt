@@ -1,5 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The Debian Python, whose packages scripts/install-deps.sh installs (python3-pytest, ...), rather
+# than another python3 that comes first on PATH (a pyenv shim has none of them).
+find_program(BASEREACT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT BASEREACT_PYTHON)
+  find_program(BASEREACT_PYTHON python3 REQUIRED)
+endif()
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 # report.cc: the page's generator, from the app layer (report_test.cc)
@@ -51,7 +57,7 @@ set_tests_properties(ReportBrowser PROPERTIES LABELS browser TIMEOUT 300)
 # python/tests/fixtures (pytest; Debian's python3-pytest). pytest exits non-zero (5) when it
 # collects no test, and --strict-markers refuses an unknown mark: neither passes silently.
 add_test(NAME PythonReports
-  COMMAND python3 -m pytest -q -p no:cacheprovider --strict-markers ${CMAKE_SOURCE_DIR}/python/tests)
+  COMMAND ${BASEREACT_PYTHON} -m pytest -q -p no:cacheprovider --strict-markers ${CMAKE_SOURCE_DIR}/python/tests)
 set_tests_properties(PythonReports PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;BASEREACT_CLI=$<TARGET_FILE:basereact>"
   LABELS reports TIMEOUT 120)
