@@ -17,7 +17,7 @@ set(BASEREACT_PUBLIC_HEADERS
   app/main.h
   core/arm.h core/build_info.h core/cancellation.h core/compensator.h core/dynamics.h
   core/joint_plan.h core/kinematics.h core/model.h core/planner.h core/reaction.h
-  core/reaction_model.h core/redundancy.h core/rollout.h core/settings.h core/strategies.h
+  core/reaction_model.h core/redundancy.h core/rollout.h core/registry.h core/settings.h
   core/trajectory.h sys/errors.h
   planners/planners.h planners/compensated.h planners/pseudoinverse/pseudoinverse.h)
 foreach(header ${BASEREACT_PUBLIC_HEADERS})

@@ -23,6 +23,7 @@
 #include "core/model.h"
 #include "io/params.h"
 #include "io/scenario.h"
+#include "planners/planners.h"
 #include "render/frames.h"
 #include "sys/errors.h"
 
@@ -95,6 +96,7 @@ void Mjcf(const std::string& xml) {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   InstallMujocoHandlers();
+  RegisterBuiltinPlanners();
   return 0;
 }
 

@@ -5,7 +5,6 @@
 #ifndef BASEREACT_PLANNERS_COMPENSATED_H_
 #define BASEREACT_PLANNERS_COMPENSATED_H_
 
-#include <memory>
 #include <string>
 
 #include "core/cancellation.h"
@@ -23,13 +22,6 @@ struct CompensatedSettings {
   /// arm_planner, on_saturation and feedback_gain.
   /// \return the declaration, a static object valid for the process
   static const SettingsDeclaration<CompensatedSettings>& Declaration();
-};
-
-/// A compensated strategy built from its settings.
-struct CompensatedStrategy {
-  std::unique_ptr<Compensator> compensator;  ///< drives what else is on the base
-  CompensatedSettings common;                ///< its shared settings
-  std::string variant;                       ///< model variant: models/ARM_BASE_VARIANT.xml
 };
 
 }  // namespace basereact

@@ -9,10 +9,12 @@ endif()
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 # report.cc: the page's generator, from the app layer (report_test.cc)
-# child_process.cc: the one place tests create, signal and wait for processes. The app layer
-# (report_test.cc: the page's generator) comes linked from basereact_cli, not compiled again.
-add_executable(basereact_tests ${TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/child_process.cc)
-target_link_libraries(basereact_tests PRIVATE basereact_cli GTest::gtest GTest::gtest_main GTest::gmock
+# child_process.cc: the one place tests create, signal and wait for processes; test_main.cc: the
+# built-in strategies registered, then GoogleTest. The app layer (report_test.cc: the page's
+# generator) comes linked from basereact_cli, not compiled again.
+add_executable(basereact_tests ${TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/child_process.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cc)
+target_link_libraries(basereact_tests PRIVATE basereact_cli GTest::gtest GTest::gmock
   util)  # util: openpty, login_tty (child_process.cc)
 target_compile_definitions(basereact_tests PRIVATE
   BASEREACT_CLI="$<TARGET_FILE:basereact>" BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")

@@ -341,22 +341,6 @@ TEST_F(ActuationTest, ExplicitSettingsOverrideDefaultClasses) {
   }
 }
 
-// A binary STL tetrahedron (0.1 m edges along the axes, faces outward).
-std::string TetrahedronStl() {
-  const float v[4][3] = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}, {0, 0, 0.1f}};
-  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  std::string stl(80, ' ');
-  const uint32_t count = 4;
-  stl.append(reinterpret_cast<const char*>(&count), 4);
-  for (const auto& f : faces) {
-    const float normal[3] = {0, 0, 0};
-    stl.append(reinterpret_cast<const char*>(normal), 12);
-    for (int k : f) stl.append(reinterpret_cast<const char*>(v[k]), 12);
-    stl.append(2, '\0');
-  }
-  return stl;
-}
-
 TEST_F(ActuationTest, IncludesAndFilesResolveFromTheModelsDirectory) {
   // planar3_mounted split in two files, with a mesh in a meshdir and a texture file without a
   // texturedir; the truth text compiles from a string, away from that directory
@@ -379,7 +363,7 @@ TEST_F(ActuationTest, IncludesAndFilesResolveFromTheModelsDirectory) {
   WriteText(dir / "parts" / "actuators.xml",
             "<mujoco>\n  " + actuators + "\n  <include file=\"parts/empty.xml\"/>\n</mujoco>\n");
   WriteText(dir / "parts" / "empty.xml", "<mujoco>\n  <size njmax=\"100\"/>\n</mujoco>\n");
-  WriteText(dir / "meshes" / "tet.stl", TetrahedronStl());
+  WriteText(dir / "meshes" / "tet.stl", TetrahedronStl(0.1f));
   fs::create_directories(dir / "textures");
   Image pic;
   pic.width = pic.height = 4;

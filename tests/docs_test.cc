@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "planners/planners.h"
+
 namespace basereact {
 namespace {
 
@@ -339,6 +341,27 @@ double NumAfter(const std::string& cell, const std::string& mark) {
   return at == std::string::npos ? std::nan("") : Num(cell.substr(at + mark.size()));
 }
 
+// The registry's arm planners (planners/planners.h), in its order, but those in `except`: the
+// rows a claim about "every arm planner" reads.
+std::vector<std::string> ArmPlanners(const std::set<std::string>& except = {}) {
+  std::vector<std::string> names;
+  for (const PlannerEntry& e : PlannerList()) {
+    if (!e.compensated() && !except.count(e.name)) names.push_back(e.name);
+  }
+  return names;
+}
+
+// The numbers of column `column` in the rows of `table` whose column `key` reads `value`.
+std::vector<double> ColumnWhere(const Table& table, const std::string& key,
+                                const std::string& value, const std::string& column) {
+  std::vector<double> numbers;
+  for (size_t r = 1; r < table.size(); ++r) {
+    if (table[r][Column(table, key)] == value)
+      numbers.push_back(Num(table[r][Column(table, column)]));
+  }
+  return numbers;
+}
+
 // Whether `written` is `value` rounded to its last written digit ("2.3" for 2.293, "10" for 9.52).
 bool Rounds(const std::string& written, double value) {
   const size_t e = written.find_first_of("eE");
@@ -503,28 +526,16 @@ std::vector<Claim> ReadmeClaims() {
        Check::kRange,
        {},
        [=] {
-         const Table t = TableAfter(compensated, {"## Effort and price"});
-         std::vector<double> impulse;
-         for (size_t r = 1; r < t.size(); ++r) {
-           if (t[r][Column(t, "strategy")] == "thrusters") {
-             impulse.push_back(Num(t[r][Column(t, "effort")]));
-           }
-         }
-         return impulse;
+         return ColumnWhere(TableAfter(compensated, {"## Effort and price"}), "strategy",
+                            "thrusters", "effort");
        }},
       {"a 9–12 kg counter-arm",
        compensated,
        Check::kRange,
        {},
        [=] {
-         const Table t = TableAfter(compensated, {"## Effort and price"});
-         std::vector<double> kg;
-         for (size_t r = 1; r < t.size(); ++r) {
-           if (t[r][Column(t, "strategy")] == "balancing-arm") {
-             kg.push_back(Num(t[r][Column(t, "added mass (kg)")]));
-           }
-         }
-         return kg;
+         return ColumnWhere(TableAfter(compensated, {"## Effort and price"}), "strategy",
+                            "balancing-arm", "added mass (kg)");
        }},
       {"removes 97–99.8% of the arm's reaction",
        realism,
@@ -547,10 +558,9 @@ std::vector<Claim> ReadmeClaims() {
        [=] {  // flight / ideal, floating
          const Table t = TableAfter(realism, {"#### floating"});
          std::vector<double> factors;
-         for (const char* s :
-              {"unoptimized", "pseudoinverse", "local", "rns", "horizon", "global"}) {
+         for (const std::string& s : ArmPlanners()) {
            for (const std::string& c : kExampleColumns) {
-             if (s == std::string("local") && (c == "example3" || c == "example5")) continue;
+             if (s == "local" && (c == "example3" || c == "example5")) continue;
              factors.push_back(NumAfter(Cell(t, {s}, c), "×"));
            }
          }
@@ -563,7 +573,7 @@ std::vector<Claim> ReadmeClaims() {
        [=] {
          const Table t = TableAfter(realism, {"**Which imperfection does it.**"});
          std::vector<double> factors;
-         for (const char* s : {"unoptimized", "pseudoinverse", "rns", "horizon", "global"}) {
+         for (const std::string& s : ArmPlanners({"local"})) {
            factors.push_back(Num(Cell(t, {s, "floating"}, "all")));
          }
          return factors;
@@ -575,7 +585,7 @@ std::vector<Claim> ReadmeClaims() {
        [=] {
          const Table t = TableAfter(realism, {"**Which imperfection does it.**"});
          std::vector<double> factors;
-         for (const char* s : {"unoptimized", "pseudoinverse", "rns", "horizon", "global"}) {
+         for (const std::string& s : ArmPlanners({"local"})) {
            factors.push_back(Num(Cell(t, {s, "floating"}, "no_nav")));
          }
          return factors;
@@ -777,7 +787,7 @@ std::vector<Claim> ReadmeClaims() {
        [=] {  // the 500 kg transfer's fastest compliant duration, arm planners that finish
          const Table t = TableAfter(ssrms, {"On the station base (no rack;"});
          std::vector<double> seconds;
-         for (const char* s : {"unoptimized", "pseudoinverse", "rns", "horizon", "global"}) {
+         for (const std::string& s : ArmPlanners({"local"})) {
            seconds.push_back(Num(Cell(t, {s}, "fastest (speed-up)")));
          }
          return seconds;
@@ -795,7 +805,7 @@ std::vector<Claim> ReadmeClaims() {
          std::vector<double> counts = {0, static_cast<double>(t[0].size() - 1)};
          for (size_t c = 1; c < t[0].size(); ++c) {
            double lowest = INFINITY;
-           for (const char* s : {"unoptimized", "pseudoinverse", "rns", "local", "horizon"}) {
+           for (const std::string& s : ArmPlanners({"global"})) {
              const std::string cell = Cell(t, {s}, t[0][c]);
              if (cell.find("fails") == std::string::npos) lowest = std::min(lowest, Num(cell));
            }

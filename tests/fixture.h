@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -32,6 +33,23 @@ class MujocoTest : public ::testing::Test {
 inline std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A binary STL tetrahedron with edges of `edge` m along the axes from the origin, faces outward:
+// an 80-byte header, 4 triangles of normal + 3 vertices (float32) and a 2-byte attribute each.
+inline std::string TetrahedronStl(float edge) {
+  const float v[4][3] = {{0, 0, 0}, {edge, 0, 0}, {0, edge, 0}, {0, 0, edge}};
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::string stl(80, ' ');
+  const uint32_t count = 4;
+  stl.append(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& f : faces) {
+    const float normal[3] = {0, 0, 0};
+    stl.append(reinterpret_cast<const char*>(normal), 12);
+    for (int k : f) stl.append(reinterpret_cast<const char*>(v[k]), 12);
+    stl.append(2, '\0');
+  }
+  return stl;
 }
 
 // Path of a file shipped in the source tree (models/, scenarios/).

@@ -323,7 +323,7 @@ TEST_F(PredictionTest, PredictedVelocitiesMatchTheSimulation) {
     auto run = PrepareRun(LoadScenario("example2", {"planner=rns", "base=" + base}));
     KinematicRollout rollout(run->setup.planner);
     const double T = run->path->duration();
-    auto planner = FindPlanner("rns").make(FindPlanner("rns").settings().Defaults());
+    auto planner = FindPlanner("rns").bind(FindPlanner("rns").settings().Defaults())->MakePlanner();
     planner->Reset(run->setup.planner);
     Eigen::MatrixXd predicted = PredictArmVelocities(*planner, run->setup.planner, &rollout, T);
 

@@ -70,7 +70,7 @@ TEST(PlannerRegistryTest, RejectsKnownNamesAndIncompleteEntries) {
                    "pseudoinverse", "a second one")),
                InputError);
   PlannerEntry no_make = ArmPlannerEntry<CountingPlanner, PseudoinverseSettings>("x", "test");
-  no_make.make = nullptr;
+  no_make.bind = nullptr;
   EXPECT_THROW(RegisterPlanner(no_make), InputError);
   PlannerEntry unnamed = ArmPlannerEntry<CountingPlanner, PseudoinverseSettings>("", "test");
   EXPECT_THROW(RegisterPlanner(unnamed), InputError);

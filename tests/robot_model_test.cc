@@ -187,29 +187,12 @@ TEST_F(RobotModelTest, MountSiteAtJointOne) {
   }
 }
 
-// A binary STL tetrahedron (m): 80-byte header, 4 triangles of normal + 3 vertices (float32) and a
-// 2-byte attribute each.
-std::string Tetrahedron() {
-  const float v[4][3] = {{0, 0, 0}, {0.05f, 0, 0}, {0, 0.05f, 0}, {0, 0, 0.05f}};
-  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  std::string stl(80, ' ');
-  const uint32_t n = 4;
-  stl.append(reinterpret_cast<const char*>(&n), 4);
-  for (const auto& f : faces) {
-    const float normal[3] = {0, 0, 0};
-    stl.append(reinterpret_cast<const char*>(normal), 12);
-    for (int k : f) stl.append(reinterpret_cast<const char*>(v[k]), 12);
-    stl.append(2, '\0');
-  }
-  return stl;
-}
-
 // Meshes under <compiler meshdir> declared in an included file: the composed model, written
 // elsewhere, finds them (paths made absolute, the include inlined) and so does DIR/model.xml.
 TEST_F(RobotModelTest, MeshesAndIncludesResolve) {
   const fs::path dir = FreshDir("basereact_robot_", "meshes");
   fs::create_directories(dir / "assets");
-  Write(dir / "assets" / "cap.stl", Tetrahedron());
+  Write(dir / "assets" / "cap.stl", TetrahedronStl(0.05f));
   Write(dir / "tp7_assets.xml",
         "<mujoco><asset><mesh name=\"cap\" file=\"cap.stl\"/></asset></mujoco>");
   const fs::path scenario = ThirdPartyScenario(dir);

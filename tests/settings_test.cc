@@ -181,13 +181,15 @@ TEST(SettingsTest, EveryStrategyDeclaresItsSettings) {
 TEST(SettingsTest, StrategiesParseToTypedSettings) {
   Scenario s = LoadScenario("example1", {"planner=local", "planners.local.cost=\"integral\"",
                                          "planners.local.continuity=\"acceleration\""});
-  const auto& local = std::any_cast<const LocalSettings&>(s.strategy_settings);
+  ASSERT_NE(SettingsOf<LocalSettings>(*s.strategy_settings), nullptr);
+  const auto& local = *SettingsOf<LocalSettings>(*s.strategy_settings);
   EXPECT_EQ(local.cost, LocalCost::kIntegral);
   EXPECT_EQ(local.continuity, LocalContinuity::kAcceleration);
 
   Scenario g = LoadScenario("example1", {"planner=global", "planners.global.mode=\"free_path\"",
                                          "planners.global.warm_settings.damping=2"});
-  const auto& global = std::any_cast<const GlobalSettings&>(g.strategy_settings);
+  ASSERT_NE(SettingsOf<GlobalSettings>(*g.strategy_settings), nullptr);
+  const auto& global = *SettingsOf<GlobalSettings>(*g.strategy_settings);
   EXPECT_EQ(global.mode, GlobalMode::kFreePath);
   EXPECT_EQ(std::any_cast<const RnsSettings&>(global.warm_settings).damping, 2);
 
@@ -196,12 +198,15 @@ TEST(SettingsTest, StrategiesParseToTypedSettings) {
       {"planner=base-actuators", "base=floating", "planners.base-actuators.devices=\"thrusters\"",
        "planners.base-actuators.arm_planner=\"rns\"", "planners.base-actuators.feedback_gain=0.25",
        "planners.rns.gain=5"});
-  const auto& ba = std::any_cast<const BaseActuatorsSettings&>(c.strategy_settings);
+  ASSERT_NE(SettingsOf<BaseActuatorsSettings>(*c.strategy_settings), nullptr);
+  const auto& ba = *SettingsOf<BaseActuatorsSettings>(*c.strategy_settings);
   EXPECT_EQ(ba.devices, BaseDevices::kThrusters);
   EXPECT_EQ(ba.common.cancel.feedback_gain, 0.25);
   EXPECT_EQ(c.arm_planner, "rns");
   EXPECT_EQ(c.variant, "thrusters");
-  EXPECT_EQ(std::any_cast<const RnsSettings&>(c.arm_planner_settings).gain, 5);
+  ASSERT_NE(SettingsOf<RnsSettings>(*c.arm_planner_settings), nullptr);
+  EXPECT_EQ(SettingsOf<RnsSettings>(*c.arm_planner_settings)->gain, 5);
+  EXPECT_EQ(SettingsOf<LocalSettings>(*c.arm_planner_settings), nullptr);  // typed: no other
 }
 
 TEST(SettingsTest, CompensatedRulesComeFromTheDeclaration) {

@@ -105,7 +105,7 @@ const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
 std::unique_ptr<Planner> MakeGlobalPlanner(const GlobalSettings& settings) {
   std::unique_ptr<Planner> warm;
   if (settings.warm_start != "none") {
-    warm = FindPlanner(settings.warm_start).make(settings.warm_settings);
+    warm = FindPlanner(settings.warm_start).bind(settings.warm_settings)->MakePlanner();
     // the warm start on rns's SVD path: its rounding-level changes would move the search's
     // iterates, in mode "free_path" to another local optimum (docs/planning-cost.md, "global's
     // warm start on the QR")

@@ -398,6 +398,7 @@ int ExitStatusOf(const std::exception_ptr& error) {
 }  // namespace
 
 int basereact::Main(int argc, char** argv) {
+  RegisterBuiltinPlanners();  // first: a planner registered before Main follows them
   CLI::App app{"basereact: base reactions of space robots, measured in MuJoCo"};
   app.require_subcommand(1);
   RunArgs args;

@@ -1,17 +1,19 @@
 #include "assembly/strategy.h"
 
-#include <any>
+#include <memory>
 #include <string>
 #include <utility>
 
-#include "planners/planners.h"
+#include "core/registry.h"
 
 namespace basereact {
 namespace {
 
 // The settings of strategy `name`: parsed at load, or parsed now for a hand-built scenario.
-std::any SettingsOf(const Scenario& s, const std::string& name, const std::any& parsed) {
-  return parsed.has_value() ? parsed : ParseStrategySettings(s, name);
+std::shared_ptr<const StrategyConfig> SettingsOf(
+    const Scenario& s, const std::string& name,
+    const std::shared_ptr<const StrategyConfig>& parsed) {
+  return parsed ? parsed : ParseStrategySettings(s, name);
 }
 
 }  // namespace
@@ -19,13 +21,11 @@ std::any SettingsOf(const Scenario& s, const std::string& name, const std::any& 
 Strategy BuildStrategy(const Scenario& s) {
   Strategy strategy;
   if (s.compensated) {
-    CompensatedStrategy c =
-        FindPlanner(s.planner).make_compensated(SettingsOf(s, s.planner, s.strategy_settings));
-    strategy.compensator = std::move(c.compensator);
-    strategy.stop_on_saturation = c.common.stop_on_saturation;
+    const std::shared_ptr<const StrategyConfig> c = SettingsOf(s, s.planner, s.strategy_settings);
+    strategy.compensator = c->MakeCompensator();
+    strategy.stop_on_saturation = c->StopOnSaturation();
   }
-  strategy.planner =
-      FindPlanner(s.arm_planner).make(SettingsOf(s, s.arm_planner, s.arm_planner_settings));
+  strategy.planner = SettingsOf(s, s.arm_planner, s.arm_planner_settings)->MakePlanner();
   return strategy;
 }
 

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "core/build_info.h"
+#include "core/registry.h"
 #include "core/rotation.h"
-#include "core/strategies.h"
 #include "io/params.h"
 #include "sys/errors.h"
 #include "sys/files.h"
@@ -165,21 +165,24 @@ const toml::table* StrategyTable(const Scenario& s, const std::string& name) {
 
 }  // namespace
 
-std::any ParseStrategySettings(const Scenario& s, const std::string& name) {
-  return ParseSettings(*FindStrategySettings(name).schema, StrategyTable(s, name),
-                       s.file.string() + ": [planners." + name + "]");
+std::shared_ptr<const StrategyConfig> ParseStrategySettings(const Scenario& s,
+                                                            const std::string& name) {
+  const PlannerEntry& entry = FindPlanner(name);
+  return entry.bind(ParseSettings(entry.settings(), StrategyTable(s, name),
+                                  s.file.string() + ": [planners." + name + "]"));
 }
 
 namespace {
 
 // Each [planners.<name>] table must name a strategy and parse against its declaration; the
 // parsed settings by strategy name.
-std::map<std::string, std::any> ParsePlannerTables(const toml::table* planners, const Scenario& s) {
-  std::map<std::string, std::any> parsed;
+std::map<std::string, std::shared_ptr<const StrategyConfig>> ParsePlannerTables(
+    const toml::table* planners, const Scenario& s) {
+  std::map<std::string, std::shared_ptr<const StrategyConfig>> parsed;
   if (!planners) return parsed;
   for (const auto& [name, node] : *planners) {
     std::string n(name.str());
-    FindStrategySettings(n);
+    FindPlanner(n);  // the error listing the known names
     if (!node.is_table()) {
       throw InputError(s.file.string() + ": [planners." + n + "] must be a table");
     }
@@ -189,8 +192,9 @@ std::map<std::string, std::any> ParsePlannerTables(const toml::table* planners, 
 }
 
 // Strategy `name`'s settings: parsed from its table, or its defaults when it has none.
-std::any SettingsFor(const std::map<std::string, std::any>& parsed, const Scenario& s,
-                     const std::string& name) {
+std::shared_ptr<const StrategyConfig> SettingsFor(
+    const std::map<std::string, std::shared_ptr<const StrategyConfig>>& parsed, const Scenario& s,
+    const std::string& name) {
   auto it = parsed.find(name);
   return it != parsed.end() ? it->second : ParseStrategySettings(s, name);
 }
@@ -229,14 +233,14 @@ void ParseTopLevel(Params& top, Scenario* s, std::string* model, std::string* pl
 // The strategy, every [planners.*] table parsed, and for a compensated strategy its arm planner
 // and model variant.
 void ParseStrategy(Params& top, Scenario* s) {
-  const StrategySettings& strategy = FindStrategySettings(s->planner);
-  s->compensated = strategy.compensated;
-  const std::map<std::string, std::any> parsed = ParsePlannerTables(top.TomlTable("planners"), *s);
+  s->compensated = FindPlanner(s->planner).compensated();
+  const std::map<std::string, std::shared_ptr<const StrategyConfig>> parsed =
+      ParsePlannerTables(top.TomlTable("planners"), *s);
   s->strategy_settings = SettingsFor(parsed, *s, s->planner);
   s->arm_planner = s->planner;
   if (s->compensated) {
-    s->arm_planner = strategy.arm_planner(s->strategy_settings);
-    s->variant = strategy.variant(s->strategy_settings);
+    s->arm_planner = s->strategy_settings->ArmPlanner();
+    s->variant = s->strategy_settings->Variant();
     if (s->variant == "thrusters" && s->base != "floating") {
       throw InputError(s->file.string() +
                        ": thrusters are modelled on floating bases only (MuJoCo applies no "

@@ -6,7 +6,6 @@
 #define BASEREACT_IO_SCENARIO_H_
 
 #include <Eigen/Core>
-#include <any>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -21,6 +20,7 @@
 #include "core/model.h"
 #include "core/planner.h"
 #include "core/realism.h"
+#include "core/registry.h"
 #include "core/robot_model.h"
 #include "core/runner.h"
 #include "core/station.h"
@@ -57,9 +57,10 @@ struct Scenario {
   std::string arm_planner;  // == planner for arm planners
   std::string variant;
   std::filesystem::path plan_model;
-  // [planners.<planner>] and [planners.<arm_planner>] parsed against their declarations
-  // (planners.h; the settings struct of each, defaults where a table is absent)
-  std::any strategy_settings, arm_planner_settings;
+  // [planners.<planner>] and [planners.<arm_planner>] parsed against their declarations, each
+  // bound to its strategy (core/registry.h; defaults where a table is absent; null in a
+  // scenario assembled by hand, where the run parses them)
+  std::shared_ptr<const StrategyConfig> strategy_settings, arm_planner_settings;
 
   // [initial]
   std::vector<double> q_deg;        // initial joint angles (deg), or
@@ -118,9 +119,10 @@ Scenario LoadScenario(const std::string& name_or_path,
                       const std::vector<std::string>& overrides = {});
 
 // The settings of strategy `name` parsed against its declaration from the scenario's
-// [planners.<name>] (the defaults when there is no such table); the settings struct in a
-// std::any. Throws InputError naming the key and its range.
-std::any ParseStrategySettings(const Scenario& scenario, const std::string& name);
+// [planners.<name>] (the defaults when there is no such table), bound to the strategy
+// (core/registry.h). Throws InputError naming the key and its range, or the known names.
+std::shared_ptr<const StrategyConfig> ParseStrategySettings(const Scenario& scenario,
+                                                            const std::string& name);
 
 }  // namespace basereact
 
