@@ -14,7 +14,6 @@
 #include "planners/pseudoinverse/pseudoinverse.h"
 #include "planners/rns/rns.h"
 #include "planners/unoptimized/unoptimized.h"
-#include "sys/errors.h"
 
 namespace basereact {
 namespace {
