@@ -434,6 +434,15 @@ std::vector<Claim> ReadmeClaims() {
     const size_t at = cell.rfind('(');
     return at == std::string::npos ? std::nan("") : Num(cell.substr(at));
   };
+  // "Which imperfection does it": column `column` of the floating rows, arm planners but local
+  const auto imperfection_factors = [=](const std::string& column) {
+    const Table t = TableAfter(realism, {"**Which imperfection does it.**"});
+    std::vector<double> factors;
+    for (const std::string& s : ArmPlanners({"local"})) {
+      factors.push_back(Num(Cell(t, {s, "floating"}, column)));
+    }
+    return factors;
+  };
   const auto mc_table = [=](const std::string& base) {
     return TableAfter(monte_carlo, {"### " + base + ": ∫G dt"});
   };
@@ -570,26 +579,12 @@ std::vector<Claim> ReadmeClaims() {
        realism,
        Check::kRange,
        {},
-       [=] {
-         const Table t = TableAfter(realism, {"**Which imperfection does it.**"});
-         std::vector<double> factors;
-         for (const std::string& s : ArmPlanners({"local"})) {
-           factors.push_back(Num(Cell(t, {s, "floating"}, "all")));
-         }
-         return factors;
-       }},
+       [=] { return imperfection_factors("all"); }},
       {"×1.1–2.7 without navigation noise",
        realism,
        Check::kRange,
        {},
-       [=] {
-         const Table t = TableAfter(realism, {"**Which imperfection does it.**"});
-         std::vector<double> factors;
-         for (const std::string& s : ArmPlanners({"local"})) {
-           factors.push_back(Num(Cell(t, {s, "floating"}, "no_nav")));
-         }
-         return factors;
-       }},
+       [=] { return imperfection_factors("no_nav"); }},
       // The floating base.
       {"a 100 kg floating base", results, Check::kText, {"A 100 kg floating base drifts"}},
       {"is within 10% of these",

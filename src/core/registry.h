@@ -94,6 +94,29 @@ struct PlannerEntry {
   const SettingsSchema& settings() const { return declaration(); }
 };
 
+/// The entry of a strategy whose settings S, once parsed, bind to a `Config(S, extra)` (the
+/// entry templates below).
+/// \param[in] name  as scenarios and `--planners` name it
+/// \param[in] summary  one line, for `basereact list`
+/// \param[in] kind  what Config makes
+/// \param[in] extra  Config's second constructor argument (a factory or a variant function)
+/// \tparam S  the settings struct (with `static const SettingsDeclaration<S>& Declaration()`)
+/// \tparam Config  a `TypedConfig<S>` constructible from `(S, Extra)`
+/// \tparam Extra  the type of `extra`
+/// \return the entry: name, summary, declaration, bind and kind set
+template <class S, class Config, class Extra>
+PlannerEntry EntryOf(std::string name, std::string summary, StrategyKind kind, Extra extra) {
+  PlannerEntry e;
+  e.name = std::move(name);
+  e.summary = std::move(summary);
+  e.declaration = []() -> const SettingsSchema& { return S::Declaration(); };
+  e.bind = [extra](const std::any& parsed) -> std::shared_ptr<const StrategyConfig> {
+    return std::make_shared<Config>(std::any_cast<const S&>(parsed), extra);
+  };
+  e.kind = kind;
+  return e;
+}
+
 /// The entry of an arm planner built by `make` from its settings S.
 /// \param[in] name  as scenarios and `--planners` name it
 /// \param[in] summary  one line, for `basereact list`
@@ -112,14 +135,7 @@ PlannerEntry ArmPlannerEntry(std::string name, std::string summary,
    private:
     std::unique_ptr<Planner> (*make_)(const S&);
   };
-  PlannerEntry e;
-  e.name = std::move(name);
-  e.summary = std::move(summary);
-  e.declaration = []() -> const SettingsSchema& { return S::Declaration(); };
-  e.bind = [make](const std::any& parsed) -> std::shared_ptr<const StrategyConfig> {
-    return std::make_shared<Config>(std::any_cast<const S&>(parsed), make);
-  };
-  return e;
+  return EntryOf<S, Config>(std::move(name), std::move(summary), StrategyKind::kArmPlanner, make);
 }
 
 /// The entry of an arm planner P whose constructor takes its settings S.
@@ -161,15 +177,8 @@ PlannerEntry CompensatedEntry(std::string name, std::string summary,
    private:
     std::string (*variant_)(const S&);
   };
-  PlannerEntry e;
-  e.name = std::move(name);
-  e.summary = std::move(summary);
-  e.declaration = []() -> const SettingsSchema& { return S::Declaration(); };
-  e.bind = [variant](const std::any& parsed) -> std::shared_ptr<const StrategyConfig> {
-    return std::make_shared<Config>(std::any_cast<const S&>(parsed), variant);
-  };
-  e.kind = StrategyKind::kCompensated;
-  return e;
+  return EntryOf<S, Config>(std::move(name), std::move(summary), StrategyKind::kCompensated,
+                            variant);
 }
 
 /// Every registered strategy, in registration order (the built-in ones first: Main registers

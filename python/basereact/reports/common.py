@@ -6,6 +6,7 @@ import os
 import shutil
 import statistics
 import subprocess
+import sys
 from pathlib import Path
 
 # The planner every gain and speed-up is measured against (the binary's gain_* columns too).
@@ -140,3 +141,14 @@ def table_row(cells):
 def text(lines):
     """`lines` joined as print() would have printed them one by one."""
     return "".join(line + "\n" for line in lines)
+
+
+def print_report(report, argv, count, usage):
+    """Prints report(*argv) when argv holds exactly `count` arguments; else `usage` on stderr.
+
+    Returns the exit status: 0, or 2 on a wrong argument count."""
+    if len(argv) != count:
+        print(usage, file=sys.stderr)
+        return 2
+    sys.stdout.write(report(*argv))
+    return 0

@@ -8,7 +8,6 @@ distributions.csv. Per base, a table (planners x examples) of the ideal ∫G and
 the flight median, p90 and rank; then the gains over unoptimized and the rank changes.
 """
 
-import sys
 
 from . import common
 
@@ -93,8 +92,4 @@ def report(ideal_dir, mc_dir, order=None):
 
 def main(argv):
     """Prints report(IDEAL_BENCH, MC_BENCH); 2 on a wrong argument count."""
-    if len(argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    sys.stdout.write(report(argv[0], argv[1]))
-    return 0
+    return common.print_report(report, argv, 2, __doc__)

@@ -8,7 +8,6 @@ with --set 'realism.preset="flight"' --sweep 'seed=[...]'. Reads each run's summ
 """
 
 import statistics
-import sys
 from collections import defaultdict
 
 from . import common
@@ -101,8 +100,4 @@ def report(ideal_dir, flight_dir, order=None):
 
 def main(argv):
     """Prints report(IDEAL_BENCH, FLIGHT_BENCH); 2 on a wrong argument count."""
-    if len(argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    sys.stdout.write(report(argv[0], argv[1]))
-    return 0
+    return common.print_report(report, argv, 2, __doc__)

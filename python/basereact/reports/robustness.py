@@ -11,7 +11,6 @@ and OUT/compensators.{dat,gp,png,svg} (gnuplot).
 import csv
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 from . import common
@@ -196,8 +195,4 @@ def report(out, order=None, figures=True):
 
 def main(argv):
     """Prints report(OUT) (its figures written); 2 unless one argument."""
-    if len(argv) != 1:
-        print(__doc__, file=sys.stderr)
-        return 2
-    sys.stdout.write(report(argv[0]))
-    return 0
+    return common.print_report(report, argv, 1, __doc__)
