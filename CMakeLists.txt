@@ -19,7 +19,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
-find_package(tinyxml2 REQUIRED)  # MJCF editing: the truth model's actuators (core/actuation.h)
+find_package(tinyxml2 REQUIRED)  # MJCF editing: the truth model's actuators (realism/actuation.h)
 
 # The commit a binary was built from, recorded in every run summary.
 execute_process(
@@ -40,43 +40,43 @@ if(BASEREACT_SANITIZE)
   add_link_options(-fsanitize=${BASEREACT_SANITIZE})
 endif()
 
-# ---- core library: src/sys, core, io, optim, planners, assembly (each layer above the last) ---
-file(GLOB BASEREACT_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/src/sys/*.cc
-  ${CMAKE_SOURCE_DIR}/src/core/*.cc
-  ${CMAKE_SOURCE_DIR}/src/io/*.cc
-  ${CMAKE_SOURCE_DIR}/src/optim/*.cc
-  ${CMAKE_SOURCE_DIR}/src/assembly/*.cc
-  ${CMAKE_SOURCE_DIR}/planners/*.cc
-  ${CMAKE_SOURCE_DIR}/planners/*/*.cc)
-configure_file(${CMAKE_SOURCE_DIR}/src/core/build_info.cc.in ${CMAKE_BINARY_DIR}/generated/build_info.cc @ONLY)
-add_library(basereact_lib STATIC ${BASEREACT_SOURCES} ${CMAKE_BINARY_DIR}/generated/build_info.cc)
-target_include_directories(basereact_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
-  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>)
-target_link_libraries(basereact_lib PUBLIC
-  mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json
-  NLopt::nlopt tinyxml2::tinyxml2)
-# Tests, benchmarks and the fuzzer find the data through this; the library uses DataDirectory().
-set(BASEREACT_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}")
-
-# ---- rendering and plots: src/render (OSMesa offscreen, lodepng, gnuplot at run time) --------
+# ---- the rooms (cmake/rooms.cmake, docs/layout.md), lowest first -----------------------------
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_library(LODEPNG_LIBRARY lodepng REQUIRED)
 find_path(LODEPNG_INCLUDE_DIR lodepng.h REQUIRED)
-file(GLOB BASEREACT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/render/*.cc)
-add_library(basereact_render STATIC ${BASEREACT_RENDER_SOURCES})
-target_include_directories(basereact_render PUBLIC $<BUILD_INTERFACE:${LODEPNG_INCLUDE_DIR}>)
 find_package(ZLIB REQUIRED)
-target_link_libraries(basereact_render PUBLIC basereact_lib PkgConfig::OSMESA ${LODEPNG_LIBRARY} ZLIB::ZLIB)
+include(${CMAKE_SOURCE_DIR}/cmake/rooms.cmake)
+set(src ${CMAKE_SOURCE_DIR}/src)
 
-# ---- command-line tool: the front end basereact::Main (app/main.h) and its executable ------
-add_library(basereact_cli STATIC ${CMAKE_SOURCE_DIR}/src/app/main.cc ${CMAKE_SOURCE_DIR}/src/app/reproduce.cc
-  ${CMAKE_SOURCE_DIR}/src/app/visuals.cc ${CMAKE_SOURCE_DIR}/src/app/bench.cc
-  ${CMAKE_SOURCE_DIR}/src/app/run_matrix.cc ${CMAKE_SOURCE_DIR}/src/app/report.cc
-  ${CMAKE_SOURCE_DIR}/src/app/progress.cc ${CMAKE_SOURCE_DIR}/src/app/fastest.cc)
-target_link_libraries(basereact_cli PUBLIC basereact_render PRIVATE CLI11::CLI11)
-add_executable(basereact ${CMAKE_SOURCE_DIR}/src/app/cli_main.cc)
+# The commit and the data directory, generated so that a new commit recompiles one file.
+configure_file(${src}/sys/build_info.cc.in ${CMAKE_BINARY_DIR}/generated/build_info.cc @ONLY)
+basereact_room(sys DIR ${src}/sys SOURCES ${CMAKE_BINARY_DIR}/generated/build_info.cc)
+basereact_room(settings DIR ${src}/settings USES sys LIBS tomlplusplus::tomlplusplus fmt::fmt)
+basereact_room(model DIR ${src}/model USES sys LIBS mujoco::mujoco Eigen3::Eigen fmt::fmt)
+basereact_room(realism DIR ${src}/realism USES model settings LIBS tinyxml2::tinyxml2)
+basereact_room(sim DIR ${src}/sim USES realism model)
+basereact_room(station DIR ${src}/station USES sim model LIBS nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
+basereact_room(compose DIR ${src}/compose USES model LIBS tinyxml2::tinyxml2)
+basereact_room(io DIR ${src}/io USES compose station sim realism settings
+  LIBS nlohmann_json::nlohmann_json)
+basereact_room(optim DIR ${src}/optim USES model LIBS NLopt::nlopt)
+basereact_room(planners DIR ${CMAKE_SOURCE_DIR}/planners USES optim realism settings)
+basereact_room(assembly DIR ${src}/assembly USES io station sim realism settings)
+basereact_room(render DIR ${src}/render USES io station sim
+  LIBS PkgConfig::OSMESA ${LODEPNG_LIBRARY} ZLIB::ZLIB)
+target_include_directories(basereact_render PRIVATE ${LODEPNG_INCLUDE_DIR})
+basereact_room(app DIR ${src}/app TARGET basereact_cli EXCLUDE cli_main.cc
+  USES assembly planners render LIBS CLI11::CLI11)
+
+# basereact::basereact: every room but render and app (the library a planner needs).
+add_library(basereact_lib INTERFACE)
+target_link_libraries(basereact_lib INTERFACE basereact_assembly basereact_planners)
+# Tests, benchmarks and the fuzzer find the data through this; the library uses DataDirectory().
+set(BASEREACT_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}")
+
+# ---- the command line: basereact::Main (app/main.h) and its executable ------------------------
+add_executable(basereact ${src}/app/cli_main.cc)
 target_link_libraries(basereact PRIVATE basereact_cli)
 
 # `cmake --install build --prefix P` and find_package(basereact) (cmake/install.cmake).
@@ -87,7 +87,7 @@ include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)
 option(BASEREACT_FUZZ "Build the libFuzzer target fuzz/scenario_fuzzer" OFF)
 if(BASEREACT_FUZZ)
   add_executable(scenario_fuzzer ${CMAKE_SOURCE_DIR}/fuzz/scenario_fuzzer.cc)
-  target_link_libraries(scenario_fuzzer PRIVATE basereact_render)
+  target_link_libraries(scenario_fuzzer PRIVATE basereact_lib basereact_render)
   target_link_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(scenario_fuzzer PRIVATE BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
 endif()

@@ -3,6 +3,6 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc
 foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/bench_main.cc)
-  target_link_libraries(${name} PRIVATE basereact_render benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE basereact_lib basereact_render benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
 endforeach()

@@ -13,9 +13,9 @@
 #include <string>
 
 #include "assembly/prepare_run.h"
-#include "core/runner.h"
 #include "io/scenario.h"
 #include "planners/global/global.h"
+#include "sim/runner.h"
 
 namespace basereact {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "assembly/prepare_run.h"
-#include "core/runner.h"
 #include "io/scenario.h"
 #include "planners/horizon/horizon.h"
+#include "sim/runner.h"
 
 namespace basereact {
 namespace {

@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "assembly/prepare_run.h"
-#include "core/runner.h"
 #include "io/run_log.h"
 #include "io/scenario.h"
 #include "planners/horizon/horizon.h"
+#include "sim/runner.h"
 
 namespace basereact {
 namespace {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "assembly/prepare_run.h"
-#include "core/runner.h"
 #include "io/scenario.h"
+#include "sim/runner.h"
 
 namespace basereact {
 namespace {

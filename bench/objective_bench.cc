@@ -20,11 +20,11 @@
 #include <vector>
 
 #include "assembly/prepare_run.h"
-#include "core/runner.h"
 #include "io/scenario.h"
 #include "planners/global/global.h"
 #include "planners/horizon/horizon.h"
 #include "planners/local/local.h"
+#include "sim/runner.h"
 
 namespace basereact {
 namespace {

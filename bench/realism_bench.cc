@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "assembly/prepare_run.h"
-#include "core/model.h"
-#include "core/runner.h"
 #include "io/scenario.h"
+#include "model/model.h"
+#include "sim/runner.h"
 
 namespace basereact {
 namespace {

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "core/model.h"
-#include "core/runner.h"
+#include "model/model.h"
 #include "render/frames.h"
 #include "render/offscreen.h"
+#include "sim/runner.h"
 
 namespace basereact {
 namespace {

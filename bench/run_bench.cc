@@ -7,10 +7,10 @@
 #include <string>
 
 #include "assembly/prepare_run.h"
-#include "core/controller.h"
-#include "core/runner.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
+#include "sim/controller.h"
+#include "sim/runner.h"
 
 namespace basereact {
 namespace {

@@ -19,12 +19,12 @@
 #include <vector>
 
 #include "assembly/prepare_run.h"
-#include "core/arm.h"
-#include "core/model.h"
-#include "io/params.h"
 #include "io/scenario.h"
+#include "model/arm.h"
+#include "model/model.h"
 #include "planners/planners.h"
 #include "render/frames.h"
+#include "settings/params.h"
 #include "sys/errors.h"
 
 namespace {

@@ -7,9 +7,9 @@
 
 #include <string>
 
-#include "core/cancellation.h"
-#include "core/compensator.h"
-#include "core/settings.h"
+#include "model/compensator.h"
+#include "planners/cancellation.h"
+#include "settings/settings.h"
 
 namespace basereact {
 

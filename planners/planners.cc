@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/realism.h"
+#include "realism/realism.h"
 
 #include "planners/balancing_arm/balancing_arm.h"
 #include "planners/base_actuators/base_actuators.h"
@@ -77,7 +77,8 @@ std::string SettingsDocument() {
   std::string out =
       "# Planner and compensator settings\n\n"
       "Generated from the settings declarations (`basereact list --settings --markdown`); "
-      "tests/settings_test.cc fails when this file is stale. A scenario sets them in the table "
+      "tests/settings/settings_test.cc fails when this file is stale. A scenario sets them in the "
+      "table "
       "`[planners.<name>]` (or `--set planners.<name>.<key>=<value>`); unknown keys and values "
       "out of range are errors that name the key and its range. A range rule that names "
       "another key is checked after that key.\n";

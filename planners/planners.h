@@ -1,8 +1,8 @@
 /// \file
-/// The built-in strategies, registered by name in the registry (core/registry.h): arm planners,
+/// The built-in strategies, registered by name in the registry (settings/registry.h): arm planners,
 /// and compensated strategies (an arm planner plus a compensator on a model variant;
 /// compensated.h). To add one: a folder planners/NAME/ with its settings struct and its
-/// declaration (core/settings.h), its Planner or Compensator subclass, and its registration in
+/// declaration (settings/settings.h), its Planner or Compensator subclass, and its registration in
 /// RegisterBuiltinPlanners (planners.cc); docs/settings.md is generated from the declarations
 /// (`basereact list --settings --markdown`). docs/planners.md, "Adding a planner". A planner
 /// written outside the tree: RegisterPlanner (docs/own-planner.md).
@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "core/planner.h"
-#include "core/registry.h"
-#include "core/settings.h"
+#include "model/planner.h"
 #include "planners/compensated.h"
+#include "settings/registry.h"
+#include "settings/settings.h"
 
 namespace basereact {
 
@@ -36,7 +36,7 @@ void RegisterPlanner(PlannerEntry entry);
 /// \return the whole markdown document (built-in strategies and the [realism] table)
 std::string SettingsDocument();
 
-/// The [realism] settings (core/realism.h) as listed: the default column gives the ideal and the
+/// The [realism] settings (realism/realism.h) as listed: the default column gives the ideal and the
 /// flight preset's values.
 /// \return one row per [realism] key, in declaration order (default_value a note)
 std::vector<SettingInfo> RealismSettingsInfo();

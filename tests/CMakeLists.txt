@@ -7,24 +7,33 @@ if(NOT BASEREACT_PYTHON)
   find_program(BASEREACT_PYTHON python3 REQUIRED)
 endif()
 
-file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-# report.cc: the page's generator, from the app layer (report_test.cc)
-# child_process.cc: the one place tests create, signal and wait for processes; test_main.cc: the
-# built-in strategies registered, then GoogleTest. The app layer (report_test.cc: the page's
-# generator) comes linked from basereact_cli, not compiled again.
-add_executable(basereact_tests ${TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/child_process.cc
+# One test executable per room (tests/ROOM/*_test.cc -> tests_ROOM), its tests labelled ROOM:
+# `ctest -L realism` runs what a change to src/realism needs. The shared helpers sit in tests/
+# (fixture.h, cli_util.h, momentum_check.h, child_process.{h,cc}: the one place tests create,
+# signal and wait for processes) and test_main.cc (the built-in strategies registered, then
+# GoogleTest), built once into basereact_test_support. Tests include them as "tests/fixture.h".
+basereact_stage_room(tests ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(basereact_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/child_process.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cc)
-target_link_libraries(basereact_tests PRIVATE basereact_cli GTest::gtest GTest::gmock
+target_include_directories(basereact_test_support PUBLIC ${BASEREACT_ROOMS_ROOT}/tests)
+target_link_libraries(basereact_test_support PUBLIC basereact_cli GTest::gtest GTest::gmock
   util)  # util: openpty, login_tty (child_process.cc)
-target_compile_definitions(basereact_tests PRIVATE
+target_compile_definitions(basereact_test_support PUBLIC
   BASEREACT_CLI="$<TARGET_FILE:basereact>" BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
-add_dependencies(basereact_tests basereact)
+
 # Tests run in the build tree so MuJoCo never litters the sources; each test is its own ctest entry.
 # FastestSweepTest (a bench of `fastest` searches, ~2-3 min) is labelled `reproduce` like
-# DocsTablesFresh below: the sanitized suite skips it.
-gtest_discover_tests(basereact_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
-  TEST_FILTER "-FastestSweepTest.*" PROPERTIES TIMEOUT 600)
-gtest_discover_tests(basereact_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
+# DocsTablesFresh below (only: a second label does not pass through gtest_discover_tests): the
+# sanitized suite skips it.
+foreach(room sys settings model realism sim station compose io optim planners assembly render app)
+  file(GLOB room_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*_test.cc)
+  add_executable(tests_${room} ${room_tests})
+  target_link_libraries(tests_${room} PRIVATE basereact_test_support)
+  add_dependencies(tests_${room} basereact)
+  gtest_discover_tests(tests_${room} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    TEST_FILTER "-FastestSweepTest.*" PROPERTIES TIMEOUT 600 LABELS ${room})
+endforeach()
+gtest_discover_tests(tests_assembly WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
   TEST_FILTER "FastestSweepTest.*" PROPERTIES TIMEOUT 900 LABELS reproduce)
 
 # Every model also loads in MuJoCo's own tool (libmujoco-samples).
@@ -38,7 +47,8 @@ endforeach()
 add_test(NAME GeneratedModelsUpToDate
   COMMAND python3 ${CMAKE_SOURCE_DIR}/models/generate_variants.py --check)
 
-# The include layers (sys, core, io, planners, assembly, then render and app): nothing runs up.
+# What the build cannot see (scripts/check-layers.sh): no include climbs out of its room by a
+# relative path.
 add_test(NAME LayeringHolds COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 
 # The tables docs/ quotes from `basereact reproduce` are fresh (144 runs, ~30 s). Labelled
@@ -63,3 +73,17 @@ add_test(NAME PythonReports
 set_tests_properties(PythonReports PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;BASEREACT_CLI=$<TARGET_FILE:basereact>"
   LABELS reports TIMEOUT 120)
+
+# An include that goes up fails the build (cmake/rooms.cmake): probes compiled with one room's usage
+# requirements alone, built by tests/layering/probe.sh only (EXCLUDE_FROM_ALL).
+foreach(probe model_includes_sim:model planners_includes_io:planners sim_includes_below:sim)
+  string(REPLACE ":" ";" probe ${probe})
+  list(GET probe 0 file)
+  list(GET probe 1 room)
+  add_library(layering_probe_${file} OBJECT EXCLUDE_FROM_ALL
+    ${CMAKE_CURRENT_SOURCE_DIR}/layering/${file}.cc)
+  target_link_libraries(layering_probe_${file} PRIVATE basereact_${room})
+endforeach()
+add_test(NAME LayeringEnforcedByBuild
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/probe.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
+set_tests_properties(LayeringEnforcedByBuild PROPERTIES LABELS layering TIMEOUT 300)

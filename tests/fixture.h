@@ -12,9 +12,9 @@
 #include <iterator>
 #include <string>
 
-#include "core/joint_plan.h"
-#include "core/model.h"
-#include "core/planner.h"
+#include "model/joint_plan.h"
+#include "model/model.h"
+#include "model/planner.h"
 
 namespace basereact {
 

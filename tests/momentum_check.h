@@ -1,5 +1,5 @@
 // A run observer that checks the measured base reaction against momentum balance
-// (core/reaction.h ReactionFromMomentum), shared by the composed-arm tests.
+// (model/reaction.h ReactionFromMomentum), shared by the composed-arm tests.
 #ifndef BASEREACT_TESTS_MOMENTUM_CHECK_H_
 #define BASEREACT_TESTS_MOMENTUM_CHECK_H_
 
@@ -9,9 +9,9 @@
 #include <algorithm>
 
 #include "assembly/prepare_run.h"
-#include "core/model.h"
-#include "core/reaction.h"
-#include "core/runner.h"
+#include "model/model.h"
+#include "model/reaction.h"
+#include "sim/runner.h"
 
 namespace basereact {
 

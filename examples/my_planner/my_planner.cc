@@ -3,7 +3,7 @@
 // over the free joints (A, h: the task model, rows x n), registered as `my-planner`, then the
 // whole basereact command line: `my_planner bench example1 --planners my-planner,pseudoinverse`.
 #include <basereact/app/main.h>
-#include <basereact/core/rollout.h>
+#include <basereact/model/rollout.h>
 #include <basereact/planners/planners.h>
 
 #include <Eigen/Dense>

@@ -23,10 +23,10 @@
 #include <utility>
 #include <vector>
 
-#include "core/cancellation.h"
-#include "core/compensator.h"
-#include "core/settings.h"
+#include "model/compensator.h"
+#include "planners/cancellation.h"
 #include "planners/compensated.h"
+#include "settings/settings.h"
 
 namespace basereact {
 

@@ -10,13 +10,13 @@
 #include <cmath>
 #include <limits>
 
-#include "core/interrupt.h"
 #include "optim/finite_difference.h"
 #include "optim/least_squares.h"
 #include "optim/nlopt_solver.h"
 #include "planners/planners.h"
 #include "planners/rns/rns.h"
 #include "sys/errors.h"
+#include "sys/interrupt.h"
 
 namespace basereact {
 namespace {

@@ -82,8 +82,8 @@
 // (optim::RolloutCheckpoints), and each column of the Jacobian continues from the record at k_i
 // (ReactionObjective::EvaluateFrom, on the same knot times), the residuals before k_i the base
 // point's. The same arithmetic on the same inputs: the Jacobian, the search and every output are
-// bit-identical to rolling every column out from t = 0 (tests/global_jacobian_test.cc), for
-// fewer rollout ticks. evals counts evaluations as before, a column or the best point served
+// bit-identical to rolling every column out from t = 0 (tests/planners/global_jacobian_test.cc),
+// for fewer rollout ticks. evals counts evaluations as before, a column or the best point served
 // from memory included, so the budget max_evals is unchanged.
 //
 // Convergence (optim::IterationObserver): one PlannerIteration per NLopt objective call
@@ -107,14 +107,14 @@
 #include <utility>
 #include <vector>
 
-#include "core/bspline.h"
-#include "core/planner.h"
-#include "core/redundancy.h"
-#include "core/rollout.h"
-#include "core/settings.h"
+#include "model/bspline.h"
+#include "model/planner.h"
+#include "model/redundancy.h"
+#include "model/rollout.h"
 #include "optim/iteration_observer.h"
 #include "optim/nlopt_solver.h"
 #include "optim/reaction_objective.h"
+#include "settings/settings.h"
 
 namespace basereact {
 

@@ -75,11 +75,11 @@
 #include <utility>
 #include <vector>
 
-#include "core/planner.h"
-#include "core/redundancy.h"
-#include "core/rollout.h"
-#include "core/settings.h"
+#include "model/planner.h"
+#include "model/redundancy.h"
+#include "model/rollout.h"
 #include "optim/reaction_objective.h"
+#include "settings/settings.h"
 
 namespace basereact {
 

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/dynamics.h"
-#include "core/reaction_model.h"
+#include "model/dynamics.h"
+#include "model/reaction_model.h"
 #include "optim/finite_difference.h"
 #include "optim/least_squares.h"
 #include "sys/errors.h"
@@ -129,7 +129,7 @@ void LocalPlanner::Reset(const PlannerSetup& setup) {
   const int redundancy = static_cast<int>(free_.size() - rows_.size());
   m_ = settings_.shape_functions;
   integral_ = settings_.cost == LocalCost::kIntegral;
-  // a maneuver s times longer than tuned (core/planner.h TimeScale) is the same problem in its
+  // a maneuver s times longer than tuned (model/planner.h TimeScale) is the same problem in its
   // own time: accelerations 1/s^2, G 1/s^4, its step integral 1/s^3; the variables and the
   // cost's reaction terms are taken back to the tuned time, so that bound, initial_step, fd_step
   // and limit_weight keep their meaning

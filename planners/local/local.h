@@ -37,7 +37,7 @@
 //
 // 3. Cost of a candidate R (its own law, not optim::ReactionObjective's trapezoid of tick means:
 //    eq. 21 evaluates G at the step end with the instantaneous acceleration; the sensors' wrench
-//    at a point is ReactionAt, core/reaction_model.h): a KinematicRollout of the step at a coarse
+//    at a point is ReactionAt, model/reaction_model.h): a KinematicRollout of the step at a coarse
 //    tick d = dt / eval_substeps from the measured state (scratch data only), then at the end state
 //    the full acceleration (FullAcceleration with the end point's base coupling, qdd_r = R f'(dt),
 //    qdd_n from the end point's xdd_cmd, path feedback included as the executed plan's would be)
@@ -85,13 +85,13 @@
 // (generalized Jacobian: the path is followed in the inertial frame while the base moves), and
 // ReactionAt with the coupled base acceleration gives the wrench of the arm on the base.
 //
-// Behaviour (tests/local_test.cc; numbers in docs/). Eq. 21 pins the redundant acceleration at
-// the step end but the end velocity only through the weak velocity terms of the reaction, so the
-// optimizer spends self-motion velocity freely to shave G(t_i + dt) and nothing brings it back:
-// with one redundant DOF (examples 1, 2, 4, 6) the arm follows the path but ends the maneuver
-// moving; with two (3, 5) the self-motion runs away (int G orders of magnitude above the
-// baselines'; whether MuJoCo fails is chaotic). Within a step the reaction is large where eq. 21
-// does not look. rest_weight = 100 brings every example, mounted and floating, to rest on the
+// Behaviour (tests/planners/local_test.cc; numbers in docs/). Eq. 21 pins the redundant
+// acceleration at the step end but the end velocity only through the weak velocity terms of the
+// reaction, so the optimizer spends self-motion velocity freely to shave G(t_i + dt) and nothing
+// brings it back: with one redundant DOF (examples 1, 2, 4, 6) the arm follows the path but ends
+// the maneuver moving; with two (3, 5) the self-motion runs away (int G orders of magnitude above
+// the baselines'; whether MuJoCo fails is chaotic). Within a step the reaction is large where eq.
+// 21 does not look. rest_weight = 100 brings every example, mounted and floating, to rest on the
 // path; its int G stays above the better baseline's, its step-sum G far below theirs on
 // example 3 (the paper's claim, on the paper's metric: the reaction dips at the step ends and
 // peaks in between). Without it no reading reproduces example 3 (every partition x first_column
@@ -111,13 +111,13 @@
 #include <utility>
 #include <vector>
 
-#include "core/planner.h"
-#include "core/reaction.h"
-#include "core/reaction_model.h"
-#include "core/redundancy.h"
-#include "core/rollout.h"
-#include "core/settings.h"
+#include "model/planner.h"
+#include "model/reaction.h"
+#include "model/reaction_model.h"
+#include "model/redundancy.h"
+#include "model/rollout.h"
 #include "optim/nlopt_solver.h"
+#include "settings/settings.h"
 
 namespace basereact {
 

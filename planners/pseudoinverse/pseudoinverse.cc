@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/redundancy.h"
+#include "model/redundancy.h"
 #include "sys/errors.h"
 
 namespace basereact {

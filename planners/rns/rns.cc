@@ -8,8 +8,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/reaction_model.h"
-#include "core/redundancy.h"
+#include "model/reaction_model.h"
+#include "model/redundancy.h"
 #include "sys/errors.h"
 
 namespace basereact {

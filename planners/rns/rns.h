@@ -29,9 +29,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/planner.h"
-#include "core/rollout.h"
-#include "core/settings.h"
+#include "model/planner.h"
+#include "model/rollout.h"
+#include "settings/settings.h"
 
 namespace basereact {
 
@@ -64,8 +64,8 @@ class RnsPlanner : public Planner {
   // true: the path constraint's A^+ b and null space from Eigen's JacobiSVD at every tick, as
   // before the QR path existed (bit for bit); false (default): from a QR of A^T, cheaper, equal
   // to rounding (the SVD still where A may be rank deficient). `global` keeps its rns warm start
-  // on the SVD so that its search's iterates do not change; tests/rns_qr_test.cc compares them.
-  // The same flag keeps, on a floating base, the reaction model's w0 from its own force
+  // on the SVD so that its search's iterates do not change; tests/planners/rns_qr_test.cc compares
+  // them. The same flag keeps, on a floating base, the reaction model's w0 from its own force
   // recursion (false: from the drift's and the base's g, to rounding; reaction_model.h).
   void set_exact_svd(bool exact) { exact_svd_ = exact; }
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/redundancy.h"
+#include "model/redundancy.h"
 #include "sys/errors.h"
 
 namespace basereact {

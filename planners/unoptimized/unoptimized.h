@@ -15,10 +15,10 @@
 #include <utility>
 #include <vector>
 
-#include "core/planner.h"
-#include "core/rollout.h"
-#include "core/settings.h"
-#include "core/sigma_min.h"
+#include "model/planner.h"
+#include "model/rollout.h"
+#include "model/sigma_min.h"
+#include "settings/settings.h"
 
 namespace basereact {
 

@@ -18,15 +18,15 @@
 #include "app/run_matrix.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
-#include "core/interrupt.h"
 #include "io/distributions.h"
-#include "io/params.h"
 #include "io/results.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
 #include "render/plot.h"
+#include "settings/params.h"
 #include "sys/errors.h"
 #include "sys/files.h"
+#include "sys/interrupt.h"
 #include "sys/process.h"
 
 namespace basereact {

@@ -17,13 +17,13 @@
 #include "assembly/fastest.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
-#include "core/interrupt.h"
-#include "core/microgravity_limits.h"
-#include "core/station.h"
 #include "io/results.h"
 #include "io/scenario.h"
+#include "station/microgravity_limits.h"
+#include "station/station.h"
 #include "sys/errors.h"
 #include "sys/files.h"
+#include "sys/interrupt.h"
 #include "sys/process.h"
 
 namespace basereact {

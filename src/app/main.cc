@@ -22,14 +22,14 @@
 #include "app/visuals.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
-#include "core/build_info.h"
-#include "core/interrupt.h"
-#include "core/robot_model.h"
-#include "io/params.h"
+#include "compose/robot_model.h"
 #include "io/scenario.h"
 #include "planners/planners.h"
+#include "settings/params.h"
+#include "sys/build_info.h"
 #include "sys/errors.h"
 #include "sys/files.h"
+#include "sys/interrupt.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #ifndef BASEREACT_APP_MAIN_H_
 #define BASEREACT_APP_MAIN_H_
 
-#include "core/build_info.h"  // an installed package's default data directory (DataDirectory)
+#include "sys/build_info.h"  // an installed package's default data directory (DataDirectory)
 
 namespace basereact {
 

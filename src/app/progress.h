@@ -13,7 +13,7 @@
 #include <string>
 #include <thread>
 
-#include "core/runner.h"
+#include "sim/runner.h"
 
 namespace basereact {
 

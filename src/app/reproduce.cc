@@ -15,11 +15,11 @@
 
 #include "app/report.h"
 #include "app/run_matrix.h"
-#include "core/interrupt.h"
 #include "io/results.h"
 #include "io/scenario.h"
 #include "sys/errors.h"
 #include "sys/files.h"
+#include "sys/interrupt.h"
 
 namespace basereact {
 namespace {

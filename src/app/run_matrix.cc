@@ -16,10 +16,10 @@
 #include <thread>
 
 #include "app/progress.h"
-#include "core/build_info.h"
-#include "core/interrupt.h"
 #include "io/scenario.h"
+#include "sys/build_info.h"
 #include "sys/errors.h"
+#include "sys/interrupt.h"
 #include "sys/process.h"
 
 namespace basereact {

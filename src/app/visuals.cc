@@ -9,12 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/model.h"
-#include "io/params.h"
+#include "model/model.h"
 #include "render/frames.h"
 #include "render/plot.h"
 #include "render/station_plot.h"
 #include "render/timelapse.h"
+#include "settings/params.h"
 #include "sys/errors.h"
 
 namespace basereact {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/runner.h"
 #include "render/frames.h"
+#include "sim/runner.h"
 
 namespace basereact {
 

@@ -1,7 +1,7 @@
 // The fastest compliant maneuver: the shortest duration of the scenario's path, time-scaled
 // (the minimum-time cycloid shape stretched or compressed: CartesianPath::Limits::time_scaled),
 // that keeps the laboratory's accelerometer sites within a limit. Each probe is a full simulated
-// run judged from its summary's station report (assembly/station_monitor.h); the search here is
+// run judged from its summary's station report (station/station_monitor.h); the search here is
 // independent of how a probe runs, so that it can be tested against a known answer.
 //
 // The search (FindFastest), on durations T (s):

@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "assembly/strategy.h"
-#include "core/actuation.h"
-#include "core/inertia.h"
-#include "core/kinematics.h"
-#include "core/rotation.h"
-#include "core/station.h"
+#include "model/kinematics.h"
+#include "model/rotation.h"
+#include "realism/actuation.h"
+#include "realism/inertia.h"
+#include "station/station.h"
 #include "sys/errors.h"
 
 namespace basereact {
@@ -67,7 +67,7 @@ void BuildNominalAndTruth(PreparedRun* run) {
 }
 
 // The simulated model, checked against the scenario's base and strategy. The station base's is
-// composed from the mounted arm (core/station.h): its MJCF is the truth's.
+// composed from the mounted arm (station/station.h): its MJCF is the truth's.
 void LoadSimulatedModel(PreparedRun* run) {
   const Scenario& s = run->scenario;
   if (s.base == "station") {

@@ -1,6 +1,6 @@
 // Run assembly: everything a run needs, built from a parsed scenario (io/scenario.h) and its
 // strategy (assembly/strategy.h): the model as run, the planner's model, the initial
-// configuration, the path and the RunSetup of core/runner.h. Layer src/assembly: above io and
+// configuration, the path and the RunSetup of sim/runner.h. Layer src/assembly: above io and
 // planners, below the app.
 #ifndef BASEREACT_ASSEMBLY_PREPARE_RUN_H_
 #define BASEREACT_ASSEMBLY_PREPARE_RUN_H_
@@ -9,13 +9,13 @@
 #include <memory>
 #include <string>
 
-#include "core/arm.h"
-#include "core/compensator.h"
-#include "core/model.h"
-#include "core/planner.h"
-#include "core/runner.h"
-#include "core/trajectory.h"
 #include "io/scenario.h"
+#include "model/arm.h"
+#include "model/compensator.h"
+#include "model/model.h"
+#include "model/planner.h"
+#include "model/trajectory.h"
+#include "sim/runner.h"
 
 namespace basereact {
 
@@ -33,7 +33,7 @@ struct PreparedRun {
   ArmIndex arm;         // its index
   ModelPtr plan_model;  // compensated strategies: the arm alone, the planner's model (nominal)
   ArmIndex plan_arm;
-  // Realism (core/realism.h): `model` is the truth; the nominal model is what the controller,
+  // Realism (realism/realism.h): `model` is the truth; the nominal model is what the controller,
   // the compensator and (arm planners) the planner compute with: null in the ideal case, where
   // it is `model` itself. truth_xml: the truth's MJCF when it is not the file as written;
   // source_xml: the MJCF the nominal model was read from when it is not the file (the station

@@ -6,14 +6,14 @@
 #include <cmath>
 #include <sstream>
 
-#include "assembly/station_monitor.h"
-#include "core/build_info.h"
-#include "core/interrupt.h"
-#include "core/microgravity_limits.h"
-#include "core/model.h"
 #include "io/run_log.h"
+#include "model/model.h"
+#include "station/microgravity_limits.h"
+#include "station/station_monitor.h"
+#include "sys/build_info.h"
 #include "sys/errors.h"
 #include "sys/files.h"
+#include "sys/interrupt.h"
 
 namespace basereact {
 namespace {
@@ -127,7 +127,7 @@ nlohmann::json Summary(const PreparedRun& run, const RunResult& result) {
   j["scenario"] = s.name;
   j["scenario_file"] = s.file.string();
   j["model"] = s.model.string();
-  if (s.robot) {  // [robot]: what composing the user's MJCF did (core/robot_model.h)
+  if (s.robot) {  // [robot]: what composing the user's MJCF did (compose/robot_model.h)
     j["robot"] = {{"mjcf", s.robot->mjcf.string()},
                   {"joints", s.composed.joints},
                   {"locked", s.composed.locked},
@@ -144,7 +144,7 @@ nlohmann::json Summary(const PreparedRun& run, const RunResult& result) {
   j["plan_steps"] = s.plan_steps;
   j["w_force"] = s.w_force;
   j["w_moment"] = s.w_moment;
-  j["time_scale"] = run.setup.planner.time_scale;  // core/planner.h TimeScale
+  j["time_scale"] = run.setup.planner.time_scale;  // model/planner.h TimeScale
   j["path_gains"] = {{"kp", run.setup.planner.gains.kp}, {"kd", run.setup.planner.gains.kd}};
   j["maneuver_time"] = run.path->duration();
   j["path_distance"] = run.path->distance();

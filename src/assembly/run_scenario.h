@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "assembly/prepare_run.h"
-#include "core/runner.h"
 #include "io/scenario.h"
+#include "sim/runner.h"
 
 namespace basereact {
 
@@ -34,7 +34,7 @@ void WriteConvergence(const std::filesystem::path& file,
 // see the same samples. Besides SummaryStats' keys the summary holds peak_step_cost (the largest
 // G at a planner step end) and t_peak_cost_first_half, t_peak_cost_second_half (s: when G is
 // largest in [0, T/2) and [T/2, T] of the maneuver T). The station base adds its accelerometers'
-// columns to the log and "station" to the summary (assembly/station_monitor.h); its run must last
+// columns to the log and "station" to the summary (station/station_monitor.h); its run must last
 // the requirement's 100-s interval. Throws InputError on bad input (before anything is written);
 // a failed run returns ok = false.
 RunOutcome RunPrepared(PreparedRun* run, const std::filesystem::path& out,

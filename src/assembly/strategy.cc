@@ -4,7 +4,7 @@
 #include <string>
 #include <utility>
 
-#include "core/registry.h"
+#include "settings/registry.h"
 
 namespace basereact {
 namespace {

@@ -6,9 +6,9 @@
 
 #include <memory>
 
-#include "core/compensator.h"
-#include "core/planner.h"
 #include "io/scenario.h"
+#include "model/compensator.h"
+#include "model/planner.h"
 
 namespace basereact {
 

@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "core/interrupt.h"
 #include "sys/errors.h"
+#include "sys/interrupt.h"
 
 namespace basereact {
 

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <fstream>
 
-#include "core/microgravity_limits.h"
-#include "core/reaction.h"
-#include "core/station.h"
+#include "model/reaction.h"
+#include "station/microgravity_limits.h"
+#include "station/station.h"
 #include "sys/errors.h"
 
 namespace basereact {

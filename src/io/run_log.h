@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/runner.h"
+#include "sim/runner.h"
 
 namespace basereact {
 

@@ -6,10 +6,10 @@
 #include <map>
 #include <sstream>
 
-#include "core/build_info.h"
-#include "core/registry.h"
-#include "core/rotation.h"
-#include "io/params.h"
+#include "model/rotation.h"
+#include "settings/params.h"
+#include "settings/registry.h"
+#include "sys/build_info.h"
 #include "sys/errors.h"
 #include "sys/files.h"
 

@@ -14,17 +14,17 @@
 
 #include <toml++/toml.h>
 
-#include "core/compensator.h"
-#include "core/controller.h"
-#include "core/kinematics.h"
-#include "core/model.h"
-#include "core/planner.h"
-#include "core/realism.h"
-#include "core/registry.h"
-#include "core/robot_model.h"
-#include "core/runner.h"
-#include "core/station.h"
-#include "core/trajectory.h"
+#include "compose/robot_model.h"
+#include "model/compensator.h"
+#include "model/kinematics.h"
+#include "model/model.h"
+#include "model/planner.h"
+#include "model/trajectory.h"
+#include "realism/realism.h"
+#include "settings/registry.h"
+#include "sim/controller.h"
+#include "sim/runner.h"
+#include "station/station.h"
 
 namespace basereact {
 
@@ -44,9 +44,9 @@ struct Scenario {
   std::string arm;   // model family: planar3, planar4, planar5, spatial7
   std::string base;  // mounted | floating | station
   // MJCF run (default models/<arm>_<base>[_<variant>].xml; the station base composes its model
-  // from models/<arm>_mounted[_<variant>].xml, core/station.h)
+  // from models/<arm>_mounted[_<variant>].xml, station/station.h)
   std::filesystem::path model;
-  // [robot] (core/robot_model.h, docs/robot.md): the user's MJCF composed with the project's
+  // [robot] (compose/robot_model.h, docs/robot.md): the user's MJCF composed with the project's
   // names; `model` is then the composed file (a cache under the temporary directory)
   std::optional<RobotSpec> robot;
   ComposedRobot composed;
@@ -58,7 +58,7 @@ struct Scenario {
   std::string variant;
   std::filesystem::path plan_model;
   // [planners.<planner>] and [planners.<arm_planner>] parsed against their declarations, each
-  // bound to its strategy (core/registry.h; defaults where a table is absent; null in a
+  // bound to its strategy (settings/registry.h; defaults where a table is absent; null in a
   // scenario assembled by hand, where the run parses them)
   std::shared_ptr<const StrategyConfig> strategy_settings, arm_planner_settings;
 
@@ -83,15 +83,16 @@ struct Scenario {
   int plan_steps = 20;
   double w_force = 1, w_moment = 1;
   PathGains path_gains;  // as given: for maneuvers up to tuned_duration (ScaledPathGains)
-  double tuned_duration = kTunedDurationS;  // s (core/planner.h TimeScale)
+  double tuned_duration = kTunedDurationS;  // s (model/planner.h TimeScale)
   TrackingGains tracking;
   std::optional<double> base_mass;
   std::optional<Eigen::Vector3d> base_inertia;
 
-  // [realism] (core/realism.h): the truth and nominal models, sensors, actuators, digital control
+  // [realism] (realism/realism.h): the truth and nominal models, sensors, actuators, digital
+  // control
   RealismSettings realism;
 
-  // [station] (core/station.h): the station base's structure and accelerometer sites
+  // [station] (station/station.h): the station base's structure and accelerometer sites
   StationSettings station;
 
   // [sweep]: `basereact bench` runs every point of the cartesian product of these axes (in
@@ -120,7 +121,7 @@ Scenario LoadScenario(const std::string& name_or_path,
 
 // The settings of strategy `name` parsed against its declaration from the scenario's
 // [planners.<name>] (the defaults when there is no such table), bound to the strategy
-// (core/registry.h). Throws InputError naming the key and its range, or the known names.
+// (settings/registry.h). Throws InputError naming the key and its range, or the known names.
 std::shared_ptr<const StrategyConfig> ParseStrategySettings(const Scenario& scenario,
                                                             const std::string& name);
 

@@ -10,7 +10,7 @@
 #include <functional>
 #include <limits>
 
-#include "core/planner.h"
+#include "model/planner.h"
 
 namespace basereact {
 namespace optim {

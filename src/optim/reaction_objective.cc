@@ -3,8 +3,8 @@
 #include <cmath>
 #include <utility>
 
-#include "core/reaction.h"
-#include "core/reaction_model.h"
+#include "model/reaction.h"
+#include "model/reaction_model.h"
 
 namespace basereact {
 namespace optim {

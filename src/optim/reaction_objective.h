@@ -19,8 +19,8 @@
 #include <functional>
 #include <vector>
 
-#include "core/planner.h"
-#include "core/rollout.h"
+#include "model/planner.h"
+#include "model/rollout.h"
 #include "optim/failure.h"
 
 namespace basereact {

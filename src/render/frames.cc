@@ -5,9 +5,9 @@
 #include <cmath>
 #include <regex>
 
-#include "core/interrupt.h"
 #include "render/overlay.h"
 #include "sys/errors.h"
+#include "sys/interrupt.h"
 #include "sys/process.h"
 
 namespace basereact {

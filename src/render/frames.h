@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
-#include "core/runner.h"
 #include "render/offscreen.h"
 #include "render/replay.h"
+#include "sim/runner.h"
 
 namespace basereact {
 

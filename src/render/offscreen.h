@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "core/model.h"
+#include "model/model.h"
 #include "render/image.h"
 
 namespace basereact {

@@ -20,11 +20,11 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "core/interrupt.h"
 #include "io/log_reader.h"
 #include "render/plot_internal.h"
 #include "sys/errors.h"
 #include "sys/files.h"
+#include "sys/interrupt.h"
 #include "sys/process.h"
 
 namespace basereact {

@@ -46,7 +46,7 @@ const std::vector<std::string>& PlotFigures();
 // byte-identical files (PDF included). Returns the files written, in that order. An empty label
 // from a summary.json whose status is not "ok" gets " (<status>)" appended; repeated labels get
 // " #<k>". A last log line cut short (no newline; a run killed while logging) is dropped.
-// Throws InputError (core/errors.h) naming the file for a missing or unreadable log, a missing
+// Throws InputError (sys/errors.h) naming the file for a missing or unreadable log, a missing
 // column or bad options, and std::runtime_error when gnuplot is missing (the message says
 // apt-get install gnuplot-nox) or fails (with gnuplot's stderr).
 std::vector<std::filesystem::path> WritePlots(const std::vector<PlotRun>& runs,

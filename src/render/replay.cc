@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <fstream>
 
-#include "core/rotation.h"
+#include "model/rotation.h"
 #include "sys/errors.h"
 
 namespace basereact {

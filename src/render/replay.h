@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/model.h"
 #include "io/log_reader.h"
+#include "model/model.h"
 
 namespace basereact {
 

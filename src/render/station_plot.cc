@@ -14,9 +14,9 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "core/microgravity_limits.h"
-#include "core/spectrum.h"
 #include "render/plot_internal.h"
+#include "station/microgravity_limits.h"
+#include "station/spectrum.h"
 #include "sys/errors.h"
 
 namespace basereact {

@@ -1,0 +1,111 @@
+/// \file
+/// Reaction cancellation, the computation shared by the compensators (compensator.h): the
+/// feed-forward from the arm's predicted base reaction plus feedback on the measured one.
+///
+/// At the state (q, qd), with the base held still, the wrench on the base is affine in the arm's
+/// accelerations, the auxiliary joints' accelerations a and the thrusts u (reaction_model.h):
+///   w = B_arm qdd_arm + B_aux a + T u + w0.
+/// The canceller's own model (a copy of the nominal one: realism/realism.h, with the run's
+/// knowledge errors) predicts r = B_arm qdd_arm + w0 (the feed-forward) and adds the correction c
+/// learned from the measured residual (the feedback); it then commands
+///   x = [a; u] = argmin |W (A x + r + c)|^2 + (x - x_pref)' diag(mu) (x - x_pref),   A = [B_aux
+///   T],
+/// W = diag(sqrt W_F I3, sqrt W_M I3): the weighted least-squares cancellation, regularized
+/// towards a preferred motion (a counter-arm's return to its home pose; zero thrust):
+///   (A' W^2 A + diag(mu)) x = -A' W^2 (r + c) + diag(mu) x_pref.
+/// Feedback, once per tick from the measured residual w_meas = (e - c) (e: the feed-forward's
+/// error): c <- c + k w_meas, a discrete integrator (pole 1 - k) that converges to e; frozen while
+/// a device saturates (anti-windup).
+#ifndef BASEREACT_PLANNERS_CANCELLATION_H_
+#define BASEREACT_PLANNERS_CANCELLATION_H_
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/compensator.h"
+#include "model/model.h"
+#include "model/reaction_model.h"
+#include "settings/settings.h"
+
+namespace basereact {
+
+/// Settings of the reaction cancellation (the compensators' shared solver).
+struct CancellationSettings {
+  double feedback_gain = 0.5;  ///< k per tick, in [0, 1]; 0 = feed-forward only
+  /// preference for the auxiliary joints: a_pref = home_kp (home - q) - home_kd qd, with weight
+  /// mu = pref_weight * (mean diagonal of B_aux' W^2 B_aux); 0 = pure cancellation
+  double pref_weight = 0;
+  double home_kp = 0;           ///< 1/s^2
+  double home_kd = 0;           ///< 1/s
+  Eigen::VectorXd home;         ///< n_aux (empty: zeros)
+  double thrust_weight = 1e-9;  ///< mu of the thrusts, relative like pref_weight
+
+  /// The key a scenario sets (feedback_gain); the compensators set the rest.
+  /// \return the declaration, a static object valid for the process
+  static const SettingsDeclaration<CancellationSettings>& Declaration();
+};
+
+/// Commands of the auxiliary joints and thrusters that cancel the arm's predicted base
+/// reaction (weighted least squares on the nominal model), with a feedback correction.
+class ReactionCanceller {
+ public:
+  /// Copies the (nominal) model. Throws InputError on bad settings.
+  /// \param[in] setup  the run's compensator setup (model copied; setup.arm referenced for the run;
+  ///                   setup.w_force, setup.w_moment give W)
+  /// \param[in] settings  the canceller's settings (home: dim arm.n_aux(), or empty for zeros)
+  void Reset(const CompensatorSetup& setup, const CancellationSettings& settings);
+
+  /// Fills out->qdd_aux and out->thrust for the state and the arm's commanded accelerations.
+  /// \param[in] qpos  positions (dim model.nq)
+  /// \param[in] qvel  velocities (dim model.nv)
+  /// \param[in] qdd_arm  the arm's commanded accelerations (dim arm.n(), rad/s^2)
+  /// \param[out] out  out->qdd_aux (dim arm.n_aux(), rad/s^2 or m/s^2) and out->thrust (dim
+  ///                  arm.thrusters.size(), N or N m per unit ctrl); out->limit cleared
+  void Solve(const double* qpos, const double* qvel, const Eigen::VectorXd& qdd_arm,
+             CompensatorCommand* out);
+
+  /// The feedback update (see above).
+  /// \param[in] measured  the measured base reaction (N, N m; world frame, moment about the mount
+  ///                      point O)
+  /// \param[in] saturated  a device limit acted during the tick: the correction is frozen
+  void Observe(const Wrench& measured, bool saturated);
+
+  /// The feedback correction of the wrench to cancel (N, N m; world frame, about O).
+  /// \return c: [force (N); moment (N m)] (dim 6), world frame, about the mount point O
+  const Eigen::Matrix<double, 6, 1>& correction() const { return correction_; }
+  /// Diagnostic columns of the correction (corr_fx .. corr_mz), their values appended to
+  /// `values`, and the settings every compensator reports (feedback_gain).
+  /// \return "corr_fx", "corr_fy", "corr_fz", "corr_mx", "corr_my", "corr_mz" (dim 6)
+  static std::vector<std::string> CorrectionNames();
+  /// Appends the correction's 6 values (N, N m) to `values`.
+  /// \param[in,out] values  6 values appended: force (N) then moment (N m), world frame, about O
+  void AppendCorrection(std::vector<double>* values) const;
+  /// The settings every compensator reports, as (key, value) text.
+  /// \return {("feedback_gain", its value)}
+  std::vector<std::pair<std::string, std::string>> Info() const;
+  /// Smallest singular value of W [B_aux T] at the last Solve (N or N m per unit command).
+  /// \return sigma_min of W [B_aux T] (0 without auxiliary joints and thrusters)
+  double sigma_min() const { return sigma_min_; }
+  /// The predicted arm reaction r at the last Solve (world frame, about O).
+  /// \return r = B_arm qdd_arm + w0: [force (N); moment (N m)] (dim 6)
+  const Eigen::Matrix<double, 6, 1>& predicted() const { return predicted_; }
+  /// The nominal model copied at Reset.
+  /// \return the canceller's own model (owned by it; null before Reset)
+  const mjModel* model() const { return model_.get(); }
+
+ private:
+  const ArmIndex* arm_ = nullptr;
+  CancellationSettings settings_;
+  ModelPtr model_;
+  DataPtr scratch_;
+  Eigen::Matrix<double, 6, 1> weights_, correction_, predicted_;
+  double sigma_min_ = 0;
+};
+
+}  // namespace basereact
+
+#endif  // BASEREACT_PLANNERS_CANCELLATION_H_

@@ -1,0 +1,46 @@
+#include "model/joint_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace basereact {
+
+void JointPlan::Reset(double t0, double dt, int n) {
+  t0_ = t0;
+  dt_ = dt;
+  size_ = 0;
+  if (q_.rows() != n) {
+    q_.resize(n, 0);
+    qd_.resize(n, 0);
+    qdd_.resize(n, 0);
+  }
+}
+
+void JointPlan::Append(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       const Eigen::VectorXd& qdd) {
+  if (size_ == q_.cols()) {
+    int capacity = std::max<int>(16, 2 * size_);
+    q_.conservativeResize(Eigen::NoChange, capacity);
+    qd_.conservativeResize(Eigen::NoChange, capacity);
+    qdd_.conservativeResize(Eigen::NoChange, capacity);
+  }
+  q_.col(size_) = q;
+  qd_.col(size_) = qd;
+  qdd_.col(size_) = qdd;
+  ++size_;
+}
+
+void JointPlan::Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd,
+                         Eigen::VectorXd* qdd) const {
+  if (size_ == 0) throw std::logic_error("JointPlan::Evaluate on an empty plan");
+  // knot at or before t; a small tolerance keeps t_k itself on knot k despite rounding
+  int k = static_cast<int>(std::floor((t - t0_) / dt_ + 1e-9));
+  k = std::clamp(k, 0, size_ - 1);
+  double tau = t - (t0_ + k * dt_);
+  *q = q_.col(k) + tau * qd_.col(k) + 0.5 * tau * tau * qdd_.col(k);
+  *qd = qd_.col(k) + tau * qdd_.col(k);
+  *qdd = qdd_.col(k);
+}
+
+}  // namespace basereact

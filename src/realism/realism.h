@@ -1,0 +1,161 @@
+// Realism: what separates a run from the perfect world of the ideal preset (docs/realism.md).
+//
+// Two models take part in every run:
+//  - the *truth* model, which MuJoCo simulates: the MJCF as written, plus the payload at the tip,
+//    plus the hardware's imperfections (torque limits, actuator bandwidth, joint friction);
+//  - the *nominal* model, which the planners, the compensators and the tracking controller use:
+//    the MJCF with the knowledge errors drawn for the run, plus the part of the payload they know.
+// Sensors (mount force/torque, joint encoders and rates, the floating base's navigation solution)
+// and, under `control = "digital"`, a sampled-and-held controller sit between the two. With the
+// ideal preset (the default) the two models are one and the run is exactly what it was before
+// realism existed (byte-identical logs).
+//
+// Scenario table [realism] (and `--set realism.<group>.<key>=...`): `preset` first, then any key
+// of any group overrides the preset's value. Settings only: the mechanisms live in
+// realism/inertia.h (knowledge errors, payload), realism/sensors.h (sensors, thruster valves),
+// realism/actuation.h (the truth model's actuators) and sim/runner.h (the digital controller).
+#ifndef BASEREACT_REALISM_REALISM_H_
+#define BASEREACT_REALISM_REALISM_H_
+
+#include <string>
+#include <vector>
+
+#include "settings/settings.h"
+
+namespace basereact {
+
+// [realism.ft]: the six-axis force/torque sensors at the mount (what the compensators' feedback
+// and the log's sensed_* columns read). Applied per control tick, in this order: the sensor's
+// own first-order low-pass, a constant bias (drawn once per run), white noise, quantization, a
+// delay of whole ticks.
+struct ForceTorqueSensorSettings {
+  double noise_n = 0, noise_nm = 0;            // white noise, sigma per axis (N, N m)
+  double bias_n = 0, bias_nm = 0;              // sigma of the per-run bias per axis (N, N m)
+  double resolution_n = 0, resolution_nm = 0;  // quantization step (N, N m); 0 = none
+  int delay_ticks = 0;                         // transport delay (control ticks)
+  double cutoff_hz = 0;                        // the sensor's low-pass corner (Hz); 0 = none
+  static const SettingsDeclaration<ForceTorqueSensorSettings>& Declaration();
+};
+
+// [realism.encoder]: joint position and rate sensing, every hinge (arm, counter-arm, wheels) and
+// slide (proof masses). What planners see as the measured state and, under digital control,
+// what the controller and the compensators compute from.
+struct EncoderSettings {
+  double resolution_rad = 0, noise_rad = 0;  // hinges: quantization step, noise sigma
+  double rate_resolution_rad_s = 0, rate_noise_rad_s = 0;
+  double resolution_m = 0, noise_m = 0;  // slides
+  double rate_noise_m_s = 0;
+  static const SettingsDeclaration<EncoderSettings>& Declaration();
+};
+
+// [realism.nav]: the floating base's navigation solution (pose and rate; an IMU alone gives
+// neither). White noise per axis on position, attitude (a small rotation), velocity and rate.
+struct NavigationSettings {
+  double position_noise_m = 0, attitude_noise_rad = 0;
+  double velocity_noise_m_s = 0, rate_noise_rad_s = 0;
+  static const SettingsDeclaration<NavigationSettings>& Declaration();
+};
+
+// One class of motors on the truth side: the arm's joints ([realism.arm_motor], also the
+// counter-arm's), reaction wheels ([realism.wheel]) and proof masses ([realism.proof_mass]).
+// Units are N m and rad for hinges, N and m for slides; 0 = ideal for every key.
+struct MotorSettings {
+  double limit = 0;            // torque (force) limit: MJCF forcerange on the actuator
+  double time_constant_s = 0;  // first-order lag from command to torque: dyntype="filter"
+  double friction = 0;         // Coulomb friction: the joint's frictionloss
+  double damping = 0;          // viscous friction: the joint's damping (N m s/rad, N s/m)
+  double max_speed = 0;        // no-load speed (rad/s, m/s): the torque available falls linearly to
+                               // zero there (a DC motor's back-EMF); 0 = unlimited
+  static const SettingsDeclaration<MotorSettings>& Declaration();
+};
+
+// [realism.thruster]: on/off valves. Each valve period the thruster fires at its full thrust
+// (the MJCF ctrlrange) for a whole number of minimum impulse bits, the demanded impulse
+// carried over (sigma-delta modulation). 0 = continuous thrust (ideal).
+struct ThrusterSettings {
+  double min_impulse_ns = 0;  // minimum impulse bit (N s; N m s for couple channels)
+  double valve_hz = 0;        // valve command rate (Hz)
+  double full_thrust = 0;     // thrust when on (N; N m for couples); 0 = the MJCF ctrlrange
+  static const SettingsDeclaration<ThrusterSettings>& Declaration();
+};
+
+// [realism.knowledge]: what the nominal model gets wrong about every body below the world
+// (links, counter-arm, devices, a floating base), drawn per body from the run's seed in a
+// log-Cholesky parametrization of the pseudo-inertia (realism/inertia.h), so every draw is a
+// physical rigid body.
+struct KnowledgeSettings {
+  double mass_sigma = 0;     // relative sigma of the mass (the whole body scales with it)
+  double com_sigma = 0;      // sigma of the centre of mass, relative to the body's radius of
+                             // gyration
+  double inertia_sigma = 0;  // relative sigma of the rotational inertia about the CoM (shape)
+  double mass_bias = 0;      // deterministic relative error of every arm link's mass and inertia
+  static const SettingsDeclaration<KnowledgeSettings>& Declaration();
+};
+
+// [realism.payload]: a rigid payload grasped at the tip (site `ee`). The truth carries all of it;
+// the nominal model `known_fraction` of its mass and inertia (at its true CoM).
+struct PayloadSettings {
+  double mass_kg = 0;
+  // or the mass in multiples of the arm's (its link1 subtree in the MJCF as written; a
+  // compensated model's devices and second arm not counted): PrepareRun resolves it to mass_kg
+  double arm_masses = 0;
+  std::vector<double> com_m = {0, 0, 0};         // CoM in the ee site's frame (m)
+  std::vector<double> inertia_kgm2 = {0, 0, 0};  // principal moments at the CoM, ee axes
+  double known_fraction = 1;                     // 1 = known, 0 = unknown
+  static const SettingsDeclaration<PayloadSettings>& Declaration();
+  bool present() const { return mass_kg > 0 || arm_masses > 0; }
+};
+
+enum class ControlMode {
+  kContinuous,  // the controller runs at every integration stage on the true state (an ideal
+                // analog joint loop); sensors feed the planners and the compensators' feedback
+  kDigital,     // sampled once per control tick from the sensors, held over the tick
+};
+
+// Who solves the truth model's joint friction (MuJoCo's frictionloss constraint) at the four
+// stages of an RK4 step.
+enum class FrictionSolver {
+  kBasereact,  // StageFriction (realism/friction.h), to rounding MuJoCo's solve and cheaper;
+               // MuJoCo's where StageFriction does not apply (tendon friction, other constraints)
+  kMujoco,     // MuJoCo's constraint solver (the reference)
+};
+
+struct RealismSettings {
+  std::string preset = "ideal";  // "ideal" | "flight"
+  int seed = 0;                  // one seed per run: every random draw of the run derives from it
+  ControlMode control = ControlMode::kContinuous;
+  int physics_substeps = 1;  // digital control: physics steps per control tick
+  FrictionSolver friction_solver = FrictionSolver::kBasereact;
+  ForceTorqueSensorSettings ft;
+  EncoderSettings encoder;
+  NavigationSettings nav;
+  MotorSettings arm_motor, wheel, proof_mass;
+  ThrusterSettings thruster;
+  KnowledgeSettings knowledge;
+  PayloadSettings payload;
+
+  static const SettingsDeclaration<RealismSettings>& Declaration();
+
+  // Every value as the ideal preset has it (the preset's name and the seed aside): the run is
+  // then exactly the ideal one.
+  bool IsIdeal() const;
+  // Whether the nominal model differs from the MJCF (knowledge errors or a payload).
+  bool HasKnowledgeErrors() const;
+  // Whether the truth model differs from the MJCF (a payload, motor imperfections).
+  bool ChangesTruthModel() const;
+};
+
+// The preset names, in the order the docs list them.
+std::vector<std::string> RealismPresetNames();
+
+// The values of preset `name` (realism/realism_presets.cc; sources in docs/realism.md). Throws
+// InputError for an unknown name.
+RealismSettings RealismPreset(const std::string& name);
+
+// Parses a [realism] table: its `preset` (default "ideal") first, then every other key over the
+// preset's values; ranges checked, unknown keys rejected (InputError naming the key and range).
+RealismSettings ParseRealism(SettingsSource& source);
+
+}  // namespace basereact
+
+#endif  // BASEREACT_REALISM_REALISM_H_

@@ -1,0 +1,77 @@
+// The realism presets. Every number of "flight" is sourced in docs/realism.md ("Presets"):
+// a data sheet or paper, or marked there as an estimate with its reasoning.
+#include "realism/realism.h"
+#include "sys/errors.h"
+
+namespace basereact {
+namespace {
+
+RealismSettings Flight() {
+  RealismSettings r;
+  r.preset = "flight";
+  r.control = ControlMode::kDigital;  // the 1 ms (1 kHz) control tick, sampled and held
+  // Six-axis force/torque sensor at the mount: an ATI Delta, calibration SI-660-60 (+-660 N,
+  // +-60 N m). Resolution: the SI-330-30 figures scaled by the range ratio 2; the rest estimates.
+  r.ft.noise_n = 0.0625;
+  r.ft.noise_nm = 0.00375;
+  r.ft.bias_n = 0.25;
+  r.ft.bias_nm = 0.015;
+  r.ft.resolution_n = 0.125;
+  r.ft.resolution_nm = 0.0075;
+  r.ft.delay_ticks = 1;
+  r.ft.cutoff_hz = 500;
+  // Joint encoders: a 17-bit motor encoder (131072 counts/rev, Harmonic Drive HA-800A) behind a
+  // 100:1 gear; electrical and velocity noise of a motor feedback (Kollmorgen SFD: 2^-17 rev rms,
+  // 4 rpm rms) divided by the gear ratio. Slides (proof masses): estimates.
+  r.encoder.resolution_rad = 4.79e-7;
+  r.encoder.noise_rad = 4.79e-7;
+  r.encoder.rate_noise_rad_s = 4.2e-3;
+  r.encoder.resolution_m = 1e-6;
+  r.encoder.noise_m = 1e-6;
+  r.encoder.rate_noise_m_s = 1e-4;
+  // Floating base navigation: attitude from a star tracker (ST5000: 17 arcsec rms, its worst
+  // axis); position, velocity and rate are estimates.
+  r.nav.position_noise_m = 0.005;
+  r.nav.attitude_noise_rad = 8.2e-5;
+  r.nav.velocity_noise_m_s = 1e-3;
+  r.nav.rate_noise_rad_s = 1e-4;
+  // Harmonic-drive arm joints: Harmonic Drive AG CHA-20A-100 servo actuator (maximum output
+  // torque 82 N m; electrical time constant 1.4 ms; no-load current 0.14 A and no-load running
+  // current constant 8e-3 A/rpm at 30 C, times the output torque constant 33.4 N m/A).
+  r.arm_motor.limit = 82;
+  r.arm_motor.time_constant_s = 0.0014;
+  r.arm_motor.friction = 4.7;
+  r.arm_motor.damping = 2.55;
+  // Reaction wheels: a small-satellite wheel (0.1 N m, 7000 rpm, 2 ms delay; Sci. Rep. 2024
+  // servicer study); friction and damping are estimates. Far below the models' +-40 N m.
+  r.wheel.limit = 0.1;
+  r.wheel.time_constant_s = 0.002;
+  r.wheel.friction = 0.001;
+  r.wheel.damping = 1.4e-5;
+  r.wheel.max_speed = 733;
+  // Proof-mass actuators (linear motors): estimates.
+  r.proof_mass.limit = 100;
+  r.proof_mass.time_constant_s = 0.001;
+  // Cold-gas thrusters: VACCO MiPS (55 mN, minimum impulse bit 0.55 mN s, minimum pulse 10 ms).
+  // Far below the models' +-60 N.
+  r.thruster.min_impulse_ns = 0.00055;
+  r.thruster.valve_hz = 100;
+  r.thruster.full_thrust = 0.055;
+  // Knowledge of the bodies: estimates.
+  r.knowledge.mass_sigma = 0.03;
+  r.knowledge.com_sigma = 0.03;
+  r.knowledge.inertia_sigma = 0.05;
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::string> RealismPresetNames() { return {"ideal", "flight"}; }
+
+RealismSettings RealismPreset(const std::string& name) {
+  if (name == "ideal") return RealismSettings{};
+  if (name == "flight") return Flight();
+  throw InputError("unknown realism preset '" + name + "' (choices: ideal, flight)");
+}
+
+}  // namespace basereact
