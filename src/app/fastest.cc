@@ -241,8 +241,8 @@ FastestRow ExecuteSearch(const RunSpec& r, const fs::path& out, const FastestOpt
   row.run = &r;
   const fs::path dir = out / "runs" / r.name;
   fs::remove(dir / "fastest.json");
-  const ProgramResult child =
-      RunProgram(SearchCommandLine(r, dir, o), 0, [] { return StopSignal() != 0; });
+  const std::vector<std::string> argv = SearchCommandLine(r, dir, o);
+  const ProgramResult child = RunProgram(argv, 0, [] { return StopSignal() != 0; });
   if (!fs::exists(dir / "fastest.json")) {
     row.status = child.exit_code == 2 ? "error" : child.cancelled ? "interrupted" : "crashed";
     row.reason = fmt::format("exit {}: {}", child.exit_code, LastLine(child.output));
@@ -293,7 +293,8 @@ double EstimateSearchBytes(const std::vector<const RunSpec*>& runs, const Fastes
 
 std::string Opt(const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : ""; }
 
-void WriteFastestCsv(const std::vector<FastestRow>& rows, const fs::path& file) {
+// fastest.csv: one row per search.
+std::string FastestCsv(const std::vector<FastestRow>& rows) {
   std::string csv =
       "scenario,point,sweep,seed,base,planner,strategy,status,reason,fastest_s,"
       "last_noncompliant_s,t_ref_s,speedup_vs_unoptimized,probes,monotone,wall_s\n";
@@ -306,7 +307,7 @@ void WriteFastestCsv(const std::vector<FastestRow>& rows, const fs::path& file) 
                        row.t_ref_s, Opt(row.speedup), row.probes,
                        row.monotone ? (*row.monotone ? "1" : "0") : "", row.wall_s);
   }
-  WriteFileAtomically(file, csv);
+  return csv;
 }
 
 std::string Cell(const FastestRow& row) {
@@ -320,8 +321,7 @@ std::string Cell(const FastestRow& row) {
 }
 
 // results.md: per base, point and seed a table strategy x scenario.
-void WriteFastestMarkdown(const std::vector<FastestRow>& rows, const FastestOptions& o,
-                          const fs::path& file) {
+std::string FastestMarkdown(const std::vector<FastestRow>& rows, const FastestOptions& o) {
   std::map<std::string, std::vector<const FastestRow*>> groups;
   std::vector<std::string> scenarios;
   for (const FastestRow& row : rows) {
@@ -370,7 +370,7 @@ void WriteFastestMarkdown(const std::vector<FastestRow>& rows, const FastestOpti
       md += "\n";
     }
   }
-  WriteFileAtomically(file, md);
+  return md;
 }
 
 }  // namespace
@@ -410,8 +410,9 @@ int FastestBench(const std::vector<const RunSpec*>& runs, const fs::path& out,
               << std::flush;
   });
   FillSpeedups(&rows);
-  WriteFastestCsv(rows, out / "fastest.csv");
-  WriteFastestMarkdown(rows, options, out / "results.md");
+  const std::string csv = FastestCsv(rows), md = FastestMarkdown(rows, options);
+  WriteFileAtomically(out / "fastest.csv", csv);
+  WriteFileAtomically(out / "results.md", md);
   if (int signal = StopSignal()) return InterruptedExitStatus(signal);
   const int missing = static_cast<int>(
       std::count_if(rows.begin(), rows.end(), [](const FastestRow& r) { return !r.fastest_s; }));

@@ -79,22 +79,23 @@ namespace {
 
 // Executes one run as a child process and reads its summary into a row.
 ResultRow Execute(const RunSpec& r, const fs::path& out, const MatrixOptions& options) {
-  ResultRow row = RowFor(r);
   const double timeout = options.timeout;
   const fs::path dir = out / "runs" / r.name;
   fs::remove(dir / "summary.json");
-  ProgramResult child = RunProgram(
-      ChildCommandLine(r, "run", dir, {"--max-log-mb", fmt::format("{}", options.max_log_mb)}),
-      timeout, [] { return StopSignal() != 0; },
-      /*own_group=*/true);
+  const std::vector<std::string> argv =
+      ChildCommandLine(r, "run", dir, {"--max-log-mb", fmt::format("{}", options.max_log_mb)});
+  const ProgramResult child = RunProgram(
+      argv, timeout, [] { return StopSignal() != 0; }, /*own_group=*/true);
   const bool finished = child.exit_code == 0 || child.exit_code == 1 ||
                         child.exit_code == InterruptedExitStatus(SIGINT) ||
                         child.exit_code == InterruptedExitStatus(SIGTERM);
+  if (!child.timed_out && finished && fs::exists(dir / "summary.json")) {
+    return RowFromSummary(r, ReadJsonFile(dir / "summary.json"));
+  }
+  ResultRow row = RowFor(r);
   if (child.timed_out) {
     row.status = "timeout";
     row.reason = fmt::format("killed after {} s", timeout);
-  } else if (fs::exists(dir / "summary.json") && finished) {
-    row = RowFromSummary(r, ReadJsonFile(dir / "summary.json"));
   } else {
     row.status = child.exit_code == 2 ? "error" : child.cancelled ? "interrupted" : "crashed";
     row.reason = child.exit_code >= 0

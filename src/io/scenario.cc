@@ -167,9 +167,10 @@ const toml::table* StrategyTable(const Scenario& s, const std::string& name) {
 
 std::shared_ptr<const StrategyConfig> ParseStrategySettings(const Scenario& s,
                                                             const std::string& name) {
+  const toml::table* table = StrategyTable(s, name);  // null: the defaults
   const PlannerEntry& entry = FindPlanner(name);
-  return entry.bind(ParseSettings(entry.settings(), StrategyTable(s, name),
-                                  s.file.string() + ": [planners." + name + "]"));
+  return entry.bind(
+      ParseSettings(entry.settings(), table, s.file.string() + ": [planners." + name + "]"));
 }
 
 namespace {
