@@ -63,9 +63,11 @@ basereact_room(io DIR ${src}/io USES compose station sim realism settings
 basereact_room(optim DIR ${src}/optim USES model LIBS NLopt::nlopt)
 basereact_room(planners DIR ${CMAKE_SOURCE_DIR}/planners USES optim realism settings)
 basereact_room(assembly DIR ${src}/assembly USES io station sim realism settings)
+# OSMesa is loaded when the first renderer is made (render/offscreen.cc), not linked: a process
+# that renders nothing never loads it, nor the LLVM it pulls in. Its header only, here.
 basereact_room(render DIR ${src}/render USES io station sim
-  LIBS PkgConfig::OSMESA ${LODEPNG_LIBRARY} ZLIB::ZLIB)
-target_include_directories(basereact_render PRIVATE ${LODEPNG_INCLUDE_DIR})
+  LIBS ${LODEPNG_LIBRARY} ZLIB::ZLIB ${CMAKE_DL_LIBS})
+target_include_directories(basereact_render PRIVATE ${LODEPNG_INCLUDE_DIR} ${OSMESA_INCLUDE_DIRS})
 basereact_room(app DIR ${src}/app TARGET basereact_cli EXCLUDE cli_main.cc
   USES assembly planners render LIBS CLI11::CLI11)
 

@@ -6,3 +6,5 @@ foreach(src ${BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE basereact_lib basereact_render benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE BASEREACT_DATA_DIR="${BASEREACT_TEST_DATA_DIR}")
 endforeach()
+# render_bench's bare-OSMesa baseline calls OSMesa itself (the library loads it on demand).
+target_link_libraries(render_bench PRIVATE PkgConfig::OSMESA)

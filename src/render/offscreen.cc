@@ -1,6 +1,7 @@
 #include "render/offscreen.h"
 
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 
 #include <Eigen/Geometry>
 
@@ -8,16 +9,54 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 
 #include "sys/errors.h"
 
 namespace basereact {
+namespace {
+
+// OSMesa, loaded when the first renderer is made: a process that renders nothing (a run, a
+// bench's children) never loads it, nor the LLVM it pulls in (~20 ms per process start). Loaded
+// RTLD_GLOBAL, so that MuJoCo's GL loader (mjr_makeContext) finds its GL entry points.
+struct OsMesaApi {
+  OSMesaContext (*create_context_ext)(GLenum, GLint, GLint, GLint, OSMesaContext) = nullptr;
+  void (*destroy_context)(OSMesaContext) = nullptr;
+  OSMesaContext (*get_current_context)() = nullptr;
+  GLboolean (*make_current)(OSMesaContext, void*, GLenum, GLsizei, GLsizei) = nullptr;
+};
+
+// The loaded API; throws std::runtime_error naming the library and dlerror's reason.
+const OsMesaApi& OsMesa() {
+  static const OsMesaApi api = [] {
+    void* lib = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_GLOBAL);
+    if (!lib) lib = dlopen("libOSMesa.so", RTLD_NOW | RTLD_GLOBAL);
+    if (!lib) {
+      throw std::runtime_error(std::string("OSMesa cannot be loaded (Debian: libosmesa6): ") +
+                               dlerror());
+    }
+    OsMesaApi a;
+    auto symbol = [lib](auto* fn, const char* name) {
+      *fn = reinterpret_cast<std::remove_pointer_t<decltype(fn)>>(dlsym(lib, name));
+      if (!*fn) throw std::runtime_error(std::string("OSMesa lacks ") + name);
+    };
+    symbol(&a.create_context_ext, "OSMesaCreateContextExt");
+    symbol(&a.destroy_context, "OSMesaDestroyContext");
+    symbol(&a.get_current_context, "OSMesaGetCurrentContext");
+    symbol(&a.make_current, "OSMesaMakeCurrent");
+    return a;  // the library stays loaded for the process
+  }();
+  return api;
+}
+
+}  // namespace
 
 struct SceneRenderer::Gl {
   OSMesaContext context = nullptr;
   std::vector<unsigned char> window;  // OSMesa's default framebuffer (we draw offscreen)
   ~Gl() {
-    if (context) OSMesaDestroyContext(context);
+    if (context) OsMesa().destroy_context(context);
   }
 };
 
@@ -62,7 +101,7 @@ SceneRenderer::SceneRenderer(const mjModel* m, int width, int height, const Came
 
   // 3. OSMesa: create and make current before mjr_makeContext
   gl_ = std::make_unique<Gl>();
-  gl_->context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  gl_->context = OsMesa().create_context_ext(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (!gl_->context) throw std::runtime_error("OSMesa: cannot create a context");
   gl_->window.resize(4 * 64 * 64);
   MakeCurrent();
@@ -93,16 +132,16 @@ SceneRenderer::SceneRenderer(const mjModel* m, int width, int height, const Came
 
 SceneRenderer::~SceneRenderer() {
   // the context current for freeing its GL objects; a failure here cannot be reported
-  if (OSMesaGetCurrentContext() != gl_->context) {
-    OSMesaMakeCurrent(gl_->context, gl_->window.data(), GL_UNSIGNED_BYTE, 64, 64);
+  if (OsMesa().get_current_context() != gl_->context) {
+    OsMesa().make_current(gl_->context, gl_->window.data(), GL_UNSIGNED_BYTE, 64, 64);
   }
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
 }
 
 void SceneRenderer::MakeCurrent() {
-  if (OSMesaGetCurrentContext() == gl_->context) return;
-  if (!OSMesaMakeCurrent(gl_->context, gl_->window.data(), GL_UNSIGNED_BYTE, 64, 64)) {
+  if (OsMesa().get_current_context() == gl_->context) return;
+  if (!OsMesa().make_current(gl_->context, gl_->window.data(), GL_UNSIGNED_BYTE, 64, 64)) {
     throw std::runtime_error("OSMesa: cannot make the context current");
   }
 }
