@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include "model/rotation.h"
 #include "realism/actuation.h"
 #include "realism/inertia.h"
+#include "station/microgravity_limits.h"
 #include "station/station.h"
 #include "sys/errors.h"
 
@@ -223,6 +225,29 @@ void CheckPathReach(PreparedRun* run, mjData* scratch, const std::vector<bool>& 
   }
 }
 
+// The hold after the maneuver (s): the scenario's; on the station base, unless given, what fills
+// the vibratory requirement's intervals holding the maneuver (StationHold).
+double HoldOf(const Scenario& s, double maneuver) {
+  if (s.base == "station" && !s.hold_given) return StationHold(maneuver, s.dt);
+  return s.hold;
+}
+
+// What log.csv keeps: every log_every-th tick; in the hold every hold_log_every-th (its default:
+// log_every, on the station base every kStationHoldLogS).
+LogSchedule LogScheduleOf(const Scenario& s, double maneuver) {
+  LogSchedule log;
+  log.every = s.log_every;
+  log.hold_every = s.hold_log_every;
+  if (log.hold_every == 0) {
+    log.hold_every =
+        s.base == "station"
+            ? std::max(s.log_every, static_cast<int>(std::lround(kStationHoldLogS / s.dt)))
+            : s.log_every;
+  }
+  log.hold_start = std::lround(maneuver / s.dt) + 1;
+  return log;
+}
+
 // The run setup; the planner sees its model's coordinates. The auxiliary joints of a
 // compensated model stay at qpos0 here: Run places them where the compensator wants them.
 void FillSetup(PreparedRun* run, const std::vector<bool>& locked, const Eigen::VectorXd& qpos,
@@ -251,7 +276,10 @@ void FillSetup(PreparedRun* run, const std::vector<bool>& locked, const Eigen::V
   run->setup.arm = &run->arm;
   run->setup.qpos0 = qpos;
   run->setup.qvel0 = qvel;
-  run->setup.duration = run->path->duration() + s.hold;
+  run->setup.duration = run->path->duration() + HoldOf(s, run->path->duration());
+  run->setup.log = LogScheduleOf(s, run->path->duration());
+  run->setup.freeze_hold = s.base == "station";
+  run->setup.linear_hold = s.base == "station" && s.station.hold == "linear";
   run->setup.tracking = s.tracking;
   run->setup.compensator = run->compensator.get();
   run->setup.stop_on_saturation = stop_on_saturation;

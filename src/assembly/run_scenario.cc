@@ -165,6 +165,25 @@ nlohmann::json Summary(const PreparedRun& run, const RunResult& result) {
   j["realism"] = {
       {"preset", s.realism.preset}, {"seed", s.realism.seed}, {"ideal", s.realism.IsIdeal()}};
   if (s.realism.payload.present()) j["realism"]["payload_kg"] = s.realism.payload.mass_kg;
+  if (s.base == "station" && result.hold_method.empty()) {
+    j["hold"] = {{"method", "simulate"}, {"reason", "the run ends before the hold"}};
+  }
+  if (!result.hold_method.empty()) {  // the linear hold asked for (sim/linear_hold.h)
+    j["hold"] = {{"method", result.hold_method}, {"start_s", result.hold_start_s}};
+    if (result.hold_reason == "asked for") {
+      j["hold"]["reason"] = "station.hold = \"simulate\"";
+    } else if (!result.hold_reason.empty()) {
+      j["hold"]["reason"] = result.hold_reason;
+    }
+    if (result.hold_method == "linear") {
+      j["hold"]["linear_start_s"] = result.hold_linear_start_s;
+      j["hold"]["linear_ticks"] = result.hold_linear_ticks;
+      j["hold"]["linearizations"] = result.hold_linearizations;
+      j["hold"]["settle_s"] =
+          result.hold_settle_s < 0 ? nlohmann::json() : nlohmann::json(result.hold_settle_s);
+      j["hold"]["reference_speed"] = result.hold_reference_speed;
+    }
+  }
   j["planner_info"] = InfoJson(run.planner->Info());
   if (s.compensated) {
     j["arm_planner"] = s.arm_planner;
@@ -242,7 +261,7 @@ RunOutcome RunPrepared(PreparedRun* run, const fs::path& out,
   CheckStationRunLength(*run);
   MakeRunDirectory(out);
   SaveModelAndScenario(*run, out);
-  CsvLog log(out / "log.csv", run->scenario.log_every);
+  CsvLog log(out / "log.csv", run->setup.log);
   SummaryStats stats;
   CostPeaks peaks(run->path->duration());
   std::vector<RunObserver*> observers = {&log, &stats, &peaks};
@@ -268,6 +287,7 @@ RunOutcome RunPrepared(PreparedRun* run, const fs::path& out,
   outcome.reason = result.reason;
   outcome.summary = j;
   outcome.line = OneLine(*run, result, stats, out);
+  if (j.contains("station")) outcome.line += "\n" + StationVerdict(j["station"]);
   return outcome;
 }
 
@@ -275,7 +295,10 @@ RunSizeEstimate EstimateRunSize(const PreparedRun& run) {
   RunSizeEstimate e;
   const Scenario& s = run.scenario;
   e.ticks = std::lround(run.setup.duration / s.dt);
-  e.log_rows = e.ticks / s.log_every + 2;  // the first tick, every log_every-th, the last
+  // the first tick, every log_every-th of the maneuver, every hold_every-th of the hold, the last
+  const LogSchedule& log = run.setup.log;
+  const long maneuver_ticks = std::min(e.ticks, std::max(0L, log.hold_start));
+  e.log_rows = maneuver_ticks / log.every + (e.ticks - maneuver_ticks) / log.hold_every + 2;
   // the strategies' diagnostic columns (a handful, known once they are reset) are not counted:
   // kLogBytesPerValue's margin covers them
   e.log_columns = static_cast<int>(

@@ -64,7 +64,8 @@ std::vector<std::string> LogColumns(const ArmIndex& arm,
   return c;
 }
 
-CsvLog::CsvLog(std::filesystem::path path, int every) : path_(std::move(path)), every_(every) {}
+CsvLog::CsvLog(std::filesystem::path path, LogSchedule schedule)
+    : path_(std::move(path)), schedule_(schedule) {}
 
 CsvLog::~CsvLog() {
   Stop();
@@ -195,7 +196,7 @@ void CsvLog::Stop() {
 }
 
 void CsvLog::OnSample(const Sample& sample) {
-  last_written_ = count_ % every_ == 0;
+  last_written_ = schedule_.Logged(sample.tick);
   if (last_written_) {
     WriteRow(sample);
   } else {
@@ -247,6 +248,23 @@ void SummaryStats::OnStart(const RunInfo& info) {
   for (int a : arm.aux_actuators) aux_ctrl_.push_back({ObjectName(m, mjOBJ_ACTUATOR, a)});
   for (int a : arm.thrusters) thrust_.push_back({ObjectName(m, mjOBJ_ACTUATOR, a)});
   for (const std::string& n : info.compensator_diagnostic_names) diagnostics_.push_back({n});
+}
+
+// A linear hold's tick (never compensated): what the reaction adds to the integrals and peaks.
+void SummaryStats::OnHoldTick(const HoldTick& h) {
+  const double f = h.reaction.force.norm(), m = h.reaction.moment.norm();
+  cost_integral_ += 0.5 * (h.t - t_last_) * (h.cost + cost_last_);
+  ++samples_;
+  t_last_ = h.t;
+  cost_last_ = h.cost;
+  peak_force_ = std::max(peak_force_, f);
+  peak_moment_ = std::max(peak_moment_, m);
+  sum_f2_ += f * f;
+  sum_m2_ += m * m;
+  if (h.cost > peak_cost_) {
+    peak_cost_ = h.cost;
+    t_peak_cost_ = h.t;
+  }
 }
 
 void SummaryStats::OnSample(const Sample& s) {

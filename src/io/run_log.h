@@ -27,15 +27,15 @@ std::vector<std::string> LogColumns(const ArmIndex& arm,
                                     const std::vector<std::string>& compensator_diagnostics = {},
                                     bool sensed = false);
 
-// Writes log.csv: every `every`-th sample, and always the last. The run loop only gathers each
-// row's numbers; a writer thread formats them (shortest round-trip form) and writes whole rows in
-// batches of kFlushRows (and at the end), so the file always ends with a complete row and a crash
-// or a kill loses only the rows not yet written (normally under kFlushRows; up to about
+// Writes log.csv: the samples of the ticks `schedule` keeps, and always the last. The run loop only
+// gathers each row's numbers; a writer thread formats them (shortest round-trip form) and writes
+// whole rows in batches of kFlushRows (and at the end), so the file always ends with a complete row
+// and a crash or a kill loses only the rows not yet written (normally under kFlushRows; up to about
 // 2 kMaxQueued when the writer falls behind). A write error (a full disk) stops the writing and
 // is kept for error(). OnFinish returns when every row is on disk.
 class CsvLog : public RunObserver {
  public:
-  CsvLog(std::filesystem::path path, int every);
+  CsvLog(std::filesystem::path path, LogSchedule schedule);
   ~CsvLog() override;
   void OnStart(const RunInfo& info) override;
   void OnSample(const Sample& sample) override;
@@ -51,7 +51,7 @@ class CsvLog : public RunObserver {
   void Writer();
   void Stop();
   std::filesystem::path path_;
-  int every_;
+  LogSchedule schedule_;
   std::vector<int> accelerometers_;  // station base: sensordata addresses of its accelerometers
   std::FILE* file_ = nullptr;
   long count_ = 0;
@@ -73,6 +73,8 @@ class SummaryStats : public RunObserver {
  public:
   void OnStart(const RunInfo& info) override;
   void OnSample(const Sample& sample) override;
+  // A linear hold's tick: the reaction's integrals and peaks (the rest needs a full Sample).
+  void OnHoldTick(const HoldTick& tick) override;
   void OnFinish(const RunResult& result) override { result_ = result; }
 
   // Summary fields (docs/outputs.md, summary.json) that the samples determine.

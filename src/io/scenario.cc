@@ -115,12 +115,15 @@ void ParseTask(Params& p, Scenario* s) {
 void ParseSim(Params& p, Scenario* s) {
   s->dt = p.Number("dt", s->dt);
   s->integrator = p.String("integrator", s->integrator);
+  s->hold_given = p.Has("hold");
   s->hold = p.Number("hold", s->hold);
   s->log_every = static_cast<int>(p.Integer("log_every", s->log_every));
+  s->hold_log_every = static_cast<int>(p.Integer("hold_log_every", s->hold_log_every));
   if (!(s->dt > 0 && s->dt <= 0.01)) p.Fail("dt", "must be in (0, 0.01] s");
   if (s->integrator != "RK4" && s->integrator != "Euler") p.Fail("integrator", "RK4 or Euler");
   if (s->hold < 0) p.Fail("hold", "must be >= 0");
   if (s->log_every < 1) p.Fail("log_every", "must be >= 1");
+  if (s->hold_log_every < 0) p.Fail("hold_log_every", "must be >= 0 (0: the base's default)");
   p.Finish();
 }
 
@@ -389,6 +392,7 @@ void ParseStation(Params& p, Scenario* s) {
   st.rack_damping_ratio = p.Number("rack_damping_ratio", st.rack_damping_ratio);
   st.settle_ug = p.Number("settle_ug", st.settle_ug);
   st.estimate = p.Bool("estimate", st.estimate);
+  st.hold = p.String("hold", st.hold);
   st.sites = ParseStationSites(p);
   p.Finish();
   CheckStationSettings(st, s->file.string());

@@ -35,6 +35,10 @@ struct SweepAxis {
   std::vector<std::string> values;  // e.g. {"10", "20", "40"}
 };
 
+// The station base's default spacing of the hold's log rows (s): the analysis reads every tick
+// in memory; the log keeps the hold's shape (docs/microgravity.md).
+inline constexpr double kStationHoldLogS = 0.25;
+
 struct Scenario {
   std::string name;            // file stem, e.g. "example1"
   std::filesystem::path file;  // the TOML it came from
@@ -76,8 +80,12 @@ struct Scenario {
   // [sim]
   double dt = 0.001;
   std::string integrator = "RK4";
-  double hold = 0;
+  double hold = 0;          // s; on the station base, unless given: what fills the analysis
+  bool hold_given = false;  // intervals that hold the maneuver (StationHold)
   int log_every = 1;
+  // log.csv's ticks of the hold after the maneuver: every hold_log_every-th (0: log_every, on the
+  // station base every 0.25 s, kStationHoldLogS)
+  int hold_log_every = 0;
 
   // [plan], [control], [floating]
   int plan_steps = 20;

@@ -42,7 +42,8 @@ constexpr double kLogFloorRatio = 1e-6;
 // One band of a site's vibratory check, as summary.json gives it.
 struct SummaryBand {
   double center_hz = 0, rms_ug = 0, limit_ug = 0;
-  double margin_db = kInf;  // null in the summary (no energy): +inf
+  double margin_db = kInf;                     // null in the summary (no energy): +inf
+  std::optional<Eigen::Vector3d> axis_rms_ug;  // per axis, when the summary has them
 };
 
 // What the figures need of one site: its summary entry and its log columns.
@@ -142,6 +143,15 @@ SiteData ReadSite(const SummaryReader& r, const std::string& name, const json& s
     b.rms_ug = r.Number(bands[k], at, "rms_ug");
     b.limit_ug = r.Number(bands[k], at, "limit_ug");
     b.margin_db = r.NumberOrNull(bands[k], at, "margin_db").value_or(kInf);
+    if (bands[k].contains("axis_rms_ug")) {
+      const json& axes = bands[k]["axis_rms_ug"];
+      if (!axes.is_array() || axes.size() != 3 || !axes[0].is_number() || !axes[1].is_number() ||
+          !axes[2].is_number()) {
+        r.Fail(at + ".axis_rms_ug is not 3 numbers");
+      }
+      b.axis_rms_ug =
+          Eigen::Vector3d(axes[0].get<double>(), axes[1].get<double>(), axes[2].get<double>());
+    }
     if (!(b.center_hz > 0)) r.Fail(at + ".center_hz is not positive");
     s.bands.push_back(b);
   }
@@ -254,23 +264,41 @@ std::optional<TriaxialBandRms> AxisBandRms(const StationData& d, const SiteData&
   return rms;
 }
 
-// The per-axis thin lines of the spectrum figure (when the log gives them); appends their
-// elements and values.
+// The per-axis band RMS of the summary (the monitor's full-rate record over the worst interval),
+// when every band has them; nullopt otherwise.
+std::optional<TriaxialBandRms> SummaryAxisBandRms(const SiteData& s) {
+  if (s.bands.empty()) return std::nullopt;
+  TriaxialBandRms rms;
+  for (const SummaryBand& b : s.bands) {
+    if (!b.axis_rms_ug) return std::nullopt;
+    rms.bands.push_back(BandAtCentre(b.center_hz));
+    rms.axis_rms.push_back(*b.axis_rms_ug);
+    rms.vector_sum.push_back(b.rms_ug);
+  }
+  return rms;
+}
+
+// The per-axis thin lines of the spectrum figure: the summary's (a run that records them), else
+// from the log when it gives them; appends their elements and values.
 void AddAxisSpectra(const StationData& d, const SiteData& s, DataFile* data,
                     std::vector<std::string>* elements, std::vector<double>* values) {
   double dt = 0;
-  const std::optional<TriaxialBandRms> axes = AxisBandRms(d, s, &dt);
+  std::optional<TriaxialBandRms> axes = SummaryAxisBandRms(s);
+  const bool from_summary = axes.has_value();
+  if (!axes) axes = AxisBandRms(d, s, &dt);
   if (!axes) return;
+  const std::string source =
+      from_summary ? "summary.json" : fmt::format("log.csv at dt = {:g} s", dt);
   for (int i = 0; i < 3; ++i) {
     std::vector<double> rms, f, y;
     for (const Eigen::Vector3d& v : axes->axis_rms) rms.push_back(v[i]);
     AddSteps(axes->bands, rms, &f, &y);
     values->insert(values->end(), rms.begin(), rms.end());
     const int index = data->Add(
-        fmt::format("{}, {} axis band RMS (µg), from log.csv at dt = {:g} s", s.name, "xyz"[i], dt),
-        f, y);
+        fmt::format("{}, {} axis band RMS (µg), from {}", s.name, "xyz"[i], source), f, y);
     const std::string title =
-        i == 0 ? fmt::format("x (log.csv, dt {:g} s)", dt) : std::string(1, "xyz"[i]);
+        i != 0 ? std::string(1, "xyz"[i])
+               : (from_summary ? std::string("x") : fmt::format("x (log.csv, dt {:g} s)", dt));
     elements->push_back(
         fmt::format("datafile index {} using 1:2 with lines lc rgb '{}' lw 1 title {}", index,
                     kPalette[1 + i], Quote(title)));

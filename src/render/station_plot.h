@@ -22,7 +22,8 @@ std::vector<std::string> StationPlotFigures(const std::string& site);
 //   "spectrum_<site>"  one-third-octave band RMS (µg, vector sum of the axes, the summary's
 //                      "bands") as steps from each band's lower to its upper edge, against the
 //                      ISS vibratory limit curve (VibratoryLimitUg over 0.01-300 Hz), log-log;
-//                      thin lines: the per-axis band RMS computed from log.csv (its own dt, the
+//                      thin lines: the per-axis band RMS, the summary's ("axis_rms_ug": the
+//                      full-rate record), else computed from log.csv (its own dt, the
 //                      first interval_s seconds) with ThirdOctaveBandRms3, when the log's time
 //                      steps are uniform; the worst band marked with its margin (dB); the title
 //                      says "complies" or "exceeds" (vibratory_compliant);

@@ -21,6 +21,7 @@
 #include "realism/friction.h"
 #include "sim/hardware.h"
 #include "sim/integration.h"
+#include "sim/linear_hold.h"
 #include "sys/errors.h"
 #include "sys/interrupt.h"
 
@@ -43,6 +44,16 @@ double ThreadCpuSeconds() {
 // mj_steps, two before the tick loop, one every kCalibrationEvery ticks, two after it.
 constexpr int kCalibrationSteps = 100;
 constexpr long kCalibrationEvery = 2000;  // ~3% of a run: a tick is ~1.5 mj_steps
+
+// The linear hold (sim/linear_hold.h): it starts once every joint but the free ones moves slower
+// than kLinearSpeed (rad/s, m/s; simulated until then), and is made again at the state it reached
+// every kRelinearizeTicks ticks until the state stays within kLinearEnough (rad, m, rad/s, m/s) of
+// where the model was made over that many: the linearization's error is of the square of that
+// deviation. Chosen by the station's verdict against the simulated hold (tests/sim/
+// linear_hold_test.cc; docs/microgravity.md, "The hold").
+constexpr double kLinearSpeed = 1e-3;
+constexpr long kRelinearizeTicks = 100;
+constexpr double kLinearEnough = 1e-6;
 
 // What planning costs, measured around Planner::Reset and Planner::Plan calls: their wall time,
 // the thread's CPU time and the rollout ticks counted on this thread.
@@ -230,6 +241,15 @@ class RunLoop {
   void MeasureSaturation();
   void Integrate();
   void RungeKuttaSolvedFriction();
+  bool HoldStarts();
+  void FreezeReference();
+  bool SmallEnough() const;
+  std::string LinearHoldObstacle() const;
+  std::optional<LinearHold> LinearHoldFromHere();
+  std::optional<LinearHold> Linearize(const mjData* at, std::string* reason);
+  void HoldLinearly(long k, LinearHold* hold);
+  void Relinearize(long j, LinearHold* hold);
+  void EmitHoldTick(long k, const LinearHold& hold);
   mjData* CalibrationScratch();
   void Calibrate();
   void FinishCosts();
@@ -274,6 +294,11 @@ class RunLoop {
   double calibration_cpu_s_ = 0;                  // the same, thread CPU time (s)
   PlanningWork planning_;                         // Reset + Plan, summed
   double loop_cpu_s_ = 0;                         // the tick loop less planning and calibration (s)
+  bool hold_started_ = false;                     // the reference is frozen for the hold
+  bool linear_pending_ = false;                   // the linear hold waits for SmallEnough
+  DataPtr hold_scratch_;                          // the linearization's mjData
+  DataPtr relinearize_state_;                     // the state a linearization is made at
+  HoldTick hold_tick_;
 };
 
 RunResult RunLoop::Execute() {
@@ -451,7 +476,20 @@ bool RunLoop::Tick(long k) {
     throw RunError(fmt::format("interrupted by {} at t = {:.4f} s", SignalName(signal), d_->time));
   }
   if (hardware_) hardware_->SenseState(d_);
-  if (plan_.size() == 0 || d_->time >= plan_.end_time() - 0.5 * dt_) Replan();
+  if (plan_.size() == 0 || d_->time >= plan_.end_time() - 0.5 * dt_) {
+    if (HoldStarts()) {
+      FreezeReference();
+    } else {
+      Replan();
+    }
+  }
+  if (linear_pending_ && SmallEnough()) {
+    linear_pending_ = false;
+    if (std::optional<LinearHold> hold = LinearHoldFromHere()) {
+      HoldLinearly(k, &*hold);
+      return false;
+    }
+  }
   if (hardware_ && hardware_->digital()) hardware_->Command(d_, &controller_, plan_, d_->ctrl);
   Forward();
   Measure(k);
@@ -505,6 +543,7 @@ void RunLoop::Forward() {
 // 4. measure the instant into sample_
 void RunLoop::Measure(long k) {
   sample_.t = d_->time;
+  sample_.tick = k;
   sample_.q.resize(arm_.n());
   sample_.qd.resize(arm_.n());
   sample_.qdd.resize(arm_.n());
@@ -625,6 +664,184 @@ void RunLoop::RungeKuttaSolvedFriction() {
     return stage_friction_.Correct(m, d);
   };
   if (!RungeKutta4(stage_model_.get(), d_, correct, &rk4_)) mj_RungeKutta(m_, d_, 4);
+}
+
+// ---- the linear hold (sim/linear_hold.h) ---------------------------------------------------
+
+// Whether the hold starts now (RunSetup::freeze_hold): the first replanning after the first planner
+// step after the maneuver (its plan brought the arm to rest).
+bool RunLoop::HoldStarts() {
+  if (!setup_.freeze_hold || hold_started_) return false;
+  if (d_->time < ps_.path->duration() + ps_.StepLength() - 0.5 * dt_) return false;
+  hold_started_ = true;
+  result_.hold_start_s = d_->time;
+  return true;
+}
+
+// The plan from now to the end: the reference now, at rest (no more planning).
+void RunLoop::FreezeReference() {
+  Eigen::VectorXd q, qd, qdd;
+  plan_.Evaluate(d_->time, &q, &qd, &qdd);
+  result_.hold_reference_speed = qd.norm();
+  plan_.Reset(d_->time, (ticks_ + 1) * dt_, arm_.n());
+  plan_.Append(q, Eigen::VectorXd::Zero(arm_.n()), Eigen::VectorXd::Zero(arm_.n()));
+  result_.hold_method = "simulate";
+  result_.hold_reason = setup_.linear_hold ? "" : "asked for";
+  linear_pending_ = setup_.linear_hold;
+}
+
+// Whether the hold's motion is small enough for the linear model: every joint's speed but the
+// free joints' below kLinearSpeed (the linearization's error is of the square of the motion).
+bool RunLoop::SmallEnough() const {
+  for (int j = 0; j < m_->njnt; ++j) {
+    if (m_->jnt_type[j] == mjJNT_FREE) continue;
+    const int n = m_->jnt_type[j] == mjJNT_BALL ? 3 : 1;
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(d_->qvel[m_->jnt_dofadr[j] + i]) >= kLinearSpeed) return false;
+    }
+  }
+  return true;
+}
+
+// What keeps the hold from being the linear system LinearHold propagates ("" when nothing does).
+std::string RunLoop::LinearHoldObstacle() const {
+  if (hardware_) return "realism: the hardware is not ideal";
+  if (compensator_) return "a compensator acts";
+  if (substeps_ != 1) return "digital control";
+  if (m_->opt.integrator != mjINT_RK4 && m_->opt.integrator != mjINT_EULER)
+    return "the integrator is neither RK4 nor Euler";
+  if (mju_norm3(m_->opt.gravity) != 0) return "gravity";
+  if (d_->ncon > 0) return "a contact";
+  if (d_->nefc > 0) return "an active constraint (joint limit, friction loss, equality)";
+  if (result_.saturated_ticks > 0) return "a command saturated";
+  if (result_.ticks > ticks_) return "the run ends here";
+  return "";
+}
+
+// The tick map linearized at the state now (the reference frozen), when the linear hold is asked
+// for and stands for the simulation; nullopt otherwise (hold_reason says why).
+std::optional<LinearHold> RunLoop::LinearHoldFromHere() {
+  if (!setup_.linear_hold) return std::nullopt;
+  result_.hold_reason = LinearHoldObstacle();
+  if (!result_.hold_reason.empty()) return std::nullopt;
+  std::string reason;
+  std::optional<LinearHold> hold = Linearize(d_, &reason);
+  if (!hold || !hold->FindModes(&reason)) {
+    result_.hold_reason = "the linearization: " + reason;
+    return std::nullopt;
+  }
+  result_.hold_method = "linear";
+  result_.hold_linear_start_s = d_->time;
+  return hold;
+}
+
+// The tick map of the hold (the frozen reference) linearized at the state of `at`.
+std::optional<LinearHold> RunLoop::Linearize(const mjData* at, std::string* reason) {
+  if (!hold_scratch_) hold_scratch_ = MakeData(m_);
+  const int ns = m_->nsensordata;
+  HoldTickMap map;
+  map.outputs = ns + 6;
+  map.forward = [this](mjData* d) {
+    active_.data = d;  // the controller's torques on d
+    MujocoGuarded("linear hold", [&] { mj_forward(m_, d); });
+    active_.data = d_;
+  };
+  map.step = [this, &map](mjData* d) {
+    map.forward(d);
+    active_.data = d;
+    MujocoGuarded("linear hold", [&] {
+      if (m_->opt.integrator == mjINT_RK4) {
+        mj_RungeKutta(m_, d, 4);
+      } else {
+        mj_Euler(m_, d);
+      }
+    });
+    active_.data = d_;
+  };
+  map.output = [this, ns](const mjData* d, double* y) {
+    mju_copy(y, d->sensordata, ns);
+    const Wrench w = MeasuredBaseReaction(m_, d, arm_);
+    for (int i = 0; i < 3; ++i) {
+      y[ns + i] = w.force(i);
+      y[ns + 3 + i] = w.moment(i);
+    }
+  };
+  try {
+    return LinearHold::Build(m_, at, map, hold_scratch_.get(), reason);
+  } catch (const std::exception& e) {
+    *reason = e.what();
+    return std::nullopt;
+  }
+}
+
+// The rest of the run from tick k (the hold's first) by the linear model: a full Sample (the
+// state reconstructed, a forward pass) where RunSetup::log keeps the tick and at the last, a
+// HoldTick in between.
+void RunLoop::HoldLinearly(long k, LinearHold* hold) {
+  result_.hold_linearizations = 1;
+  bool relinearizing = true;
+  Forward();
+  Measure(k);
+  for (RunObserver* o : observers_) o->OnSample(sample_);
+  for (long j = k + 1; j <= ticks_; ++j) {
+    if (j % 1024 == 0) {
+      if (int signal = StopSignal()) {
+        result_.interrupted = signal;
+        throw RunError(
+            fmt::format("interrupted by {} at t = {:.4f} s", SignalName(signal), j * dt_));
+      }
+    }
+    hold->Advance();
+    result_.ticks = j + 1;
+    ++result_.hold_linear_ticks;
+    if (relinearizing && hold->ticks() % kRelinearizeTicks == 0) {
+      relinearizing = hold->deviation() >= kLinearEnough;
+      if (relinearizing) {
+        Relinearize(j, hold);
+      } else {
+        std::string reason;  // a growing mode: no settling, the model goes on as it is
+        hold->FindModes(&reason);
+      }
+    }
+    if (result_.hold_settle_s < 0 && hold->settled()) {
+      result_.hold_settle_s = j * dt_ - result_.hold_linear_start_s;
+    }
+    if (j == ticks_ || setup_.log.Logged(j)) {
+      hold->State(m_, d_);
+      d_->time = j * dt_;
+      Forward();
+      Measure(j);
+      for (RunObserver* o : observers_) o->OnSample(sample_);
+    } else {
+      EmitHoldTick(j, *hold);
+    }
+  }
+}
+
+// The linear model again at the state of tick j (its deviations from where it was made are then
+// no longer small: the linearization's error is of their square); the old one goes on when the
+// new one cannot be made.
+void RunLoop::Relinearize(long j, LinearHold* hold) {
+  if (!relinearize_state_) relinearize_state_ = MakeData(m_);
+  hold->State(m_, relinearize_state_.get());
+  relinearize_state_->time = j * dt_;
+  std::string reason;
+  if (std::optional<LinearHold> next = Linearize(relinearize_state_.get(), &reason)) {
+    *hold = std::move(*next);
+    ++result_.hold_linearizations;
+  }
+}
+
+void RunLoop::EmitHoldTick(long k, const LinearHold& hold) {
+  const Eigen::VectorXd& y = hold.outputs();
+  const int ns = m_->nsensordata;
+  hold_tick_.tick = k;
+  hold_tick_.t = k * dt_;
+  hold_tick_.sensordata = y.data();
+  hold_tick_.reaction.force = y.segment<3>(ns);
+  hold_tick_.reaction.moment = y.segment<3>(ns + 3);
+  hold_tick_.cost = ReactionCost(hold_tick_.reaction, ps_.w_force, ps_.w_moment);
+  for (RunObserver* o : observers_) o->OnHoldTick(hold_tick_);
 }
 
 }  // namespace

@@ -40,6 +40,19 @@
 
 namespace basereact {
 
+// Which ticks log.csv keeps, and a linear hold (RunSetup::linear_hold) reconstructs as full
+// samples: every `every`-th tick of the maneuver; in the hold after it (from tick hold_start on)
+// every `hold_every`-th from its first; the run's last tick always (the observer keeps it).
+struct LogSchedule {
+  int every = 1;
+  int hold_every = 1;
+  long hold_start = -1;  // the first tick after the maneuver; -1: the hold logs as the maneuver
+  bool Logged(long k) const {
+    if (hold_start < 0 || k < hold_start || hold_every == every) return k % every == 0;
+    return (k - hold_start) % hold_every == 0;
+  }
+};
+
 struct RunSetup {
   const mjModel* model = nullptr;  // the caller owns it; its options (timestep, integrator) hold
   const ArmIndex* arm = nullptr;   // index of `model`; null: planner.arm (the same model)
@@ -62,6 +75,13 @@ struct RunSetup {
   const ArmIndex* nominal_arm = nullptr;
   const RealismSettings* realism = nullptr;
   double control_dt = 0;  // 0: model.opt.timestep
+  LogSchedule log;        // what log.csv keeps (CsvLog) and a linear hold reconstructs
+  // The hold after the maneuver as a hold: from the end of the first planner step after the
+  // maneuver (its plan brings the arm to rest) the arm's reference frozen there, at rest, and the
+  // planner no more called. `linear_hold`: that hold propagated as the linear system it is
+  // (sim/linear_hold.h) where it is one, simulated elsewhere (RunResult::hold_reason says why).
+  bool freeze_hold = false;
+  bool linear_hold = false;
 };
 
 // One simulated instant, after mj_forward at time t.
@@ -82,6 +102,7 @@ struct Sample {
   double ori_err = 0;                  // orientation error on the task's rotation rows (rad)
   std::vector<double> diagnostics;     // planner diagnostics (Planner::DiagnosticNames)
   int step_end = 0;                    // i >= 1 at PlannerSetup::StepEndTick(i), else 0
+  long tick = 0;                       // the control tick k (t = k dt)
 
   // compensated strategies only
   bool compensated = false;
@@ -90,6 +111,17 @@ struct Sample {
   Eigen::VectorXd aux_ctrl, thrust;        // their motor commands and the thrusts (N m, N)
   bool saturated = false;                  // a device limit acted or a command was clipped
   std::vector<double> compensator_diagnostics;
+};
+
+// A tick of a linear hold that the run loop does not reconstruct as a Sample (those follow
+// RunSetup::log): what the linear model propagates, exact to first order in the hold's
+// deviations.
+struct HoldTick {
+  long tick = 0;
+  double t = 0;
+  const double* sensordata = nullptr;  // the model's sensordata at t (dim nsensordata)
+  Wrench reaction;                     // the measured base reaction (reaction.h)
+  double cost = 0;                     // G, eq. 4
 };
 
 struct RunInfo {
@@ -124,6 +156,17 @@ struct RunResult {
   long saturated_ticks = 0;  // ticks in which a device saturated
   double first_saturation_t = -1;
   std::string first_saturation;  // what saturated first
+  // The hold after the maneuver (RunSetup::freeze_hold): "linear" from hold_start_s on,
+  // "simulate" (hold_reason: why, when the linear hold was asked for), or "" (no frozen hold).
+  std::string hold_method;
+  std::string hold_reason;
+  double hold_start_s = 0;         // the reference frozen (the hold's start)
+  double hold_linear_start_s = 0;  // the linear model's start: the motion small enough
+  long hold_linear_ticks = 0;      // ticks propagated by the linear model
+  int hold_linearizations = 0;  // how many times it was made (again every 200 ticks until settled)
+  double hold_settle_s = -1;    // settled (its decaying modes below 1e-17) after this long
+                                // from the linear start (-1: never)
+  double hold_reference_speed = 0;  // |qd_ref| of the reference frozen (rad/s)
 };
 
 class RunObserver {
@@ -131,6 +174,8 @@ class RunObserver {
   virtual ~RunObserver() = default;
   virtual void OnStart(const RunInfo& /*info*/) {}
   virtual void OnSample(const Sample& /*sample*/) {}
+  // A linear hold's tick between samples; ticks arrive in order, each as a Sample or a HoldTick.
+  virtual void OnHoldTick(const HoldTick& /*tick*/) {}
   virtual void OnFinish(const RunResult& /*result*/) {}
 };
 

@@ -70,6 +70,10 @@ int VibratoryIntervals(double maneuver_end_s) {
   return std::max(1, static_cast<int>(k));
 }
 
+double StationHold(double maneuver_end_s, double dt) {
+  return VibratoryIntervals(maneuver_end_s) * kVibratoryIntervalS - maneuver_end_s + dt;
+}
+
 TransientMargins CheckTransient(const Eigen::Ref<const Eigen::MatrixX3d>& a_ug, double dt) {
   TransientMargins t;
   t.worst_margin_db = kInf;

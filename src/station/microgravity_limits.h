@@ -33,6 +33,10 @@ inline constexpr double kVibratoryMaxHz = 300;
 // VibratoryIntervals(T) x 100 s. At least 1 (every maneuver of up to 100 s: one interval).
 int VibratoryIntervals(double maneuver_end_s);
 
+// The hold after a maneuver ending at `maneuver_end_s` that fills the intervals holding it, at the
+// tick dt: VibratoryIntervals(T) x 100 s - T + dt (s; the run's last tick at or past the end).
+double StationHold(double maneuver_end_s, double dt);
+
 // Transient requirement (SSP 41000 as quoted by Del Basso et al., AIAA 2003-1002), per axis:
 // peak 1000 µg, and the acceleration integrated over any 10-s interval at most 10 µg s.
 inline constexpr double kTransientPeakUg = 1000;

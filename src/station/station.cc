@@ -148,6 +148,7 @@ void CheckStationSettings(const StationSettings& s, const std::string& context) 
     fail("rack_damping_ratio", "must be in (0, 1] (0: the rack's kind)");
   }
   if (!(s.settle_ug > 0)) fail("settle_ug", "must be > 0");
+  if (s.hold != "linear" && s.hold != "simulate") fail("hold", "linear or simulate");
   if (s.estimate && s.rack != "none") {
     fail("estimate", "the rigid-station estimate has no rack: rack = \"none\"");
   }

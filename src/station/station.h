@@ -43,6 +43,10 @@ struct StationSettings {
   double rack_frequency_hz = 0;   // 0: the kind's (hard 25 Hz, isolated 0.5 Hz)
   double rack_damping_ratio = 0;  // 0: the kind's (hard 0.05, isolated 0.7)
   double settle_ug = 1;           // residual vibration: settled once |a| stays below this (µg)
+  // The hold after the maneuver: "linear", the linear system it is where it is one (ideal
+  // hardware, no compensator: sim/linear_hold.h), simulated elsewhere; "simulate", always
+  // simulated (the reference).
+  std::string hold = "linear";
   // base = "mounted": also estimate the sites' accelerations of a rigid station from the
   // measured base reaction (summary "station_estimate"; post-processed, labelled so)
   bool estimate = false;

@@ -42,15 +42,21 @@ StationMonitor StationMonitor::RigidEstimate(double dt, double maneuver_s, Stati
 }
 
 void StationMonitor::OnSample(const Sample& s) {
-  t_.push_back(s.t);
+  Record(s.t, s.data ? s.data->sensordata : nullptr, s.reaction);  // estimating: no data
+}
+
+void StationMonitor::OnHoldTick(const HoldTick& h) { Record(h.t, h.sensordata, h.reaction); }
+
+void StationMonitor::Record(double t, const double* sensordata, const Wrench& reaction) {
+  t_.push_back(t);
   for (size_t k = 0; k < accelerometers_.size(); ++k) {
     if (!estimate_) {
-      a_ug_[k].push_back(Eigen::Vector3d(s.data->sensordata + accelerometers_[k].adr) / kMicroG);
+      a_ug_[k].push_back(Eigen::Vector3d(sensordata + accelerometers_[k].adr) / kMicroG);
       continue;
     }
     // the base reaction is the robot's wrench on the station, its moment about the mount
-    const Eigen::Vector3d& f = s.reaction.force;
-    const Eigen::Vector3d moment = s.reaction.moment + (mount_ - com_).cross(f);
+    const Eigen::Vector3d& f = reaction.force;
+    const Eigen::Vector3d moment = reaction.moment + (mount_ - com_).cross(f);
     a_ug_[k].push_back(RigidStationAcceleration(rigid_, f, moment, r_[k]) / kMicroG);
   }
 }
@@ -133,6 +139,7 @@ nlohmann::json StationMonitor::SiteJson(size_t k) const {
   for (const VibratoryBandMargin& b : report.bands) {
     bands.push_back({{"center_hz", b.band.center},
                      {"rms_ug", b.rms_ug},
+                     {"axis_rms_ug", {b.axis_rms_ug.x(), b.axis_rms_ug.y(), b.axis_rms_ug.z()}},
                      {"limit_ug", b.limit_ug},
                      {"margin_db", b.margin_db}});
   }
@@ -163,6 +170,25 @@ nlohmann::json StationMonitor::ToJson() const {
   }
   j["sites"] = sites;
   return j;
+}
+
+std::string StationVerdict(const nlohmann::json& station) {
+  std::string line =
+      fmt::format("station ({} x {:g} s, the ISS limits):", station.at("intervals").get<int>(),
+                  station.at("interval_s").get<double>());
+  const char* separator = " ";
+  for (const auto& [name, site] : station.at("sites").items()) {
+    const bool compliant = site.at("compliant").get<bool>();
+    const nlohmann::json& band = site.at("worst_band_margin_db");
+    line += fmt::format("{}{} {} (vibratory margin {}, transient margin {:.1f} dB)", separator,
+                        name, compliant ? "complies" : "EXCEEDS",
+                        band.is_number() ? fmt::format("{:.1f} dB at {:.3g} Hz", band.get<double>(),
+                                                       site.at("worst_band_hz").get<double>())
+                                         : std::string("none (no energy)"),
+                        site.at("transient_margin_db").get<double>());
+    separator = "; ";
+  }
+  return line;
 }
 
 }  // namespace basereact

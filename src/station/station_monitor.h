@@ -33,6 +33,8 @@ class StationMonitor : public RunObserver {
                                       const Eigen::Vector3d& mount);
 
   void OnSample(const Sample& sample) override;
+  // A linear hold's tick: its accelerometers' readings (or, estimating, its base reaction).
+  void OnHoldTick(const HoldTick& tick) override;
 
   // summary.json's "station": interval_s, intervals (how many the maneuver spans),
   // maneuver_end_s, settle_level_ug, the structure, and per site: body, peak_ug (largest |a|),
@@ -47,6 +49,7 @@ class StationMonitor : public RunObserver {
  private:
   StationMonitor(double dt, double maneuver_s, StationSettings settings);
   nlohmann::json SiteJson(size_t k) const;
+  void Record(double t, const double* sensordata, const Wrench& reaction);
   std::vector<StationAccelerometer> accelerometers_;  // simulated; or, estimating:
   bool estimate_ = false;
   RigidStation rigid_;
@@ -58,6 +61,10 @@ class StationMonitor : public RunObserver {
   std::vector<double> t_;
   std::vector<std::vector<Eigen::Vector3d>> a_ug_;  // per site, per tick
 };
+
+// One line of a station run's verdict from summary.json's "station" (StationMonitor::ToJson):
+// per site, complies or EXCEEDS, its worst band margin and its transient margin.
+std::string StationVerdict(const nlohmann::json& station);
 
 }  // namespace basereact
 

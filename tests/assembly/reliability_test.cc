@@ -240,7 +240,7 @@ TEST_F(FaultTest, OptimizerFailureFailsWithItsMessage) {
   } planner;
   const fs::path out = TempDir("optimizer");
   auto run = PrepareRun(LoadScenario("example1"));
-  CsvLog log(out / "log.csv", 1);
+  CsvLog log(out / "log.csv", LogSchedule{});
   SummaryStats stats;
   RunResult r = basereact::Run(run->setup, planner, {&log, &stats});
   EXPECT_FALSE(r.ok);

@@ -204,13 +204,33 @@ TEST_F(StationTest, TheMountedEstimateIsTheRigidStation) {
   EXPECT_EQ(ReadText(dir / "m" / "log.csv").find("_ax_ug"), std::string::npos);
 }
 
+// The station base as a new user types it: the hold fills the analysis interval by itself, the
+// verdict is printed, and the hold (linear) adds a decimated tail to the log.
+TEST_F(StationTest, RunsAsTypedWithItsVerdict) {
+  const fs::path dir = FreshDir("basereact_station_test_", "typed");
+  CliResult r = RunCli("run example1 --base station --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("station (1 x 100 s, the ISS limits): lab complies"), std::string::npos)
+      << r.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadText(dir / "summary.json"));
+  EXPECT_EQ(j["hold"]["method"], "linear");
+  EXPECT_GE(j["duration_s"].get<double>(), 100.0);
+  // the log: every tick of the maneuver, then a row every 0.25 s of the hold, and the last
+  const std::string log = ReadText(dir / "log.csv");
+  const long rows = std::count(log.begin(), log.end(), '\n') - 1;
+  const long maneuver_rows = std::lround(j["maneuver_time"].get<double>() / 0.001) + 1;
+  EXPECT_NEAR(rows, maneuver_rows + 400, 2) << rows;
+}
+
 TEST_F(StationTest, BadStationInputIsRefused) {
   const fs::path dir = FreshDir("basereact_station_test_", "bad");
   struct Case {
     std::string sets, says;
   };
   const std::vector<Case> cases = {
-      {"", "shorter than the ISS vibratory requirement's 100-s analysis interval"},
+      {"--set sim.hold=1", "shorter than the ISS vibratory requirement's 100-s analysis interval"},
+      {"--set 'station.hold=\"fast\"'", "hold: linear or simulate"},
+      {"--set sim.hold_log_every=-1", "'hold_log_every': must be >= 0"},
       {"--set sim.hold=100 --set 'station.sites.x={body=\"truss\"}'", "'truss' is no body"},
       {"--set sim.hold=100 --set 'station.sites.x={body=\"rack\"}'", "rack = \"none\""},
       {"--set sim.hold=100 --set station.mass_kg=-1", "mass_kg: must be > 0"},
