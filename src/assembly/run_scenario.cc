@@ -170,10 +170,10 @@ nlohmann::json Summary(const PreparedRun& run, const RunResult& result) {
   }
   if (!result.hold_method.empty()) {  // the linear hold asked for (sim/linear_hold.h)
     j["hold"] = {{"method", result.hold_method}, {"start_s", result.hold_start_s}};
-    if (result.hold_reason == "asked for") {
-      j["hold"]["reason"] = "station.hold = \"simulate\"";
-    } else if (!result.hold_reason.empty()) {
+    if (!result.hold_reason.empty()) {
       j["hold"]["reason"] = result.hold_reason;
+    } else if (result.hold_method == "simulate") {  // the linear hold was not asked for
+      j["hold"]["reason"] = "station.hold = \"simulate\"";
     }
     if (result.hold_method == "linear") {
       j["hold"]["linear_start_s"] = result.hold_linear_start_s;

@@ -360,6 +360,10 @@ RunResult RunLoop::Execute() {
     result_.ok = false;
     result_.reason = e.what();
   }
+  if (linear_pending_) {  // the hold's motion never became small enough
+    result_.hold_reason =
+        fmt::format("every joint's speed did not fall below {:g} (rad, m)/s", kLinearSpeed);
+  }
   result_.loop_wall_s = Seconds(Clock::now() - loop_start) - result_.plan_wall_s -
                         (calibration_s_ - calibration_before_s);
   loop_cpu_s_ = ThreadCpuSeconds() - loop_start_cpu_s - (planning_.cpu_s - plan_before_cpu_s) -
@@ -686,7 +690,6 @@ void RunLoop::FreezeReference() {
   plan_.Reset(d_->time, (ticks_ + 1) * dt_, arm_.n());
   plan_.Append(q, Eigen::VectorXd::Zero(arm_.n()), Eigen::VectorXd::Zero(arm_.n()));
   result_.hold_method = "simulate";
-  result_.hold_reason = setup_.linear_hold ? "" : "asked for";
   linear_pending_ = setup_.linear_hold;
 }
 

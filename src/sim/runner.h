@@ -156,8 +156,9 @@ struct RunResult {
   long saturated_ticks = 0;  // ticks in which a device saturated
   double first_saturation_t = -1;
   std::string first_saturation;  // what saturated first
-  // The hold after the maneuver (RunSetup::freeze_hold): "linear" from hold_start_s on,
-  // "simulate" (hold_reason: why, when the linear hold was asked for), or "" (no frozen hold).
+  // The hold after the maneuver (RunSetup::freeze_hold): "linear" from hold_linear_start_s on,
+  // "simulate" (hold_reason: why, when the linear hold was asked for; "" when it was not), or ""
+  // (no frozen hold).
   std::string hold_method;
   std::string hold_reason;
   double hold_start_s = 0;         // the reference frozen (the hold's start)
