@@ -251,31 +251,33 @@ void SummaryStats::OnStart(const RunInfo& info) {
 }
 
 // A linear hold's tick (never compensated): what the reaction adds to the integrals and peaks.
-void SummaryStats::OnHoldTick(const HoldTick& h) {
-  const double f = h.reaction.force.norm(), m = h.reaction.moment.norm();
-  cost_integral_ += 0.5 * (h.t - t_last_) * (h.cost + cost_last_);
+void SummaryStats::OnHoldTick(const HoldTick& h) { AddReaction(h.t, h.reaction, h.cost); }
+
+// The instant's base reaction: the cost integral (trapezoidal in time), its peak, the force's and
+// moment's peaks and sums of squares; counts the instant.
+void SummaryStats::AddReaction(double t, const Wrench& reaction, double cost) {
+  const double f = reaction.force.norm(), m = reaction.moment.norm();
+  if (samples_ == 0) {
+    t_first_ = t;
+  } else {
+    cost_integral_ += 0.5 * (t - t_last_) * (cost + cost_last_);
+  }
   ++samples_;
-  t_last_ = h.t;
-  cost_last_ = h.cost;
+  t_last_ = t;
+  cost_last_ = cost;
   peak_force_ = std::max(peak_force_, f);
   peak_moment_ = std::max(peak_moment_, m);
   sum_f2_ += f * f;
   sum_m2_ += m * m;
-  if (h.cost > peak_cost_) {
-    peak_cost_ = h.cost;
-    t_peak_cost_ = h.t;
+  if (cost > peak_cost_) {
+    peak_cost_ = cost;
+    t_peak_cost_ = t;
   }
 }
 
 void SummaryStats::OnSample(const Sample& s) {
-  // running peaks and integrals (trapezoidal in time)
-  double f = s.reaction.force.norm(), m = s.reaction.moment.norm();
-  double dt = samples_ == 0 ? 0 : s.t - t_last_;
-  if (samples_ == 0) {
-    t_first_ = s.t;
-  } else {
-    cost_integral_ += 0.5 * dt * (s.cost + cost_last_);
-  }
+  // the compensated channels first: they integrate over the same dt, before AddReaction counts s
+  const double dt = samples_ == 0 ? 0 : s.t - t_last_;
   if (compensated_) {
     double arm_cost = ReactionCost(s.arm_reaction, w_force_, w_moment_);
     if (samples_ > 0) arm_cost_integral_ += 0.5 * dt * (arm_cost + arm_cost_last_);
@@ -293,17 +295,7 @@ void SummaryStats::OnSample(const Sample& s) {
       diagnostics_[i].Add(s.compensator_diagnostics[i], dt, first);
     }
   }
-  ++samples_;
-  t_last_ = s.t;
-  cost_last_ = s.cost;
-  peak_force_ = std::max(peak_force_, f);
-  peak_moment_ = std::max(peak_moment_, m);
-  sum_f2_ += f * f;
-  sum_m2_ += m * m;
-  if (s.cost > peak_cost_) {
-    peak_cost_ = s.cost;
-    t_peak_cost_ = s.t;
-  }
+  AddReaction(s.t, s.reaction, s.cost);
   if (s.step_end > 0) cost_step_sum_ += s.cost;
   max_path_err_ = std::max(max_path_err_, s.path_err);
   max_ori_err_ = std::max(max_ori_err_, s.ori_err);

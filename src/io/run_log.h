@@ -102,6 +102,7 @@ class SummaryStats : public RunObserver {
   double max_base_disp_ = 0, max_base_rot_ = 0, peak_base_acc_ = 0, peak_base_alpha_ = 0;
   bool floating_ = false;
   RunResult result_;
+  void AddReaction(double t, const Wrench& reaction, double cost);
 
   // compensated strategies: devices' effort and state (docs/outputs.md, summary.json)
   struct Channel {

@@ -233,6 +233,7 @@ class RunLoop {
   void ResetCompensator();
   void Start();
   bool Tick(long k);  // false after the last tick
+  void CheckStop(double t);
   void Replan();
   void Forward();
   void Measure(long k);
@@ -475,10 +476,7 @@ void RunLoop::Start() {
 bool RunLoop::Tick(long k) {
   d_->time = k * dt_;  // no drift of the clock over long runs
   result_.ticks = k + 1;
-  if (int signal = StopSignal()) {
-    result_.interrupted = signal;
-    throw RunError(fmt::format("interrupted by {} at t = {:.4f} s", SignalName(signal), d_->time));
-  }
+  CheckStop(d_->time);
   if (hardware_) hardware_->SenseState(d_);
   if (plan_.size() == 0 || d_->time >= plan_.end_time() - 0.5 * dt_) {
     if (HoldStarts()) {
@@ -502,6 +500,14 @@ bool RunLoop::Tick(long k) {
   if (k == ticks_) return false;
   Integrate();
   return true;
+}
+
+// A stop request (interrupt.h) ends the run at time t, as interrupted.
+void RunLoop::CheckStop(double t) {
+  if (int signal = StopSignal()) {
+    result_.interrupted = signal;
+    throw RunError(fmt::format("interrupted by {} at t = {:.4f} s", SignalName(signal), t));
+  }
 }
 
 // 1. re-plan when the plan runs out (the planner sees a copy of the state)
@@ -787,13 +793,7 @@ void RunLoop::HoldLinearly(long k, LinearHold* hold) {
   Measure(k);
   for (RunObserver* o : observers_) o->OnSample(sample_);
   for (long j = k + 1; j <= ticks_; ++j) {
-    if (j % 1024 == 0) {
-      if (int signal = StopSignal()) {
-        result_.interrupted = signal;
-        throw RunError(
-            fmt::format("interrupted by {} at t = {:.4f} s", SignalName(signal), j * dt_));
-      }
-    }
+    if (j % 1024 == 0) CheckStop(j * dt_);
     hold->Advance();
     result_.ticks = j + 1;
     ++result_.hold_linear_ticks;
