@@ -40,6 +40,10 @@ if(BASEREACT_SANITIZE)
   add_link_options(-fsanitize=${BASEREACT_SANITIZE})
 endif()
 
+# The Python module's option (cmake/python.cmake): with it, every room is position-independent.
+set(BASEREACT_PYTHON_STAGE options)
+include(${CMAKE_SOURCE_DIR}/cmake/python.cmake)
+
 # ---- the rooms (cmake/rooms.cmake, docs/layout.md), lowest first -----------------------------
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -80,6 +84,10 @@ set(BASEREACT_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}")
 # ---- the command line: basereact::Main (app/main.h) and its executable ------------------------
 add_executable(basereact ${src}/app/cli_main.cc)
 target_link_libraries(basereact PRIVATE basereact_cli)
+
+# ---- the Python module basereact._core (cmake/python.cmake, docs/python.md) ------------------
+set(BASEREACT_PYTHON_STAGE module)
+include(${CMAKE_SOURCE_DIR}/cmake/python.cmake)
 
 # `cmake --install build --prefix P` and find_package(basereact) (cmake/install.cmake).
 include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)

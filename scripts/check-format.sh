@@ -13,7 +13,7 @@ fi
 # tracked and new (not ignored) files, so a check before committing sees new sources too
 mapfile -t files < <(git ls-files --cached --others --exclude-standard -- \
   'src/*.cc' 'src/*.h' 'planners/*.cc' 'planners/*.h' 'tests/*.cc' 'tests/*.h' \
-  'bench/*.cc' 'bench/*.h' 'fuzz/*.cc' 'fuzz/*.h' 'examples/*.cc')
+  'bench/*.cc' 'bench/*.h' 'fuzz/*.cc' 'fuzz/*.h' 'examples/*.cc' 'python/_core/*.cc' 'python/_core/*.h')
 if [ "${1:-}" = "--fix" ]; then
   "$clang_format" -i --style=file "${files[@]}"
   echo "check-format: formatted ${#files[@]} files"

@@ -14,6 +14,9 @@ packages=(
   gnuplot-nox fonts-dejavu-core                  # plots (pngcairo, svg); one fixed font
   python3                                        # tests: the generated models are up to date
   python3-pytest                                 # tests: the reports (python/tests, ctest PythonReports)
+  pybind11-dev python3-pybind11 python3-numpy    # the Python module basereact._core (cmake/python.cmake)
+  jupyter-nbconvert python3-ipykernel            # tests: the example notebook (ctest PythonNotebook)
+  python3-pandas python3-matplotlib              # DataFrames and plots of the module and notebook
   clang-format-14 clang-tidy-14                  # style checks (scripts/check-format.sh, check-tidy.sh)
   doxygen                                        # the public headers' docs (scripts/check-docs.sh)
   chromium nodejs                                # tests: report.html in a headless browser (ReportBrowser)

@@ -4,7 +4,8 @@
 # instrumentation makes -O2 -g compile 5x slower than a plain build; -O1 is 1.8x), any report
 # fails the test. The rooms are shared libraries linked with --no-undefined here
 # (-DBASEREACT_SHARED_ROOMS=ON, cmake/rooms.cmake): a call from a room to one above it fails the
-# link, which the plain static build cannot see.
+# link, which the plain static build cannot see. The Python module is not built here: an
+# ASan-instrumented extension cannot be loaded into Debian's uninstrumented interpreter.
 # Run by scripts/test.sh in CI (after the plain build passes); by hand: bash scripts/sanitize.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +13,7 @@ build=${BUILD:-build-asan}
 bash scripts/install-deps.sh
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DBASEREACT_SANITIZE=address,undefined -DBASEREACT_BUILD_BENCH=OFF \
-  -DBASEREACT_SHARED_ROOMS=ON >/dev/null
+  -DBASEREACT_SHARED_ROOMS=ON -DBASEREACT_PYTHON=OFF >/dev/null
 cmake --build "$build" -j"${JOBS:-2}"
 # leaks inside Mesa's llvmpipe and fontconfig (loaded by OSMesa) are theirs, not ours
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"

@@ -70,6 +70,27 @@ set_tests_properties(ReportBrowser PROPERTIES LABELS browser TIMEOUT 300)
 # collects no test, and --strict-markers refuses an unknown mark: neither passes silently.
 add_test(NAME PythonReports
   COMMAND ${BASEREACT_PYTHON} -m pytest -q -p no:cacheprovider --strict-markers ${CMAKE_SOURCE_DIR}/python/tests)
+
+# The Python module basereact (cmake/python.cmake, docs/python.md), from the build tree: pytest of
+# python/module_tests (runs, errors, lists, Python planners against the C++ ones, Ctrl-C), and
+# the example notebook executed headless (jupyter nbconvert; Debian's jupyter-nbconvert,
+# python3-ipykernel, python3-pandas, python3-matplotlib). Label python.
+if(BASEREACT_PYTHON)
+  set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "BASEREACT_CLI=$<TARGET_FILE:basereact>"
+    "PATH=/usr/bin:$ENV{PATH}")
+  add_test(NAME PythonModule
+    COMMAND ${BASEREACT_PYTHON} -m pytest -q -p no:cacheprovider --strict-markers
+      ${CMAKE_SOURCE_DIR}/python/module_tests)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/notebook)
+  set_tests_properties(PythonModule PROPERTIES ENVIRONMENT "${python_env}"
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/notebook LABELS python TIMEOUT 600)
+  # a copy executed in place in BUILD/notebook (the kernel's directory: its runs go there)
+  add_test(NAME PythonNotebook
+    COMMAND bash -c "cp \"$1\" study.ipynb && \"$0\" -m nbconvert --to notebook --execute --inplace --ExecutePreprocessor.timeout=600 study.ipynb"
+      ${BASEREACT_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/study.ipynb)
+  set_tests_properties(PythonNotebook PROPERTIES ENVIRONMENT "${python_env}"
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/notebook LABELS python TIMEOUT 600)
+endif()
 set_tests_properties(PythonReports PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;BASEREACT_CLI=$<TARGET_FILE:basereact>"
   LABELS reports TIMEOUT 120)

@@ -563,6 +563,13 @@ int Bench(const BenchArgs& args) {
   }
   const fs::path out = args.out;
   if (args.fastest) {
+    for (const RunSpec* r : mine) {
+      if (RunsInThisProcess(*r)) {
+        throw InputError("bench --fastest: planner '" + r->planner +
+                         "' exists in this process only (a Python planner), and each search "
+                         "runs as a child process; bench it without --fastest");
+      }
+    }
     DirectoryLock lock(out);
     FastestOptions options = args.fastest_options;
     options.full_logs = args.full_logs;

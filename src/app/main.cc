@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 
 #include <filesystem>
 #include <iostream>
@@ -17,8 +16,8 @@
 #include "app/bench.h"
 #include "app/fastest.h"
 #include "app/main.h"
-#include "app/progress.h"
 #include "app/reproduce.h"
+#include "app/run_command.h"
 #include "app/visuals.h"
 #include "assembly/prepare_run.h"
 #include "assembly/run_scenario.h"
@@ -28,7 +27,6 @@
 #include "settings/params.h"
 #include "sys/build_info.h"
 #include "sys/errors.h"
-#include "sys/files.h"
 #include "sys/interrupt.h"
 
 namespace {
@@ -133,68 +131,6 @@ int Compare(const CompareArgs& args) {
   return Bench(bench);
 }
 
-struct RunArgs {
-  std::string scenario, planner, base, out, robot;
-  std::vector<std::string> sets;
-  bool quiet = false;
-  double max_log_mb = kDefaultMaxLogMb;
-  VisualArgs visuals;
-};
-
-int RunCommand(const RunArgs& args) {
-  std::vector<std::string> overrides;
-  if (!args.planner.empty()) overrides.push_back("planner=" + args.planner);
-  if (!args.base.empty()) overrides.push_back("base=" + args.base);
-  if (!args.robot.empty()) {  // a TOML literal string, or the text as is
-    const std::string path = fs::absolute(args.robot).string();
-    overrides.push_back("robot.mjcf=" +
-                        (path.find('\'') == std::string::npos ? "'" + path + "'" : path));
-  }
-  overrides.insert(overrides.end(), args.sets.begin(), args.sets.end());
-  ValidateVisualArgs(args.visuals);
-  VisualArgs visuals = args.visuals;
-  visuals.quiet = args.quiet;
-  Scenario scenario = LoadScenario(args.scenario, overrides);
-  fs::path out = args.out.empty() ? fs::path("runs") / fmt::format("{}-{}-{}", scenario.name,
-                                                                   scenario.planner, scenario.base)
-                                  : fs::path(args.out);
-  std::unique_ptr<PreparedRun> run = PrepareRun(scenario);
-  ThrowIfStopped();  // stopped while preparing: nothing written
-  CheckCamera(args.visuals, run->scenario.model);
-  CheckRunSize(*run, args.max_log_mb);  // before anything is written
-  DirectoryLock lock(out);              // one writer per directory (sys/files.h)
-  SimClock clock;                       // progress on stderr (app/progress.h)
-  const double duration = run->setup.duration;
-  const auto started = std::chrono::steady_clock::now();
-  auto reporter = std::make_unique<ProgressReporter>(
-      [&] {
-        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - started;
-        return RunStatus(clock.t(), duration, elapsed.count());
-      },
-      !args.quiet);
-  std::unique_ptr<FrameRecorder> frames = MakeFrameObserver(args.visuals, out);
-  std::vector<RunObserver*> observers = {&clock};
-  if (frames) observers.push_back(frames.get());
-  RunOutcome outcome = RunPrepared(run.get(), out, observers);
-  reporter.reset();  // stopped, its line erased, before the result
-  if (!args.quiet) std::cout << outcome.line << "\n";
-  if (outcome.interrupted) {
-    std::cerr << "basereact: " << outcome.reason << "; the outputs in " << out.string()
-              << " are complete up to there\n";
-    return InterruptedExitStatus(outcome.interrupted);
-  }
-  if (!outcome.ok) {
-    std::cerr << "basereact: run failed: " << outcome.reason << "\n";
-    return 1;
-  }
-  if (frames && !frames->error().empty()) {
-    std::cerr << "basereact: writing frames failed: " << frames->error() << "\n";
-    return 1;
-  }
-  WriteVisuals(visuals, out, /*frames_rendered=*/true);
-  return 0;
-}
-
 struct RenderArgs {
   std::string dir;
   VisualArgs visuals;
@@ -210,7 +146,7 @@ int RenderCommand(const RenderArgs& args) {
   return 0;
 }
 
-void AddRunCommand(CLI::App* app, RunArgs* args) {
+void AddRunCommand(CLI::App* app, RunRequest* args) {
   CLI::App* run = app->add_subcommand(
       "run", "run one scenario and write DIR/{log.csv,summary.json,model.xml,scenario.toml}");
   run->add_option("scenario", args->scenario,
@@ -401,7 +337,7 @@ int basereact::Main(int argc, char** argv) {
   RegisterBuiltinPlanners();  // first: a planner registered before Main follows them
   CLI::App app{"basereact: base reactions of space robots, measured in MuJoCo"};
   app.require_subcommand(1);
-  RunArgs args;
+  RunRequest args;
   AddRunCommand(&app, &args);
   RenderArgs render_args;
   CLI::App* render = AddRenderCommand(&app, &render_args);

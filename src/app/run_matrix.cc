@@ -16,7 +16,9 @@
 #include <thread>
 
 #include "app/progress.h"
+#include "app/run_command.h"
 #include "io/scenario.h"
+#include "settings/registry.h"
 #include "sys/build_info.h"
 #include "sys/errors.h"
 #include "sys/interrupt.h"
@@ -54,21 +56,81 @@ ResultRow RowFromSummary(const RunSpec& r, const nlohmann::json& summary) {
 
 }  // namespace
 
+namespace {
+
+std::string& ChildProgramOverride() {
+  static std::string program;
+  return program;
+}
+
+}  // namespace
+
+std::string ChildProgram() {
+  const std::string& program = ChildProgramOverride();
+  return program.empty() ? fs::read_symlink("/proc/self/exe").string() : program;
+}
+
+void SetChildProgram(const std::string& program) { ChildProgramOverride() = program; }
+
+namespace {
+
+// Whether override `o` (KEY=VALUE) sets a key of a process-local planner's table
+// (planners.NAME.KEY or planners.NAME).
+bool SetsProcessLocalPlanner(const std::string& o) {
+  const std::string prefix = "planners.";
+  if (o.rfind(prefix, 0) != 0) return false;
+  const size_t end = o.find_first_of(".=", prefix.size());
+  const std::string name = o.substr(prefix.size(), end - prefix.size());
+  for (const PlannerEntry& e : PlannerList()) {
+    if (e.name == name) return e.process_local;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool RunsInThisProcess(const RunSpec& r) { return FindPlanner(r.planner).process_local; }
+
+ProgramResult RunInThisProcess(const RunSpec& r, const fs::path& dir, double max_log_mb) {
+  static std::mutex one_at_a_time;
+  std::lock_guard<std::mutex> lock(one_at_a_time);
+  RunRequest request;
+  request.scenario = r.file;
+  request.planner = r.planner;
+  request.base = r.base;
+  request.out = dir.string();
+  request.sets = r.overrides;
+  request.quiet = true;
+  request.max_log_mb = max_log_mb;
+  ProgramResult result;
+  result.found = true;
+  try {
+    const RunOutcome outcome = RunToDirectory(request).outcome;
+    result.exit_code = outcome.interrupted ? InterruptedExitStatus(outcome.interrupted)
+                       : outcome.ok        ? 0
+                                           : 1;
+    result.output = outcome.ok ? "" : outcome.reason;
+  } catch (const InputError& e) {
+    result.exit_code = 2;
+    result.output = std::string("basereact: error: ") + e.what();
+  } catch (const Interrupted& e) {
+    result.exit_code = InterruptedExitStatus(e.signal);
+    result.output = e.what();
+  } catch (const std::exception& e) {
+    result.exit_code = 1;
+    result.output = std::string("basereact: error: ") + e.what();
+  }
+  return result;
+}
+
 std::vector<std::string> ChildCommandLine(const RunSpec& r, const std::string& command,
                                           const fs::path& dir,
                                           const std::vector<std::string>& options) {
-  std::vector<std::string> argv = {fs::read_symlink("/proc/self/exe").string(),
-                                   command,
-                                   r.file,
-                                   "--planner",
-                                   r.planner,
-                                   "--base",
-                                   r.base,
-                                   "--out",
-                                   dir.string(),
-                                   "--quiet"};
+  std::vector<std::string> argv = {ChildProgram(), command, r.file,  "--planner",  r.planner,
+                                   "--base",       r.base,  "--out", dir.string(), "--quiet"};
   argv.insert(argv.end(), options.begin(), options.end());
   for (const std::string& o : r.overrides) {
+    if (SetsProcessLocalPlanner(o)) continue;  // a child knows no such planner
     argv.push_back("--set");
     argv.push_back(o);
   }
@@ -84,8 +146,11 @@ ResultRow Execute(const RunSpec& r, const fs::path& out, const MatrixOptions& op
   fs::remove(dir / "summary.json");
   const std::vector<std::string> argv =
       ChildCommandLine(r, "run", dir, {"--max-log-mb", fmt::format("{}", options.max_log_mb)});
-  const ProgramResult child = RunProgram(
-      argv, timeout, [] { return StopSignal() != 0; }, /*own_group=*/true);
+  const ProgramResult child = RunsInThisProcess(r)
+                                  ? RunInThisProcess(r, dir, options.max_log_mb)
+                                  : RunProgram(
+                                        argv, timeout, [] { return StopSignal() != 0; },
+                                        /*own_group=*/true);
   const bool finished = child.exit_code == 0 || child.exit_code == 1 ||
                         child.exit_code == InterruptedExitStatus(SIGINT) ||
                         child.exit_code == InterruptedExitStatus(SIGTERM);

@@ -1,7 +1,9 @@
 // The run-matrix driver of `bench` and `reproduce`: a list of runs (RunSpec), each executed as a
 // `basereact run` child process (so a crash of one run cannot take the matrix down, and a run
 // past its timeout is killed), N at a time, into OUT/runs/<name>/, each read back from its
-// summary.json into a ResultRow (io/results.h).
+// summary.json into a ResultRow (io/results.h). A run of a process-local planner (one the Python
+// module defines: settings/registry.h, PlannerEntry::process_local), which no child can build,
+// runs in this process instead (RunInThisProcess), one such run at a time.
 #ifndef BASEREACT_APP_RUN_MATRIX_H_
 #define BASEREACT_APP_RUN_MATRIX_H_
 
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "io/results.h"
+#include "sys/process.h"
 
 namespace basereact {
 
@@ -38,9 +41,20 @@ struct RunSpec {
   std::vector<std::string> ScenarioOverrides() const;
 };
 
+// The basereact executable a matrix's children run: by default this program (/proc/self/exe), so
+// that a child knows every planner this front end registered (examples/my_planner); a front end
+// that is not a basereact command line (the Python interpreter running basereact._core) names
+// the `basereact` executable with SetChildProgram.
+// \return the executable's path
+std::string ChildProgram();
+
+// Sets ChildProgram (empty: back to /proc/self/exe). Call before any matrix runs.
+// \param[in] program  the path of a basereact executable
+void SetChildProgram(const std::string& program);
+
 // The command line of a child process for run `r`: `basereact COMMAND FILE --planner P --base B
-// --out DIR --quiet OPTIONS... --set O...` (its overrides), the program being this one
-// (/proc/self/exe), so that the child knows every planner this front end registered.
+// --out DIR --quiet OPTIONS... --set O...` (its overrides, but those of a process-local
+// planner's table, which a child cannot parse), the program being ChildProgram().
 std::vector<std::string> ChildCommandLine(const RunSpec& r, const std::string& command,
                                           const std::filesystem::path& dir,
                                           const std::vector<std::string>& options);
@@ -63,6 +77,22 @@ std::string LastLine(const std::string& text);
 
 // Runs jobs [0, n) on `jobs` threads; `work(i)` must be thread-safe.
 void ParallelFor(int n, int jobs, const std::function<void(int)>& work);
+
+// Whether run `r` must run in this process: its strategy is process-local (PlannerEntry).
+// \param[in] r  a run of the matrix
+// \return true for a process-local planner
+bool RunsInThisProcess(const RunSpec& r);
+
+// Runs `r` in this process as its child would (`basereact run ... --quiet --max-log-mb M`), one
+// such run at a time (a mutex): no timeout, and a crash takes the process down. Returns what the
+// child would: its exit status (0 ok, 1 failed, 2 bad input, 128 + signal interrupted) and, for
+// an error, its message as `output`.
+// \param[in] r  the run
+// \param[in] dir  its directory
+// \param[in] max_log_mb  the disk limit (MB; 0: none)
+// \return exit_code and output as RunProgram's (found = true)
+ProgramResult RunInThisProcess(const RunSpec& r, const std::filesystem::path& dir,
+                               double max_log_mb);
 
 struct MatrixOptions {
   int jobs = 1;              // runs at a time

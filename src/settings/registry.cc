@@ -24,10 +24,13 @@ const std::deque<PlannerEntry>& PlannerList() { return MutablePlannerList(); }
 
 void AddStrategy(PlannerEntry entry) {
   if (entry.name.empty()) throw InputError("RegisterPlanner: empty planner name");
-  for (const PlannerEntry& e : PlannerList()) {
-    if (e.name == entry.name) {
+  PlannerEntry* replaced = nullptr;
+  for (PlannerEntry& e : MutablePlannerList()) {
+    if (e.name != entry.name) continue;
+    if (!e.process_local || !entry.process_local) {
       throw InputError("RegisterPlanner: planner '" + entry.name + "' exists already");
     }
+    replaced = &e;
   }
   if (!entry.declaration) {
     throw InputError("RegisterPlanner: '" + entry.name + "' has no settings declaration");
@@ -36,7 +39,11 @@ void AddStrategy(PlannerEntry entry) {
     throw InputError("RegisterPlanner: '" + entry.name +
                      "' has no bind (ArmPlannerEntry or CompensatedEntry make one)");
   }
-  MutablePlannerList().push_back(std::move(entry));
+  if (replaced) {
+    *replaced = std::move(entry);
+  } else {
+    MutablePlannerList().push_back(std::move(entry));
+  }
 }
 
 const PlannerEntry& FindPlanner(const std::string& name) {

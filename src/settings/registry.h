@@ -80,11 +80,16 @@ enum class StrategyKind { kArmPlanner, kCompensated };
 struct PlannerEntry {
   std::string name;     ///< as scenarios and `--planners` name it, e.g. "pseudoinverse"
   std::string summary;  ///< one line, for `basereact list`
-  /// The declaration of its settings (`[planners.NAME]` of a scenario).
-  const SettingsSchema& (*declaration)() = nullptr;
+  /// The declaration of its settings (`[planners.NAME]` of a scenario); the object it returns
+  /// stays valid for the process (a static, or one the entry's owner keeps).
+  std::function<const SettingsSchema&()> declaration;
   /// Binds the struct the declaration parsed (SettingsSchema::Parse) to this strategy.
   std::function<std::shared_ptr<const StrategyConfig>(const std::any& parsed)> bind;
   StrategyKind kind = StrategyKind::kArmPlanner;  ///< what its config makes
+  /// Known to this process only (a planner the Python module defines, python/README.md): a child
+  /// process (a bench's `basereact run`) cannot build it, so a matrix runs it in this process
+  /// (app/run_matrix.h). Such an entry may be replaced by another of the same name.
+  bool process_local = false;
 
   /// Whether it is a compensated strategy (its config makes a compensator).
   /// \return kind == StrategyKind::kCompensated
@@ -186,9 +191,11 @@ PlannerEntry CompensatedEntry(std::string name, std::string summary,
 /// \return the list (valid for the process)
 const std::deque<PlannerEntry>& PlannerList();
 
-/// Adds `entry` to the registry. Throws InputError on an empty or known name, a missing
-/// declaration or a missing bind. Call it before any scenario is parsed (single-threaded).
-/// \param[in] entry  the strategy; its name must be new
+/// Adds `entry` to the registry. Throws InputError on an empty or known name (a process-local
+/// entry replaces a process-local one of the same name: a notebook cell run again), a missing
+/// declaration or a missing bind. Call it while no scenario is being parsed or run
+/// (single-threaded).
+/// \param[in] entry  the strategy; its name must be new (or a process-local one's)
 void AddStrategy(PlannerEntry entry);
 
 /// The entry named `name`; throws InputError listing the known names otherwise.

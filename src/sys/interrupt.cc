@@ -35,6 +35,19 @@ void InstallStopHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+ScopedStopHandlers::ScopedStopHandlers() {
+  sigaction(SIGINT, nullptr, &previous_int_);
+  sigaction(SIGTERM, nullptr, &previous_term_);
+  ClearStop();
+  InstallStopHandlers();
+}
+
+ScopedStopHandlers::~ScopedStopHandlers() {
+  sigaction(SIGINT, &previous_int_, nullptr);
+  sigaction(SIGTERM, &previous_term_, nullptr);
+  ClearStop();
+}
+
 int StopSignal() { return g_stop_signal.load(); }
 
 void RequestStop(int signal) { g_stop_signal.store(signal); }

@@ -7,6 +7,7 @@
 #ifndef BASEREACT_SYS_INTERRUPT_H_
 #define BASEREACT_SYS_INTERRUPT_H_
 
+#include <csignal>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +15,22 @@ namespace basereact {
 
 // Installs the SIGINT and SIGTERM handlers (process-wide; idempotent).
 void InstallStopHandlers();
+
+// The stop handlers for a scope, in a process that has handlers of its own (the Python module:
+// Ctrl-C stops a run or bench as on the command line, then Python's handler is back): installs
+// them and forgets any earlier stop request; on destruction restores the SIGINT and SIGTERM
+// handlers that were there and forgets the stop request again. Not reentrant (one at a time).
+class ScopedStopHandlers {
+ public:
+  ScopedStopHandlers();
+  ~ScopedStopHandlers();
+  ScopedStopHandlers(const ScopedStopHandlers&) = delete;
+  ScopedStopHandlers& operator=(const ScopedStopHandlers&) = delete;
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
 
 // The signal whose stop was requested (SIGINT, SIGTERM), or 0.
 int StopSignal();

@@ -1,0 +1,1 @@
+"""Planners written in Python, shipped as examples (docs/python.md)."""

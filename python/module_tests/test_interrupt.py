@@ -1,0 +1,47 @@
+"""Ctrl-C in Python stops a run as SIGINT stops the command line, then raises KeyboardInterrupt
+with Python's own handler back."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+SCRIPT = r"""
+import signal, sys, time
+import numpy as np
+import basereact
+
+class Slow(basereact.Planner):
+    name = "py-slow"
+    def reset(self, setup):
+        self.q0 = setup.qpos0[-setup.n:].copy()
+    def plan(self, state):
+        time.sleep(0.02)
+        q = np.tile(self.q0, (5, 1))
+        return q, 0 * q, 0 * q
+
+basereact.register_planner(Slow)
+print("ready", flush=True)
+try:
+    basereact.run("example1", planner="py-slow", out=sys.argv[1])
+except KeyboardInterrupt:
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    print("interrupted", flush=True)
+    sys.exit(0)
+print("not interrupted", flush=True)
+sys.exit(3)
+"""
+
+
+def test_ctrl_c_stops_a_run_and_raises_keyboard_interrupt(tmp_path):
+    child = subprocess.Popen([sys.executable, "-c", SCRIPT, str(tmp_path / "r")],
+                             stdout=subprocess.PIPE, text=True, env=os.environ)
+    assert child.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=60)
+    assert child.returncode == 0, out
+    assert out.strip() == "interrupted"
+    summary = (tmp_path / "r" / "summary.json").read_text()
+    assert '"status": "interrupted"' in summary
