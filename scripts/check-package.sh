@@ -48,6 +48,24 @@ grep -q "\"$root/models/" "$tmp/env-run/summary.json" || {
 "$tmp/prefix/bin/basereact" run example1 --planner pseudoinverse --quiet --out "$tmp/cli-run"
 grep -q "\"$tmp/prefix/share/basereact/models/" "$tmp/cli-run/summary.json" || {
   echo "check-package: the installed basereact did not read its prefix's data" >&2; exit 1; }
-echo "check-package: installed to a prefix, built examples/my_planner, benched $planners: ok"
+# The installed Python module (docs/python.md): from the prefix, outside the tree, it reads the
+# prefix's data and benches a Python planner beside a built-in one run by the prefix's CLI.
+cat >"$tmp/check_module.py" <<'PY'
+import sys
+import basereact
+from basereact.examples.pseudoinverse import PyPseudoInverse
+tmp = sys.argv[1]
+assert basereact.__file__.startswith(tmp + "/prefix/lib/python3/dist-packages/"), basereact.__file__
+r = basereact.run("example1", planner="horizon")
+assert r.ok and r.summary["model"].startswith(tmp + "/prefix/share/basereact/models/"), r.summary
+basereact.register_planner(PyPseudoInverse)
+b = basereact.bench(["example1"], planners=["py-pseudoinverse", "unoptimized"], bases="mounted",
+                    out=tmp + "/py-bench", figures=False, quiet=True)
+assert b.status == 0 and sorted(row["planner"] for row in b.rows) == \
+    ["py-pseudoinverse", "unoptimized"], b.rows
+PY
+PYTHONPATH="$tmp/prefix/lib/python3/dist-packages" /usr/bin/python3 "$tmp/check_module.py" "$tmp" || {
+  echo "check-package: the installed Python module failed" >&2; exit 1; }
+echo "check-package: installed to a prefix, built examples/my_planner, benched $planners, and the Python module: ok"
 cd "$root"
 bash scripts/check-docs.sh

@@ -171,10 +171,11 @@ def load_bench(dir, status=0):
     return BenchResult(rows, columns, dir, status)
 
 
-def is_close(a, b, rtol):
-    """Whether two results.csv values agree to ``rtol`` (relative; text and None must be equal)."""
+def is_close(a, b, rtol, atol=0.0):
+    """Whether two results.csv values agree: |a - b| <= rtol max(|a|, |b|) + atol (text and None
+    must be equal)."""
     if isinstance(a, float) and isinstance(b, float):
         if math.isnan(a) or math.isnan(b):
             return math.isnan(a) and math.isnan(b)
-        return abs(a - b) <= rtol * max(abs(a), abs(b), 1e-300)
+        return abs(a - b) <= rtol * max(abs(a), abs(b)) + atol
     return a == b

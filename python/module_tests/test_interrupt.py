@@ -7,6 +7,8 @@ import subprocess
 import sys
 import time
 
+import basereact
+
 SCRIPT = r"""
 import signal, sys, time
 import numpy as np
@@ -45,3 +47,23 @@ def test_ctrl_c_stops_a_run_and_raises_keyboard_interrupt(tmp_path):
     assert out.strip() == "interrupted"
     summary = (tmp_path / "r" / "summary.json").read_text()
     assert '"status": "interrupted"' in summary
+
+
+BENCH_SCRIPT = SCRIPT.replace(
+    'basereact.run("example1", planner="py-slow", out=sys.argv[1])',
+    'basereact.bench(["example1", "example2"], planners=["py-slow", "unoptimized"], '
+    'bases="mounted", out=sys.argv[1], jobs=2, figures=False, quiet=True)')
+
+
+def test_ctrl_c_stops_a_bench_writes_its_tables_and_raises_keyboard_interrupt(tmp_path):
+    child = subprocess.Popen([sys.executable, "-c", BENCH_SCRIPT, str(tmp_path / "b")],
+                             stdout=subprocess.PIPE, text=True, env=os.environ)
+    assert child.stdout.readline().strip() == "ready"
+    time.sleep(1.5)
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=60)
+    assert child.returncode == 0, out
+    assert out.strip().splitlines()[-1] == "interrupted"
+    rows = basereact.load_bench(tmp_path / "b").rows
+    assert len(rows) == 4
+    assert any(r["status"] == "interrupted" for r in rows)

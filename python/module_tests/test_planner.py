@@ -14,21 +14,27 @@ TIMING_COLUMNS = 7
 NAMES = {"id", "name", "planner", "strategy"}
 
 
+# Relative 1e-9, and an absolute 1e-12 for the residuals that are themselves at rounding level
+# (final_ori_err of 2e-7 rad on example 5 floating differs by 3e-16 rad: 1.4e-9 relative).
+RTOL, ATOL = 1e-9, 1e-12
+
+
 def test_python_pseudoinverse_bench_matches_the_cpp_rows(py_pseudoinverse, tmp_path):
-    b = basereact.bench(["example1", "example3", "example6"],
-                        planners=["pseudoinverse", "py-pseudoinverse"],
+    examples = [f"example{i}" for i in range(1, 7)]
+    b = basereact.bench(examples, planners=["pseudoinverse", "py-pseudoinverse"],
                         bases=["mounted", "floating"], out=tmp_path / "b", jobs=2,
                         figures=False, quiet=True)
-    assert b.status == 0 and len(b) == 12
+    assert b.status == 0 and len(b) == 24
     compared = b.columns[:len(b.columns) - TIMING_COLUMNS]
     cpp = {(r["scenario"], r["base"]): r for r in b.rows if r["planner"] == "pseudoinverse"}
     py = {(r["scenario"], r["base"]): r for r in b.rows if r["planner"] == "py-pseudoinverse"}
-    assert cpp.keys() == py.keys() and len(cpp) == 6
+    assert cpp.keys() == py.keys() and len(cpp) == 12
     for key in cpp:
         for c in compared:
             if c in NAMES:
                 continue
-            assert is_close(cpp[key][c], py[key][c], 1e-9), (key, c, cpp[key][c], py[key][c])
+            assert is_close(cpp[key][c], py[key][c], RTOL, ATOL), \
+                (key, c, cpp[key][c], py[key][c])
     frame = b.to_pandas()
     assert set(frame["planner"]) == {"pseudoinverse", "py-pseudoinverse"}
     assert b.run(py[("example1", "mounted")]["name"]).ok
