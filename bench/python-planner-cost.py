@@ -10,6 +10,7 @@ Reported per example and base, from each run's summary (docs/planning-cost.md):
   ratio                     Python's / C++'s
   law calls per tick        plan_rollout_ticks_per_tick (the same for both)
   overhead per call         (Python - C++) planning per law call, in mj_steps and in µs here
+  run wall ratio            the whole run's wall_s, Python's / C++'s (what a user waits)
 
 Usage: PYTHONPATH=build/python /usr/bin/python3 bench/python-planner-cost.py [--repeats N]
 """
@@ -28,7 +29,7 @@ def measure(scenario, base, repeats):
             runs[planner].append(basereact.run(scenario, planner=planner, base=base).summary)
     med = {p: {k: statistics.median(s[k] for s in rs)
                for k in ("plan_cost_steps_per_tick", "mj_step_us", "plan_rollout_ticks_per_tick",
-                         "cost_integral")}
+                         "cost_integral", "wall_s")}
            for p, rs in runs.items()}
     return med["pseudoinverse"], med["py-pseudoinverse"]
 
@@ -41,8 +42,8 @@ def main():
     args = parser.parse_args()
     basereact.register_planner(PyPseudoInverse)
     print("| example | base | C++ plan cost (mj_steps/tick) | Python | ratio | law calls/tick "
-          "| overhead/call (mj_steps) | overhead/call (µs here) |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| overhead/call (mj_steps) | overhead/call (µs here) | run wall ratio |")
+    print("|---|---|---|---|---|---|---|---|---|")
     ratios = []
     for scenario in args.scenarios.split(","):
         for base in ("mounted", "floating"):
@@ -53,7 +54,8 @@ def main():
             per_call = (py["plan_cost_steps_per_tick"] - cpp["plan_cost_steps_per_tick"]) / calls
             print(f"| {scenario} | {base} | {cpp['plan_cost_steps_per_tick']:.3g} | "
                   f"{py['plan_cost_steps_per_tick']:.3g} | {ratio:.1f}x | {calls:.3g} | "
-                  f"{per_call:.3g} | {per_call * py['mj_step_us']:.3g} |")
+                  f"{per_call:.3g} | {per_call * py['mj_step_us']:.3g} | "
+                  f"{py['wall_s'] / cpp['wall_s']:.1f}x |")
     print(f"\nratio: median {statistics.median(ratios):.1f}x, range {min(ratios):.1f}x to "
           f"{max(ratios):.1f}x over {len(ratios)} example-base pairs, {args.repeats} repeats")
 
