@@ -59,12 +59,13 @@ auto Released(Work work, bool planner_errors) {
 }
 
 py::dict RunOne(const std::string& scenario, const std::string& planner, const std::string& base,
-                const std::vector<std::string>& sets, const std::string& out, double max_log_mb,
-                bool quiet) {
+                const std::string& robot, const std::vector<std::string>& sets,
+                const std::string& out, double max_log_mb, bool quiet) {
   RunRequest request;
   request.scenario = scenario;
   request.planner = planner;
   request.base = base;
+  request.robot = robot;
   request.sets = sets;
   request.out = out;
   request.max_log_mb = max_log_mb;
@@ -190,7 +191,8 @@ PYBIND11_MODULE(_core, m) {
   RegisterBuiltinPlanners();
   BindPlannerTypes(m);
   BindBenchArgs(m);
-  m.def("run", &RunOne, py::arg("scenario"), py::arg("planner"), py::arg("base"), py::arg("sets"),
+  m.def("run", &RunOne, py::arg("scenario"), py::arg("planner"), py::arg("base"), py::arg("robot"),
+        py::arg("sets"),
         py::arg("out"), py::arg("max_log_mb"), py::arg("quiet"),
         "`basereact run`: returns {ok, interrupted, reason, line, dir}; bad input raises "
         "InputError before anything is written");

@@ -59,11 +59,13 @@ def _names(value):
     return value if isinstance(value, str) else ",".join(value)
 
 
-def run(scenario, planner="", base="", set=None, out=None, max_log_mb=1024, quiet=True,
-        check=True):
-    """One run, as ``basereact run SCENARIO --planner P --base B --set K=V ... --out DIR``.
+def run(scenario, planner="", base="", set=None, out=None, robot=None, max_log_mb=1024,
+        quiet=True, check=True):
+    """One run, as ``basereact run SCENARIO --planner P --base B --robot FILE --set K=V ...
+    --out DIR``.
 
-    scenario: a built-in name (example1 ...) or a scenario file. set: {key: value} overrides
+    scenario: a built-in name (example1 ...) or a scenario file. robot: your own arm's MJCF (or
+    URDF) for the scenario's [robot] table (docs/robot.md). set: {key: value} overrides
     (values as Python numbers, bools, strings, lists). out: the run directory (kept); None runs
     in a temporary directory, read into memory and removed. Returns a RunResult (summary, log).
     Bad input raises basereact.InputError with the command line's message, before anything is
@@ -73,8 +75,8 @@ def run(scenario, planner="", base="", set=None, out=None, max_log_mb=1024, quie
     tmp = None if out is not None else Path(tempfile.mkdtemp(prefix="basereact-run-"))
     dir = Path(out) if out is not None else tmp / "run"
     try:
-        r = _core.run(str(scenario), planner or "", base or "", overrides(set), str(dir),
-                      float(max_log_mb), bool(quiet))
+        r = _core.run(str(scenario), planner or "", base or "", str(robot or ""),
+                      overrides(set), str(dir), float(max_log_mb), bool(quiet))
         result = load_run(r["dir"])
         result.line = r["line"]
         if tmp is not None:
