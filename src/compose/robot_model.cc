@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "compose/urdf.h"
 #include "model/arm.h"
 #include "model/model.h"
 #include "sys/errors.h"
@@ -154,10 +155,16 @@ struct Located {
 // The base, the tip and the arm's joints. Throws InputError for what is missing or off the chain.
 Located Locate(XMLElement* root, const RobotSpec& spec) {
   Located l;
+  const bool urdf = !spec.urdf.empty();
+  const std::string model = urdf ? "the URDF" : "the model", body = urdf ? "link" : "body";
   l.world = root->FirstChildElement("worldbody");
-  if (!l.world) throw InputError("[robot] mjcf has no <worldbody>");
+  if (!l.world)
+    throw InputError(fmt::format("[robot] {} has no {}", urdf ? "urdf" : "mjcf",
+                                 urdf ? "link below the world" : "<worldbody>"));
   l.base = Find(l.world, "body", spec.base);
-  if (!l.base) throw InputError("[robot] base: the model has no body named '" + spec.base + "'");
+  if (!l.base) {
+    throw InputError(fmt::format("[robot] base: {} has no {} named '{}'", model, body, spec.base));
+  }
   if (!spec.tip_site.empty()) {
     l.tip_site = Find(l.world, "site", spec.tip_site);
     if (!l.tip_site) {
@@ -167,7 +174,8 @@ Located Locate(XMLElement* root, const RobotSpec& spec) {
   } else {
     l.tip_body = Find(l.world, "body", spec.tip_body);
     if (!l.tip_body) {
-      throw InputError("[robot] tip_body: the model has no body named '" + spec.tip_body + "'");
+      throw InputError(
+          fmt::format("[robot] tip_body: {} has no {} named '{}'", model, body, spec.tip_body));
     }
   }
   std::vector<XMLElement*> chain_joints;
@@ -181,7 +189,7 @@ Located Locate(XMLElement* root, const RobotSpec& spec) {
   for (XMLElement* j : chain_joints) chain_names += (chain_names.empty() ? "" : ", ") + NameOf(j);
   for (const std::string& name : spec.joints) {
     if (!Find(l.world, "joint", name) && !Find(l.world, "freejoint", name)) {
-      throw InputError("[robot] joints: the model has no joint named '" + name + "'");
+      throw InputError("[robot] joints: " + model + " has no joint named '" + name + "'");
     }
     if (std::none_of(chain_joints.begin(), chain_joints.end(),
                      [&](XMLElement* j) { return NameOf(j) == name; })) {
@@ -464,16 +472,45 @@ void CheckNamesFree(XMLElement* world, const Located& l) {
   }
 }
 
+// The arm joints' armature (spec.armature: one value for all, or one per joint).
+void SetArmature(const RobotSpec& spec, const std::vector<XMLElement*>& arm) {
+  if (spec.armature.empty()) return;
+  if (spec.armature.size() != 1 && spec.armature.size() != arm.size()) {
+    throw InputError(fmt::format(
+        "[robot] armature: one number (every arm joint) or {} (one per arm joint), not {}",
+        arm.size(), spec.armature.size()));
+  }
+  for (size_t i = 0; i < arm.size(); ++i) {
+    const double a = spec.armature[spec.armature.size() == 1 ? 0 : i];
+    arm[i]->SetAttribute("armature", fmt::format("{}", a).c_str());
+  }
+}
+
+// The file in `doc` (a URDF: compiled and saved as MJCF; an MJCF: includes inlined and asset paths
+// made absolute) and the model MuJoCo compiles from it as written.
+ModelPtr ReadModel(const RobotSpec& spec, XMLDocument* doc) {
+  if (!spec.urdf.empty()) {
+    const std::string mjcf = UrdfToMjcf(spec.urdf, spec.packages, spec.balance_inertia);
+    doc->Parse(mjcf.c_str());
+    return LoadModelFromString(mjcf);
+  }
+  const fs::path dir = spec.mjcf.parent_path();
+  LoadXml(spec.mjcf, doc);
+  if (std::string(doc->RootElement()->Name()) == "robot") {
+    throw InputError("[robot] mjcf " + spec.mjcf.string() +
+                     " is a URDF (its root is <robot>): give it as [robot] urdf");
+  }
+  InlineIncludes(doc, dir);
+  MakeAssetPathsAbsolute(doc->RootElement(), dir, spec.mjcf);
+  return CompileAsWritten(spec.mjcf);
+}
+
 }  // namespace
 
 ComposedRobot ComposeRobotModel(const RobotSpec& spec) {
-  const fs::path dir = spec.mjcf.parent_path();
   XMLDocument doc;
-  LoadXml(spec.mjcf, &doc);
+  ModelPtr written = ReadModel(spec, &doc);
   XMLElement* root = doc.RootElement();
-  InlineIncludes(&doc, dir);
-  MakeAssetPathsAbsolute(root, dir, spec.mjcf);
-  ModelPtr written = CompileAsWritten(spec.mjcf);
   Located l = Locate(root, spec);
   CheckJointTypes(written.get(), l.arm);
   CheckNamesFree(l.world, l);
@@ -484,6 +521,7 @@ ComposedRobot ComposeRobotModel(const RobotSpec& spec) {
   LockAndRename(root, &l, &out, &gone);
   gone.erase("");
   RemoveReferring(root, gone, &out.removed);
+  SetArmature(spec, l.arm);
   const Anchors anchors = JointOneAnchors(Print(doc));
   if (spec.floating) MakeFloating(&doc, spec, anchors, l.base);
   AddProjectParts(&doc, spec, anchors, &l);

@@ -1,6 +1,7 @@
-// Bring your own arm (`[robot]` in a scenario, docs/robot.md): any MJCF manipulator composed, at
-// the XML level (tinyxml2; MuJoCo 2.2.2 has no model-editing API), into a model with the
-// project's conventions (model/arm.h), so everything downstream runs it unchanged:
+// Bring your own arm (`[robot]` in a scenario, docs/robot.md): any MJCF manipulator, or a URDF
+// one (compiled by MuJoCo and saved as MJCF first: compose/urdf.h), composed, at the XML level
+// (tinyxml2; MuJoCo 2.2.2 has no model-editing API), into a model with the project's conventions
+// (model/arm.h), so everything downstream runs it unchanged:
 //   - body `base` (the user's base body, renamed; moved to the worldbody if nested): welded
 //     (mounted: its joints removed) or given a free joint `base_free` and the base inertia
 //     (floating: a uniform cube centred at joint 1, as the shipped floating arms);
@@ -13,6 +14,7 @@
 //   - a torque motor m<i> (gear 1, no limits) per arm joint; every actuator of the file removed
 //     with what refers to it or to a removed joint (sensors, tendons, equalities) and the
 //     keyframes (their qpos/ctrl no longer fit), each listed in ComposedRobot::removed;
+//   - the arm joints' armature set when asked (else the file's);
 //   - zero gravity, RK4, contacts disabled unless kept; includes inlined and mesh, texture,
 //     hfield and skin paths made absolute, so the model runs from any directory.
 #ifndef BASEREACT_COMPOSE_ROBOT_MODEL_H_
@@ -20,6 +22,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,10 +31,14 @@ namespace basereact {
 
 // [robot] of a scenario.
 struct RobotSpec {
-  std::filesystem::path mjcf;  // the manipulator's MJCF (absolute or relative to the cwd)
-  std::string base;            // body name
-  std::string tip_site;        // a site, or
-  std::string tip_body;        // a body plus tip_offset (m, in the body's frame)
+  std::filesystem::path mjcf;  // the manipulator's MJCF (absolute or relative to the cwd), or
+  std::filesystem::path urdf;  // its URDF (exactly one of the two given)
+  std::map<std::string, std::filesystem::path> packages;  // URDF: package://NAME/ -> directory
+  bool balance_inertia = false;                           // URDF: MuJoCo's balanceinertia
+  std::vector<double> armature;  // kg m^2: empty (the file's), one for every arm joint, or N
+  std::string base;              // body name
+  std::string tip_site;          // a site, or
+  std::string tip_body;          // a body plus tip_offset (m, in the body's frame)
   std::array<double, 3> tip_offset = {0, 0, 0};
   std::vector<std::string> joints;  // empty: the chain from base to tip
   std::string home;                 // keyframe name, or empty
@@ -50,11 +57,12 @@ struct ComposedRobot {
   std::vector<double> home_deg;      // the home keyframe's arm angles (deg, dim N); empty if none
 };
 
-// Composes the model (the layout above). Throws InputError with the reason when the file cannot
-// be read or compiled by MuJoCo 2.2.2 (its message, and for an unknown attribute, element or
-// keyword a hint that the file needs a newer MuJoCo), a mesh or other asset file is missing (its
-// path), a body, joint, site or keyframe does not exist, a joint is off the base-tip chain or
-// is a ball or free joint, or the project's names clash with the file's.
+// Composes the model (the layout above) from spec.mjcf or spec.urdf. Throws InputError with the
+// reason when the file cannot be read or compiled by MuJoCo 2.2.2 (its message, and for an
+// unknown attribute, element or keyword a hint that the file needs a newer MuJoCo), a URDF is
+// bad (compose/urdf.h), a mesh or other asset file is missing (its path), a body, joint, site or
+// keyframe does not exist, a joint is off the base-tip chain or is a ball or free joint, the
+// armature does not have 1 or N values, or the project's names clash with the file's.
 ComposedRobot ComposeRobotModel(const RobotSpec& spec);
 
 // The devices of `base-actuators` for a composed arm, scaled from the shipped arms'
