@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 
 #include <filesystem>
@@ -46,7 +47,7 @@ int List() {
   for (const PlannerEntry& e : PlannerList()) {
     std::cout << fmt::format("  {:<14} {}\n", e.name, e.summary);
   }
-  std::cout << "robots (arm = NAME; your own MJCF: [robot], docs/robot.md):\n";
+  std::cout << "robots (arm = NAME; your own MJCF or URDF: [robot], docs/robot.md):\n";
   for (const std::string& name : ShippedRobots(fs::path(DataDirectory()) / "models")) {
     ModelPtr m = LoadModel(fs::path(DataDirectory()) / "models" / (name + "_mounted.xml"));
     std::cout << fmt::format("  {:<14} {} joints, models/{}_{{mounted,floating}}.xml\n", name,
@@ -145,10 +146,15 @@ int RunCommand(const RunArgs& args) {
   std::vector<std::string> overrides;
   if (!args.planner.empty()) overrides.push_back("planner=" + args.planner);
   if (!args.base.empty()) overrides.push_back("base=" + args.base);
-  if (!args.robot.empty()) {  // a TOML literal string, or the text as is
+  if (!args.robot.empty()) {  // a TOML literal string, or the text as is; the other key cleared
     const std::string path = fs::absolute(args.robot).string();
-    overrides.push_back("robot.mjcf=" +
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    const bool urdf = ext == ".urdf";
+    overrides.push_back(std::string(urdf ? "robot.urdf=" : "robot.mjcf=") +
                         (path.find('\'') == std::string::npos ? "'" + path + "'" : path));
+    overrides.push_back(urdf ? "robot.mjcf=''" : "robot.urdf=''");
   }
   overrides.insert(overrides.end(), args.sets.begin(), args.sets.end());
   ValidateVisualArgs(args.visuals);
@@ -219,8 +225,8 @@ void AddRunCommand(CLI::App* app, RunArgs* args) {
   run->add_option("--planner", args->planner, "planner name (see `basereact list`)");
   run->add_option("--base", args->base, "mounted | floating");
   run->add_option("--robot", args->robot,
-                  "your own arm's MJCF for the scenario's [robot] table (sets robot.mjcf; "
-                  "docs/robot.md)");
+                  "your own arm's MJCF, or URDF (FILE.urdf), for the scenario's [robot] table "
+                  "(sets robot.mjcf or robot.urdf; docs/robot.md)");
   run->add_option("--out", args->out,
                   "output directory (default runs/<scenario>-<planner>-<base>)");
   run->add_option("--set", args->sets,

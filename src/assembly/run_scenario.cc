@@ -128,7 +128,8 @@ nlohmann::json Summary(const PreparedRun& run, const RunResult& result) {
   j["scenario_file"] = s.file.string();
   j["model"] = s.model.string();
   if (s.robot) {  // [robot]: what composing the user's MJCF did (compose/robot_model.h)
-    j["robot"] = {{"mjcf", s.robot->mjcf.string()},
+    const bool urdf = !s.robot->urdf.empty();
+    j["robot"] = {{urdf ? "urdf" : "mjcf", (urdf ? s.robot->urdf : s.robot->mjcf).string()},
                   {"joints", s.composed.joints},
                   {"locked", s.composed.locked},
                   {"removed", s.composed.removed}};

@@ -260,11 +260,37 @@ void ParseStrategy(Params& top, Scenario* s) {
 RobotSpec ParseRobotSpec(const toml::table* table, Scenario* s) {
   Params p(table, s->file.string() + ": [robot]");
   RobotSpec r;
-  const std::string mjcf = p.String("mjcf", "");
-  if (mjcf.empty()) p.Fail("mjcf", "the manipulator's MJCF file (relative to the scenario)");
-  r.mjcf =
-      fs::absolute(fs::path(mjcf).is_absolute() ? fs::path(mjcf) : s->file.parent_path() / mjcf)
-          .lexically_normal();
+  auto resolve = [&](const std::string& path) {
+    return fs::absolute(fs::path(path).is_absolute() ? fs::path(path)
+                                                     : s->file.parent_path() / path)
+        .lexically_normal();
+  };
+  const std::string mjcf = p.String("mjcf", ""), urdf = p.String("urdf", "");
+  if (mjcf.empty() == urdf.empty()) {
+    p.Fail(mjcf.empty() ? "mjcf" : "urdf",
+           "give exactly one of mjcf (the manipulator's MJCF file) and urdf (its URDF file), "
+           "relative to the scenario");
+  }
+  (mjcf.empty() ? r.urdf : r.mjcf) = resolve(mjcf.empty() ? urdf : mjcf);
+  if (const toml::table* packages = p.TomlTable("packages")) {
+    if (r.urdf.empty()) p.Fail("packages", "package:// paths are URDF's: give urdf");
+    for (const auto& [name, dir] : *packages) {
+      if (!dir.is_string() || dir.as_string()->get().empty()) {
+        p.Fail("packages", "a table of package name = \"its directory\"");
+      }
+      r.packages[std::string(name.str())] = resolve(dir.as_string()->get());
+    }
+  }
+  r.balance_inertia = p.Bool("balanceinertia", false);
+  if (r.balance_inertia && r.urdf.empty()) {
+    p.Fail("balanceinertia", "for a URDF; an MJCF says so in its own <compiler>");
+  }
+  r.armature = p.Has("armature") && (*table)["armature"].is_number()
+                   ? std::vector<double>{p.Number("armature", 0)}
+                   : p.Numbers("armature", {});
+  if (std::any_of(r.armature.begin(), r.armature.end(), [](double a) { return !(a >= 0); })) {
+    p.Fail("armature", "kg m^2, >= 0: one number (every arm joint) or one per arm joint");
+  }
   r.base = p.String("base", "");
   if (r.base.empty()) p.Fail("base", "the name of the body the arm is mounted on");
   r.tip_site = p.String("tip", "");
@@ -274,6 +300,9 @@ RobotSpec ParseRobotSpec(const toml::table* table, Scenario* s) {
   std::copy(offset.begin(), offset.end(), r.tip_offset.begin());
   if (r.tip_site.empty() == r.tip_body.empty()) {
     p.Fail("tip", "give exactly one of tip (a site) and tip_body (a body, with tip_offset)");
+  }
+  if (!r.urdf.empty() && !r.tip_site.empty()) {
+    p.Fail("tip", "a URDF has no sites: give tip_body (a link) and tip_offset");
   }
   if (p.Has("joints")) {
     const toml::array* joints = (*table)["joints"].as_array();
@@ -285,6 +314,9 @@ RobotSpec ParseRobotSpec(const toml::table* table, Scenario* s) {
   }
   p.Accept("joints");
   r.home = p.String("home", "");
+  if (!r.urdf.empty() && !r.home.empty()) {
+    p.Fail("home", "a URDF has no keyframes: give [initial] q_deg or ik_seed_deg");
+  }
   r.contacts = p.Bool("contacts", false);
   r.floating = s->base == "floating";
   p.Finish();
@@ -296,7 +328,16 @@ void ComposeRobot(Params& top, const toml::table* table, Scenario* s) {
   if (!s->arm.empty()) top.Fail("arm", "give exactly one of arm, model and [robot]");
   s->robot = ParseRobotSpec(table, s);
   // the run directory's scenario.toml then runs from anywhere
-  s->table["robot"].as_table()->insert_or_assign("mjcf", s->robot->mjcf.string());
+  toml::table* robot = s->table["robot"].as_table();
+  const bool urdf = !s->robot->urdf.empty();
+  robot->erase(urdf ? "mjcf" : "urdf");  // an empty one (run --robot)
+  robot->insert_or_assign(urdf ? "urdf" : "mjcf",
+                          (urdf ? s->robot->urdf : s->robot->mjcf).string());
+  if (!s->robot->packages.empty()) {
+    toml::table packages;
+    for (const auto& [name, dir] : s->robot->packages) packages.insert(name, dir.string());
+    robot->insert_or_assign("packages", std::move(packages));
+  }
   std::string variant;
   try {
     s->composed = ComposeRobotModel(*s->robot);
