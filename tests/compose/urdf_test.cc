@@ -379,6 +379,26 @@ TEST_F(UrdfTest, RunRobotOptionTakesAUrdf) {
   EXPECT_EQ(summary["robot"]["mjcf"], (dir / "arm4.xml").string());
 }
 
+// The shipped example (examples/acme_r4.toml, models/thirdparty/acme_r4.urdf: a `world` link, a
+// tool0 link, a <transmission> and a <gazebo> element) runs on the three bases.
+TEST_F(UrdfTest, ExampleRunsOnTheThreeBases) {
+  const fs::path dir = FreshDir("basereact_urdf_", "example");
+  for (const std::string base : {"mounted", "floating", "station"}) {
+    const CliResult cli =
+        RunCli("run " + SourcePath("examples/acme_r4.toml").string() + " --base " + base +
+               " --out " + (dir / base).string() + " --quiet");
+    ASSERT_EQ(cli.status, 0) << base << ": " << cli.output;
+    const nlohmann::json summary = nlohmann::json::parse(ReadText(dir / base / "summary.json"));
+    EXPECT_EQ(summary["status"], "ok") << base;
+    EXPECT_LT(summary["max_path_err"].get<double>(), 1e-3) << base;
+    EXPECT_EQ(summary["robot"]["joints"],
+              (std::vector<std::string>{"r4_waist", "r4_shoulder", "r4_elbow", "r4_wrist_roll"}));
+  }
+  ModelPtr m = LoadModel(dir / "mounted" / "model.xml");
+  EXPECT_GE(mj_name2id(m.get(), mjOBJ_BODY, "tool0"), 0);
+  EXPECT_EQ(m->dof_armature[IndexArm(m.get()).dofs[3]], 0.01);
+}
+
 // Bad input: LoadScenario's message, and the CLI exits 2 with it, nothing run.
 struct BadCase {
   std::string name;
