@@ -95,7 +95,7 @@ Urdf Index(const fs::path& file, XMLDocument* doc) {
       u.joints.push_back(e);
     }
   }
-  std::map<const XMLElement*, std::string> parent_joint;
+  std::map<const XMLElement*, XMLElement*> parent_joint;  // by child link
   for (XMLElement* j : u.joints) {
     if (NameOf(j).empty()) u.Fail(j, "a <joint> without a name");
     const char* type = j->Attribute("type");
@@ -108,9 +108,21 @@ Urdf Index(const fs::path& file, XMLDocument* doc) {
     const XMLElement* child = u.LinkOf(j, "child");
     if (parent_joint.count(child)) {
       u.Fail(j, fmt::format("link '{}' is the child of joints '{}' and '{}'", NameOf(child),
-                            parent_joint[child], NameOf(j)));
+                            NameOf(parent_joint[child]), NameOf(j)));
     }
-    parent_joint[child] = NameOf(j);
+    parent_joint[child] = j;
+  }
+  for (const XMLElement* joint : u.joints) {  // every link's ancestors end at a root
+    const XMLElement* child = u.LinkOf(joint, "child");
+    const XMLElement* link = child;
+    for (size_t up = 0; parent_joint.count(link); ++up) {
+      if (up > u.links.size()) {
+        u.Fail(joint, fmt::format("joint '{}' closes a loop of joints through link '{}': a URDF "
+                                  "is a tree",
+                                  NameOf(joint), NameOf(child)));
+      }
+      link = u.LinkOf(parent_joint.at(link), "parent");
+    }
   }
   return u;
 }
@@ -200,7 +212,8 @@ void ResolveMeshes(const Urdf& u, const fs::path& mesh_dir,
 }
 
 // MuJoCo's URDF options in <robot><mujoco><compiler> (the file's own kept but for these); returns
-// the mesh directory (the file's meshdir, from the URDF's directory), whose paths are now absolute.
+// the directory relative mesh paths are read from: the file's meshdir (relative to the URDF's
+// directory), removed, as ResolveMeshes makes every mesh path absolute, or the URDF's directory.
 fs::path SetCompilerOptions(const Urdf& u, bool balance_inertia) {
   XMLElement* mujoco = u.robot->FirstChildElement("mujoco");
   if (!mujoco) mujoco = u.robot->InsertNewChildElement("mujoco");

@@ -2,8 +2,8 @@
 // and patches the URDF first (tinyxml2) and returns the MJCF that ComposeRobotModel composes as it
 // composes any MJCF arm:
 //   - checked before MuJoCo reads the file: the XML, the <robot> root, unique link names, every
-//     joint's type and its parent and child links, every moving link's mass, every mesh file
-//     (package:// through `packages`, file://, a relative path against the URDF's directory or
+//     joint's type and its parent and child links (a tree), every moving link's mass, every mesh
+//     file (package:// through `packages`, file://, a relative path against the URDF's directory or
 //     its <mujoco><compiler meshdir>); each InputError names the file, the element and its line;
 //   - MuJoCo's URDF compiler options (a <mujoco><compiler> child of <robot>, merged into the
 //     file's own): fusestatic="false" (links on fixed joints stay bodies: a tool link can be the
@@ -27,9 +27,9 @@ namespace basereact {
 // (inertias that break the triangle inequality made to satisfy it). Returns the MJCF text. Throws
 // InputError, with "[robot] urdf FILE" and the element's line, for malformed XML, a root other than
 // <robot>, a link without a name or named twice, a joint of an unknown type, without a parent or
-// child or naming a link that does not exist, a moving link without mass, a mesh whose package
-// is not mapped or whose file does not exist or is not STL, OBJ or MSH, and for what MuJoCo
-// 2.2.2 refuses (its message).
+// child, naming a link that does not exist or closing a loop, a moving link without mass, a mesh
+// whose package is not mapped or whose file does not exist or is not STL, OBJ or MSH, and for what
+// MuJoCo 2.2.2 refuses (its message).
 std::string UrdfToMjcf(const std::filesystem::path& urdf,
                        const std::map<std::string, std::filesystem::path>& packages,
                        bool balance_inertia);

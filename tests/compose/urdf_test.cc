@@ -430,6 +430,10 @@ TEST_F(UrdfTest, BadInputSaysWhy) {
        "",
        {"line 39", "joint 'elbow': its child link 'forearm' does not exist"}},
       {"joint_type", {{"type=\"continuous\"", "type=\"hinge\""}}, "", {"type 'hinge'"}},
+      {"loop",
+       {{"<parent link=\"turret\"/>", "<parent link=\"tool\"/>"}},
+       "",
+       {"closes a loop of joints", "a URDF is a tree"}},
       {"massless",
        {{"<inertial><origin xyz=\"0.2 0 0\"/><mass value=\"2\"/>\n      <inertia ixx=\"0.002\" "
          "iyy=\"0.03\" izz=\"0.03\" ixy=\"0.0003\" ixz=\"0.0005\" iyz=\"0\"/></inertial>",
