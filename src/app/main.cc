@@ -44,7 +44,7 @@ int List() {
   for (const PlannerEntry& e : PlannerList()) {
     std::cout << fmt::format("  {:<14} {}\n", e.name, e.summary);
   }
-  std::cout << "robots (arm = NAME; your own MJCF: [robot], docs/robot.md):\n";
+  std::cout << "robots (arm = NAME; your own MJCF or URDF: [robot], docs/robot.md):\n";
   for (const std::string& name : ShippedRobots(fs::path(DataDirectory()) / "models")) {
     ModelPtr m = LoadModel(fs::path(DataDirectory()) / "models" / (name + "_mounted.xml"));
     std::cout << fmt::format("  {:<14} {} joints, models/{}_{{mounted,floating}}.xml\n", name,
@@ -155,8 +155,8 @@ void AddRunCommand(CLI::App* app, RunRequest* args) {
   run->add_option("--planner", args->planner, "planner name (see `basereact list`)");
   run->add_option("--base", args->base, "mounted | floating");
   run->add_option("--robot", args->robot,
-                  "your own arm's MJCF for the scenario's [robot] table (sets robot.mjcf; "
-                  "docs/robot.md)");
+                  "your own arm's MJCF, or URDF (FILE.urdf), for the scenario's [robot] table "
+                  "(sets robot.mjcf or robot.urdf; docs/robot.md)");
   run->add_option("--out", args->out,
                   "output directory (default runs/<scenario>-<planner>-<base>)");
   run->add_option("--set", args->sets,

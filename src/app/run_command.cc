@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -19,10 +21,15 @@ Scenario RequestedScenario(const RunRequest& request) {
   std::vector<std::string> overrides;
   if (!request.planner.empty()) overrides.push_back("planner=" + request.planner);
   if (!request.base.empty()) overrides.push_back("base=" + request.base);
-  if (!request.robot.empty()) {  // a TOML literal string, or the text as is
+  if (!request.robot.empty()) {  // a TOML literal string, or the text as is; the other key cleared
     const std::string path = fs::absolute(request.robot).string();
-    overrides.push_back("robot.mjcf=" +
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    const bool urdf = ext == ".urdf";
+    overrides.push_back(std::string(urdf ? "robot.urdf=" : "robot.mjcf=") +
                         (path.find('\'') == std::string::npos ? "'" + path + "'" : path));
+    overrides.push_back(urdf ? "robot.mjcf=''" : "robot.urdf=''");
   }
   overrides.insert(overrides.end(), request.sets.begin(), request.sets.end());
   return LoadScenario(request.scenario, overrides);

@@ -28,7 +28,7 @@ struct RunRequest {
 };
 
 // The scenario a request runs: its file or name loaded with the overrides planner=, base=,
-// robot.mjcf= (those given), then `sets`. Throws InputError naming the key or file.
+// robot.mjcf= or robot.urdf= (those given), then `sets`. Throws InputError naming the key or file.
 // \param[in] request  the options
 // \return the effective scenario
 Scenario RequestedScenario(const RunRequest& request);
