@@ -192,8 +192,7 @@ PYBIND11_MODULE(_core, m) {
   BindPlannerTypes(m);
   BindBenchArgs(m);
   m.def("run", &RunOne, py::arg("scenario"), py::arg("planner"), py::arg("base"), py::arg("robot"),
-        py::arg("sets"),
-        py::arg("out"), py::arg("max_log_mb"), py::arg("quiet"),
+        py::arg("sets"), py::arg("out"), py::arg("max_log_mb"), py::arg("quiet"),
         "`basereact run`: returns {ok, interrupted, reason, line, dir}; bad input raises "
         "InputError before anything is written");
   m.def("bench", &RunBench, py::arg("args"), "`basereact bench`: its exit status");

@@ -86,3 +86,26 @@ def test_lists_are_the_registrys(cli):
     assert any(s["key"] == "preset" for s in basereact.settings("realism"))
     with pytest.raises(basereact.InputError, match="unknown planner"):
         basereact.settings("nope")
+
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.parametrize("base", ["mounted", "floating"])
+def test_a_urdf_arm_runs_as_on_the_command_line(cli, tmp_path, base):
+    scenario = ROOT / "examples" / "acme_r4.toml"
+    r = basereact.run(scenario, base=base, planner="horizon")
+    cli("run", str(scenario), "--base", base, "--planner", "horizon", "--out",
+        str(tmp_path / "cli"), "--quiet")
+    expected = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert untimed(r.summary) == untimed(expected)
+    assert r.summary["robot"]["urdf"].endswith("acme_r4.urdf")
+
+
+def test_robot_takes_a_urdf_and_a_bad_one_names_it(tmp_path):
+    bad = tmp_path / "bad.urdf"
+    bad.write_text('<robot name="r"><link name="a"/><joint name="j" type="revolute">'
+                   '<parent link="a"/><child link="nowhere"/></joint></robot>')
+    with pytest.raises(basereact.InputError, match="bad.urdf.*nowhere"):
+        basereact.run(ROOT / "examples" / "acme_r4.toml", robot=bad, out=tmp_path / "r")
+    assert not (tmp_path / "r").exists()
