@@ -109,3 +109,18 @@ def test_robot_takes_a_urdf_and_a_bad_one_names_it(tmp_path):
     with pytest.raises(basereact.InputError, match="bad.urdf.*nowhere"):
         basereact.run(ROOT / "examples" / "acme_r4.toml", robot=bad, out=tmp_path / "r")
     assert not (tmp_path / "r").exists()
+
+
+def test_a_failed_run_raises_run_failed_with_the_clis_reason(cli, tmp_path):
+    unstable = {"control.kd": 3000, "control.kp": 0}
+    with pytest.raises(basereact.RunFailed) as raised:
+        basereact.run("example1", set=unstable, out=tmp_path / "r")
+    result = raised.value.result
+    done = cli("run", "example1", "--set", "control.kd=3000", "--set", "control.kp=0", "--out",
+               str(tmp_path / "cli"), check=False)
+    assert done.returncode == 1
+    assert done.stderr.strip().splitlines()[-1] == f"basereact: {raised.value}"
+    assert result.summary["status"] == "failed" and 1 < result.log.rows < 700
+    assert isinstance(raised.value, basereact.RunError) and isinstance(raised.value, RuntimeError)
+    kept = basereact.run("example1", set=unstable, check=False)
+    assert not kept.ok and kept.reason == result.reason
