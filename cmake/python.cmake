@@ -1,6 +1,6 @@
-# The Python module basereact._core (python/_core, docs/python.md), built when BASEREACT_PYTHON is
-# ON (the default; scripts/sanitize.sh turns it off: an ASan build cannot be loaded into an
-# uninstrumented interpreter). Every room is then compiled position-independent (a shared module
+# The Python module basereact._core (python/_core, docs/python.md), built when
+# BASEREACT_PYTHON_MODULE is ON (the default; scripts/sanitize.sh turns it off: an ASan build
+# cannot be loaded into an uninstrumented interpreter). Every room is then compiled position-independent (a shared module
 # links them). The build tree's BUILD/python is an importable copy of the package: the module
 # itself, and links to python/basereact's files, so `PYTHONPATH=BUILD/python python3 -c "import
 # basereact"` works after a build; `cmake --install` puts the same under
@@ -8,14 +8,14 @@
 # the rooms (BASEREACT_PYTHON_STAGE = options) and after the command line (= module).
 
 if(BASEREACT_PYTHON_STAGE STREQUAL "options")
-  option(BASEREACT_PYTHON "Build the Python module basereact._core (pybind11)" ON)
-  if(BASEREACT_PYTHON)
+  option(BASEREACT_PYTHON_MODULE "Build the Python module basereact._core (pybind11)" ON)
+  if(BASEREACT_PYTHON_MODULE)
     set(CMAKE_POSITION_INDEPENDENT_CODE ON)
   endif()
   return()
 endif()
 
-if(NOT BASEREACT_PYTHON)
+if(NOT BASEREACT_PYTHON_MODULE)
   return()
 endif()
 

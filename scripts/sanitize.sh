@@ -13,7 +13,7 @@ build=${BUILD:-build-asan}
 bash scripts/install-deps.sh
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DBASEREACT_SANITIZE=address,undefined -DBASEREACT_BUILD_BENCH=OFF \
-  -DBASEREACT_SHARED_ROOMS=ON -DBASEREACT_PYTHON=OFF >/dev/null
+  -DBASEREACT_SHARED_ROOMS=ON -DBASEREACT_PYTHON_MODULE=OFF >/dev/null
 cmake --build "$build" -j"${JOBS:-2}"
 # leaks inside Mesa's llvmpipe and fontconfig (loaded by OSMesa) are theirs, not ours
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"

@@ -75,7 +75,7 @@ add_test(NAME PythonReports
 # python/module_tests (runs, errors, lists, Python planners against the C++ ones, Ctrl-C), and
 # the example notebook executed headless (jupyter nbconvert; Debian's jupyter-nbconvert,
 # python3-ipykernel, python3-pandas, python3-matplotlib). Label python.
-if(BASEREACT_PYTHON)
+if(BASEREACT_PYTHON_MODULE)
   set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "BASEREACT_CLI=$<TARGET_FILE:basereact>"
     "PATH=/usr/bin:$ENV{PATH}")
   add_test(NAME PythonModule

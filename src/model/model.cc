@@ -1,5 +1,6 @@
 #include "model/model.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -45,6 +46,24 @@ internal::MujocoGuard*& internal::CurrentMujocoGuard() {
   return current;
 }
 
+int ConstraintRowsBound(const mjModel* m) {
+  if (m->opt.disableflags & mjDSBL_CONSTRAINT) return 0;
+  bool any_contype = false, any_conaffinity = false;
+  for (int g = 0; g < m->ngeom; ++g) {
+    any_contype = any_contype || m->geom_contype[g] != 0;
+    any_conaffinity = any_conaffinity || m->geom_conaffinity[g] != 0;
+  }
+  const bool collides = m->npair > 0 || (any_contype && any_conaffinity);
+  if (collides && !(m->opt.disableflags & mjDSBL_CONTACT)) return -1;
+  return m->nv + m->njnt + 2 * m->ntendon + 6 * m->neq;
+}
+
+void FitConstraintCapacity(mjModel* m) {
+  const int bound = ConstraintRowsBound(m);
+  if (bound < 0 || m->njmax != kMujocoDefaultNjmax) return;
+  m->njmax = std::min(m->njmax, std::max(bound, 16));
+}
+
 ModelPtr LoadModel(const std::filesystem::path& path) {
   InstallMujocoHandlers();
   if (!std::filesystem::exists(path)) {
@@ -59,6 +78,7 @@ ModelPtr LoadModel(const std::filesystem::path& path) {
     throw InputError(path.string() + ": " + e.what());
   }
   if (!m) throw InputError(path.string() + ": " + error);
+  FitConstraintCapacity(m);
   return ModelPtr(m);
 }
 
@@ -91,6 +111,7 @@ ModelPtr LoadModelFromString(const std::string& xml) {
   mj_deleteVFS(&vfs);
   if (!guard_error.empty()) throw InputError("inline model: " + guard_error);
   if (!m) throw InputError(std::string("inline model: ") + error);
+  FitConstraintCapacity(m);
   return ModelPtr(m);
 }
 

@@ -30,15 +30,35 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;  ///< an owned mjModel
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;     ///< an owned mjData
 
+/// MuJoCo 2.2.2's constraint capacity when a model does not set `<size njmax>`.
+inline constexpr int kMujocoDefaultNjmax = 500;
+
+/// The most constraint rows `m` can make when none of its geoms can collide (contacts disabled,
+/// or no geom with a contype or none with a conaffinity, and no explicit pair): one per dof
+/// (friction loss) and per joint (its limit), two per tendon (limit, friction loss), six per
+/// equality (a weld's); -1 when contacts can occur (no bound).
+/// \param[in] m  the model
+/// \return the bound (>= 0), or -1
+int ConstraintRowsBound(const mjModel* m);
+
+/// Sizes the constraint arrays of every mjData of `m` to what it can use: a model at MuJoCo's
+/// default njmax (500) whose ConstraintRowsBound is smaller gets njmax = max(bound, 16). Every
+/// mj_makeData zeroes njmax-sized arrays (efc_AR is njmax x njmax): 1.7 ms per mjData at 500 rows
+/// here against 0.07 ms at 50, several per run. MuJoCo checks the rows it makes against m->njmax,
+/// so a wrong bound would be a warning (a RunError), never an overflow. LoadModel and
+/// LoadModelFromString call it; nothing is simulated differently.
+/// \param[in,out] m  the model; its njmax may shrink
+void FitConstraintCapacity(mjModel* m);
+
 /// Loads an MJCF file. Throws InputError naming the file and MuJoCo's message on failure.
 /// \param[in] path  the MJCF file (relative paths against the working directory)
-/// \return the compiled model, never null
+/// \return the compiled model (FitConstraintCapacity applied), never null
 ModelPtr LoadModel(const std::filesystem::path& path);
 
 /// Compiles MJCF given as a string (through a virtual file system); for tests and tools.
 /// Throws InputError with MuJoCo's message on failure.
 /// \param[in] xml  the MJCF text
-/// \return the compiled model, never null
+/// \return the compiled model (FitConstraintCapacity applied), never null
 ModelPtr LoadModelFromString(const std::string& xml);
 
 /// Allocates mjData for `m`; never null (RunError on a MuJoCo error).
