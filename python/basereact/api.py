@@ -4,6 +4,7 @@ the command line runs, so results, files and errors are the command line's."""
 
 import json
 import math
+import os
 import shutil
 import tempfile
 from pathlib import Path
@@ -100,6 +101,10 @@ def bench(scenarios=None, planners=None, bases="mounted,floating", out="runs/ben
     results.csv rows, ``to_pandas()``, the directory). Bad input raises basereact.InputError;
     Ctrl-C stops it (the tables are written with what finished) and raises KeyboardInterrupt.
     """
+    if os.path.realpath(_core.child_program()) == os.path.realpath("/proc/self/exe"):
+        raise _core.RunError(
+            "bench: no basereact executable found for its runs (neither the build tree's nor "
+            "an installed PREFIX/bin/basereact): set BASEREACT_CLI to one")
     args = _core.BenchArgs()
     args.scenarios = [scenarios] if isinstance(scenarios, str) else list(scenarios or [])
     args.planners = _names(planners)

@@ -124,3 +124,13 @@ def test_a_failed_run_raises_run_failed_with_the_clis_reason(cli, tmp_path):
     assert isinstance(raised.value, basereact.RunError) and isinstance(raised.value, RuntimeError)
     kept = basereact.run("example1", set=unstable, check=False)
     assert not kept.ok and kept.reason == result.reason
+
+
+def test_a_bench_without_a_basereact_executable_says_so(tmp_path):
+    basereact._core.set_child_program("")  # as if neither built nor installed
+    try:
+        with pytest.raises(basereact.RunError, match="BASEREACT_CLI"):
+            basereact.bench(["example1"], planners=["unoptimized"], out=tmp_path / "b")
+    finally:
+        basereact._core.set_child_program(basereact._cli())
+    assert not (tmp_path / "b").exists()
