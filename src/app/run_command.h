@@ -19,7 +19,7 @@ namespace basereact {
 struct RunRequest {
   std::string scenario;           // a scenario file, or a built-in name (example1 ...)
   std::string planner, base;      // empty: the scenario's
-  std::string robot;              // --robot: an arm's MJCF for [robot] (sets robot.mjcf)
+  std::string robot;              // --robot: an arm's MJCF, or URDF (*.urdf), for [robot]
   std::string out;                // empty: runs/<scenario>-<planner>-<base>
   std::vector<std::string> sets;  // KEY=VALUE overrides (TOML values), after planner and base
   bool quiet = false;             // no progress line, no result line

@@ -54,25 +54,11 @@ ResultRow RowFromSummary(const RunSpec& r, const nlohmann::json& summary) {
   return row;
 }
 
-}  // namespace
-
-namespace {
-
+// The executable SetChildProgram named ("": this one).
 std::string& ChildProgramOverride() {
   static std::string program;
   return program;
 }
-
-}  // namespace
-
-std::string ChildProgram() {
-  const std::string& program = ChildProgramOverride();
-  return program.empty() ? fs::read_symlink("/proc/self/exe").string() : program;
-}
-
-void SetChildProgram(const std::string& program) { ChildProgramOverride() = program; }
-
-namespace {
 
 // Whether override `o` (KEY=VALUE) sets a key of a process-local planner's table
 // (planners.NAME.KEY or planners.NAME).
@@ -88,6 +74,13 @@ bool SetsProcessLocalPlanner(const std::string& o) {
 }
 
 }  // namespace
+
+std::string ChildProgram() {
+  const std::string& program = ChildProgramOverride();
+  return program.empty() ? fs::read_symlink("/proc/self/exe").string() : program;
+}
+
+void SetChildProgram(const std::string& program) { ChildProgramOverride() = program; }
 
 bool RunsInThisProcess(const RunSpec& r) { return FindPlanner(r.planner).process_local; }
 
