@@ -35,6 +35,15 @@ inline std::string ReadText(const std::filesystem::path& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// Writes `text` to `path` (binary: the bytes as given); fails the test when it cannot.
+inline void WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  ASSERT_TRUE(out.good()) << path;
+  ASSERT_TRUE(std::filesystem::is_regular_file(path)) << path;
+}
+
 // A binary STL tetrahedron with edges of `edge` m along the axes from the origin, faces outward:
 // an 80-byte header, 4 triangles of normal + 3 vertices (float32) and a 2-byte attribute each.
 inline std::string TetrahedronStl(float edge) {

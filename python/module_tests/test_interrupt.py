@@ -36,14 +36,21 @@ sys.exit(3)
 """
 
 
-def test_ctrl_c_stops_a_run_and_raises_keyboard_interrupt(tmp_path):
-    child = subprocess.Popen([sys.executable, "-c", SCRIPT, str(tmp_path / "r")],
+def interrupted(script, out, after):
+    """Runs `script` with `out` in a child interpreter, sends it SIGINT `after` seconds past its
+    "ready", and returns what it printed (it must exit 0: it caught KeyboardInterrupt)."""
+    child = subprocess.Popen([sys.executable, "-c", script, str(out)],
                              stdout=subprocess.PIPE, text=True, env=os.environ)
     assert child.stdout.readline().strip() == "ready"
-    time.sleep(1.0)
+    time.sleep(after)
     child.send_signal(signal.SIGINT)
-    out, _ = child.communicate(timeout=60)
-    assert child.returncode == 0, out
+    printed, _ = child.communicate(timeout=60)
+    assert child.returncode == 0, printed
+    return printed
+
+
+def test_ctrl_c_stops_a_run_and_raises_keyboard_interrupt(tmp_path):
+    out = interrupted(SCRIPT, tmp_path / "r", after=1.0)
     assert out.strip() == "interrupted"
     summary = (tmp_path / "r" / "summary.json").read_text()
     assert '"status": "interrupted"' in summary
@@ -56,13 +63,7 @@ BENCH_SCRIPT = SCRIPT.replace(
 
 
 def test_ctrl_c_stops_a_bench_writes_its_tables_and_raises_keyboard_interrupt(tmp_path):
-    child = subprocess.Popen([sys.executable, "-c", BENCH_SCRIPT, str(tmp_path / "b")],
-                             stdout=subprocess.PIPE, text=True, env=os.environ)
-    assert child.stdout.readline().strip() == "ready"
-    time.sleep(1.5)
-    child.send_signal(signal.SIGINT)
-    out, _ = child.communicate(timeout=60)
-    assert child.returncode == 0, out
+    out = interrupted(BENCH_SCRIPT, tmp_path / "b", after=1.5)
     assert out.strip().splitlines()[-1] == "interrupted"
     rows = basereact.load_bench(tmp_path / "b").rows
     assert len(rows) == 4

@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 
 import basereact
+from basereact.reports.compare_results import timing
 from basereact.results import is_close
 
-# results.csv: the last seven numeric columns are timings (io/results.h, kTimingColumns)
-TIMING_COLUMNS = 7
 NAMES = {"id", "name", "planner", "strategy"}
 
 
@@ -25,7 +24,7 @@ def test_python_pseudoinverse_bench_matches_the_cpp_rows(py_pseudoinverse, tmp_p
                         bases=["mounted", "floating"], out=tmp_path / "b", jobs=2,
                         figures=False, quiet=True)
     assert b.status == 0 and len(b) == 24
-    compared = b.columns[:len(b.columns) - TIMING_COLUMNS]
+    compared = [c for c in b.columns if not timing(c)]  # compare-results' timing columns
     cpp = {(r["scenario"], r["base"]): r for r in b.rows if r["planner"] == "pseudoinverse"}
     py = {(r["scenario"], r["base"]): r for r in b.rows if r["planner"] == "py-pseudoinverse"}
     assert cpp.keys() == py.keys() and len(cpp) == 12

@@ -104,15 +104,10 @@ constexpr const char* kThirdParty = R"(<mujoco model="tp7">
 </mujoco>
 )";
 
-void Write(const fs::path& file, const std::string& text) {
-  std::ofstream(file) << text;
-  ASSERT_TRUE(fs::is_regular_file(file));
-}
-
 // The third-party model and a scenario running it (pose3d, from the home keyframe).
 fs::path ThirdPartyScenario(const fs::path& dir, const std::string& robot_extra = "") {
-  Write(dir / "tp7.xml", kThirdParty);
-  Write(dir / "tp7.toml", R"(base = "mounted"
+  WriteText(dir / "tp7.xml", kThirdParty);
+  WriteText(dir / "tp7.toml", R"(base = "mounted"
 planner = "pseudoinverse"
 [robot]
 mjcf = "tp7.xml"
@@ -192,16 +187,16 @@ TEST_F(RobotModelTest, MountSiteAtJointOne) {
 TEST_F(RobotModelTest, MeshesAndIncludesResolve) {
   const fs::path dir = FreshDir("basereact_robot_", "meshes");
   fs::create_directories(dir / "assets");
-  Write(dir / "assets" / "cap.stl", TetrahedronStl(0.05f));
-  Write(dir / "tp7_assets.xml",
-        "<mujoco><asset><mesh name=\"cap\" file=\"cap.stl\"/></asset></mujoco>");
+  WriteText(dir / "assets" / "cap.stl", TetrahedronStl(0.05f));
+  WriteText(dir / "tp7_assets.xml",
+            "<mujoco><asset><mesh name=\"cap\" file=\"cap.stl\"/></asset></mujoco>");
   const fs::path scenario = ThirdPartyScenario(dir);
   std::string xml = kThirdParty;
   xml.replace(xml.find("<default>"), 9,
               "<compiler meshdir=\"assets\"/><include file=\"tp7_assets.xml\"/><default>");
   xml.replace(xml.find("<site name=\"flange\""), 5,
               "<geom type=\"mesh\" mesh=\"cap\" contype=\"0\" conaffinity=\"0\"/><site");
-  Write(dir / "tp7.xml", xml);
+  WriteText(dir / "tp7.xml", xml);
   Scenario s = LoadScenario(scenario.string());
   EXPECT_NE(s.model.parent_path(), dir);
   ModelPtr m = LoadModel(s.model);
@@ -352,7 +347,7 @@ TEST_F(RobotModelTest, BareShippedArmLogsAsTheShippedModel) {
   std::string toml = ReadText(SourcePath("scenarios/example1.toml"));
   toml.replace(toml.find("arm = \"planar3\""), 15, "");
   toml += "\n[robot]\nmjcf = \"bare.xml\"\nbase = \"pedestal\"\ntip = \"tool\"\n";
-  Write(dir / "bare.toml", toml);
+  WriteText(dir / "bare.toml", toml);
   // floating: the composed base is the shipped floating arms' (100 kg cube centred at joint 1)
   for (const std::string base : {"mounted", "floating"}) {
     RunOutcome shipped = RunScenario(LoadScenario("example1", {"base=" + base}), dir / base);
@@ -409,7 +404,7 @@ TEST_F(RobotModelTest, BadInputSaysWhy) {
       ASSERT_NE(at, std::string::npos) << c.name;
       xml.replace(at, from.size(), to);
     }
-    Write(dir / "tp7.xml", xml);
+    WriteText(dir / "tp7.xml", xml);
     try {
       LoadScenario(scenario.string());
       ADD_FAILURE() << c.name << ": no error";

@@ -110,11 +110,6 @@ constexpr const char* kMjcf = R"(<mujoco model="arm4_mjcf">
 </mujoco>
 )";
 
-void Write(const fs::path& file, const std::string& text) {
-  std::ofstream(file) << text;
-  ASSERT_TRUE(fs::is_regular_file(file));
-}
-
 std::string Edited(std::string text,
                    const std::vector<std::pair<std::string, std::string>>& edits) {
   for (const auto& [from, to] : edits) {
@@ -131,9 +126,9 @@ std::string Edited(std::string text,
 fs::path ArmScenarios(const fs::path& dir, const std::string& urdf = kUrdf,
                       const std::string& robot_extra = "") {
   fs::create_directories(dir / "meshes");
-  Write(dir / "meshes" / "upper.stl", TetrahedronStl(0.1f));
-  Write(dir / "arm4.urdf", urdf);
-  Write(dir / "arm4.xml", kMjcf);
+  WriteText(dir / "meshes" / "upper.stl", TetrahedronStl(0.1f));
+  WriteText(dir / "arm4.urdf", urdf);
+  WriteText(dir / "arm4.xml", kMjcf);
   const std::string rest = "base = \"base_link\"\ntip_body = \"tool\"\n" + robot_extra + R"(
 [initial]
 q_deg = [10, 30, 60, 20]
@@ -143,8 +138,8 @@ displacement = [0.1, -0.1, 0.05]
 linear_accel = 1.0
 )";
   const std::string head = "base = \"mounted\"\nplanner = \"pseudoinverse\"\n[robot]\n";
-  Write(dir / "arm4_mjcf.toml", head + "mjcf = \"arm4.xml\"\n" + rest);
-  Write(dir / "arm4_urdf.toml", head + "urdf = \"arm4.urdf\"\n" + rest);
+  WriteText(dir / "arm4_mjcf.toml", head + "mjcf = \"arm4.xml\"\n" + rest);
+  WriteText(dir / "arm4_urdf.toml", head + "urdf = \"arm4.urdf\"\n" + rest);
   return dir / "arm4_urdf.toml";
 }
 
@@ -302,9 +297,9 @@ TEST_F(UrdfTest, BaseActuatorsRun) {
 TEST_F(UrdfTest, PackagesAndMeshPathsResolve) {
   const fs::path dir = FreshDir("basereact_urdf_", "packages");
   fs::create_directories(dir / "ros" / "arm4_description" / "meshes");
-  Write(dir / "ros" / "arm4_description" / "meshes" / "hand.stl", TetrahedronStl(0.05f));
+  WriteText(dir / "ros" / "arm4_description" / "meshes" / "hand.stl", TetrahedronStl(0.05f));
   fs::create_directories(dir / "cad");
-  Write(dir / "cad" / "tool.stl", TetrahedronStl(0.02f));
+  WriteText(dir / "cad" / "tool.stl", TetrahedronStl(0.02f));
   const std::string urdf = Edited(
       kUrdf, {{"<collision>",
                "<visual><geometry><mesh filename=\"package://arm4_description/meshes/hand.stl\" "
@@ -454,12 +449,12 @@ TEST_F(UrdfTest, BadInputSaysWhy) {
     const fs::path dir = FreshDir("basereact_urdf_bad_", c.name);
     fs::path scenario = ArmScenarios(dir, Edited(kUrdf, c.edits), c.robot_extra);
     if (c.name == "no_base") {
-      Write(scenario, Edited(ReadText(scenario), {{"\"base_link\"", "\"base\""}}));
+      WriteText(scenario, Edited(ReadText(scenario), {{"\"base_link\"", "\"base\""}}));
       c.messages = {"[robot] base: the URDF has no link named 'base'"};
     }
-    if (c.name == "collada") Write(dir / "meshes" / "upper.dae", "<COLLADA/>");
+    if (c.name == "collada") WriteText(dir / "meshes" / "upper.dae", "<COLLADA/>");
     if (c.name == "tip_site") {
-      Write(scenario, Edited(ReadText(scenario), {{"tip_body = \"tool\"\n", ""}}));
+      WriteText(scenario, Edited(ReadText(scenario), {{"tip_body = \"tool\"\n", ""}}));
     }
     try {
       LoadScenario(scenario.string());
@@ -478,7 +473,7 @@ TEST_F(UrdfTest, BadInputSaysWhy) {
   // neither mjcf nor urdf
   const fs::path dir = FreshDir("basereact_urdf_bad_", "neither");
   const fs::path scenario = ArmScenarios(dir);
-  Write(scenario, Edited(ReadText(scenario), {{"urdf = \"arm4.urdf\"\n", ""}}));
+  WriteText(scenario, Edited(ReadText(scenario), {{"urdf = \"arm4.urdf\"\n", ""}}));
   const CliResult cli = RunCli("run " + scenario.string() + " --out " + (dir / "run").string());
   EXPECT_EQ(cli.status, 2) << cli.output;
   EXPECT_NE(cli.output.find("give exactly one of mjcf"), std::string::npos) << cli.output;

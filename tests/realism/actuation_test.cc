@@ -30,12 +30,6 @@ namespace fs = std::filesystem;
 
 const char* const kArms[] = {"planar3", "planar4", "planar5", "spatial7"};
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out.good()) << path;
-}
-
 // Replaces the one occurrence of `from` in `text` by `to`.
 void ReplaceOnce(std::string* text, const std::string& from, const std::string& to) {
   const size_t at = text->find(from);
