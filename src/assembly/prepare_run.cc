@@ -61,6 +61,7 @@ void BuildNominalAndTruth(PreparedRun* run) {
   if (!truth_xml.empty()) {
     run->truth_xml = std::move(truth_xml);
     run->model = LoadModelFromString(run->truth_xml);
+    run->truth_parse = LastParse();
     run->arm = IndexArm(run->model.get());
   }
   ApplyOptions(s, run->arm, run->model.get());
@@ -79,6 +80,7 @@ void LoadSimulatedModel(PreparedRun* run) {
   } else {
     run->model = LoadModel(s.model);
   }
+  run->truth_parse = LastParse();
   run->arm = IndexArm(run->model.get());
   if (run->arm.station() != (s.base == "station")) {
     throw InputError(s.model.string() + ": model base does not match base = '" + s.base + "'");

@@ -6,6 +6,7 @@
 #define BASEREACT_ASSEMBLY_PREPARE_RUN_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -41,6 +42,9 @@ struct PreparedRun {
   ModelPtr nominal;
   ArmIndex nominal_arm;
   std::string truth_xml, source_xml;
+  // LastParse() right after `model` was parsed (model/model.h): while it has not moved, MuJoCo
+  // still holds the truth's parse and SaveModelAndScenario need not parse it again
+  std::uint64_t truth_parse = 0;
   const mjModel* nominal_model() const { return nominal ? nominal.get() : model.get(); }
   std::unique_ptr<Compensator> compensator;  // Reset by Run
   std::unique_ptr<CartesianPath> path;

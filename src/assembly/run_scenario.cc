@@ -53,7 +53,7 @@ void MakeRunDirectory(const fs::path& out) {
 }
 
 // `m` as MJCF. mj_saveLastXML writes the model MuJoCo parsed last with m's values copied back:
-// the caller has just parsed m's source (the file, or the truth's edited text).
+// the caller has made sure that parse is m's source (the file, or the truth's edited text).
 void SaveLastXml(const fs::path& file, const mjModel* m) {
   char error[1024] = "";
   int saved = 0;
@@ -64,7 +64,9 @@ void SaveLastXml(const fs::path& file, const mjModel* m) {
 
 // The models exactly as run: model.xml the truth MuJoCo simulated, nominal.xml what the
 // controller and the compensator believed (the same model in the ideal case); and the scenario.
-// Each source is parsed once: the file serves both when the truth is the file as written.
+// A source is parsed again only when MuJoCo no longer holds it as its last parse: the truth's
+// parse in PrepareRun is still the last one unless a plan model or the nominal's source came after
+// it, and the file serves both when the truth is the file as written.
 void SaveModelAndScenario(const PreparedRun& run, const fs::path& out) {
   auto parse_source = [&run] {
     if (run.source_xml.empty()) {
@@ -73,10 +75,12 @@ void SaveModelAndScenario(const PreparedRun& run, const fs::path& out) {
       LoadModelFromString(run.source_xml);
     }
   };
-  if (run.truth_xml.empty()) {
-    parse_source();
-  } else {
-    LoadModelFromString(run.truth_xml);
+  if (LastParse() != run.truth_parse) {
+    if (run.truth_xml.empty()) {
+      parse_source();
+    } else {
+      LoadModelFromString(run.truth_xml);
+    }
   }
   SaveLastXml(out / "model.xml", run.model.get());
   if (!run.nominal) {  // ideal: the truth is the nominal model

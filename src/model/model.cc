@@ -1,6 +1,7 @@
 #include "model/model.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -15,6 +16,7 @@ namespace basereact {
 namespace {
 
 std::mutex g_warning_mutex;
+std::atomic<std::uint64_t> g_last_parse{0};
 std::optional<std::string> g_last_warning;
 
 // Back to the innermost guard of this thread; never returns (MuJoCo would exit after it).
@@ -78,6 +80,7 @@ ModelPtr LoadModel(const std::filesystem::path& path) {
     throw InputError(path.string() + ": " + e.what());
   }
   if (!m) throw InputError(path.string() + ": " + error);
+  ++g_last_parse;
   FitConstraintCapacity(m);
   return ModelPtr(m);
 }
@@ -111,9 +114,12 @@ ModelPtr LoadModelFromString(const std::string& xml) {
   mj_deleteVFS(&vfs);
   if (!guard_error.empty()) throw InputError("inline model: " + guard_error);
   if (!m) throw InputError(std::string("inline model: ") + error);
+  ++g_last_parse;
   FitConstraintCapacity(m);
   return ModelPtr(m);
 }
+
+std::uint64_t LastParse() { return g_last_parse.load(); }
 
 DataPtr MakeData(const mjModel* m) {
   InstallMujocoHandlers();

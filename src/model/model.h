@@ -6,8 +6,8 @@
 #include <mujoco/mujoco.h>
 
 #include <csetjmp>
+#include <cstdint>
 #include <cstring>
-
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -60,6 +60,14 @@ ModelPtr LoadModel(const std::filesystem::path& path);
 /// \param[in] xml  the MJCF text
 /// \return the compiled model (FitConstraintCapacity applied), never null
 ModelPtr LoadModelFromString(const std::string& xml);
+
+/// Which MJCF parse MuJoCo holds as its last: LoadModel and LoadModelFromString number their
+/// successful parses 1, 2, ... process-wide, and mj_saveLastXML writes the one numbered
+/// LastParse() (MuJoCo keeps only the model it parsed last). A caller that records
+/// LastParse() after loading a model can save it without parsing its source again, as long as
+/// the number has not moved. 0 before any parse.
+/// \return the number of the last successful parse
+std::uint64_t LastParse();
 
 /// Allocates mjData for `m`; never null (RunError on a MuJoCo error).
 /// \param[in] m  the model
