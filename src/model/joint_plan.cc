@@ -43,4 +43,20 @@ void JointPlan::Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd,
   *qdd = qdd_.col(k);
 }
 
+void JointPlan::BlendFrom(const JointPlan& previous, double duration) {
+  Eigen::VectorXd q, qd, qdd;
+  for (int k = 0; k < size_; ++k) {
+    const double s = k * dt_ / duration;
+    if (s >= 1) break;
+    const double s2 = s * s, s3 = s2 * s;
+    const double w = 1 - (10 * s3 - 15 * s3 * s + 6 * s3 * s2);
+    const double w1 = -(30 * s2 - 60 * s3 + 30 * s2 * s2) / duration;
+    previous.Evaluate(t0_ + k * dt_, &q, &qd, &qdd);
+    const Eigen::VectorXd dq = q - q_.col(k), dqd = qd - qd_.col(k), dqdd = qdd - qdd_.col(k);
+    q_.col(k) += w * dq;
+    qd_.col(k) += w * dqd + w1 * dq;
+    qdd_.col(k) += w * dqdd;  // not the offset's own derivatives: see the declaration
+  }
+}
+
 }  // namespace basereact

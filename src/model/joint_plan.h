@@ -41,6 +41,21 @@ class JointPlan {
   /// \param[out] qd  joint velocities (dim n, rad/s)
   /// \param[out] qdd  joint accelerations (dim n, rad/s^2)
   void Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd, Eigen::VectorXd* qdd) const;
+  /// Blends this plan (just made) in from `previous` (the plan it replaces) over its first
+  /// `duration` seconds, with the quintic w(s) = 1 - (10 s^3 - 15 s^4 + 6 s^5), s = (t -
+  /// start_time) / duration, and p the previous plan at t (extrapolated past its end at its last
+  /// knot's acceleration): position q = q_new + w (p - q_new), rate its derivative, acceleration
+  /// qdd_new + w (pdd - qdd_new). At the start the reference's position, rate and acceleration
+  /// are the previous plan's (no step in the tracking law's torque), after `duration` this
+  /// plan's as made; knots from `duration` on are left as they are. The acceleration leaves out
+  /// the offset's own derivatives on purpose: the offset is the tracking error the new plan
+  /// starts from (it starts at the sensed state), which the feedback closes as w falls; fed
+  /// forward, its second derivative (up to 5.8 |p - q_new| / duration^2) would drive the arm
+  /// away from where it is and back (measured: flight, example 3, `global`, a 20-ms blend with
+  /// it: int G 195 against 29 without any blend).
+  /// \param[in] previous  the plan replaced (n joints, not empty)
+  /// \param[in] duration  the blend's length (s, > 0)
+  void BlendFrom(const JointPlan& previous, double duration);
 
  private:
   double t0_ = 0, dt_ = 0;

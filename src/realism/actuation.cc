@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "realism/random.h"
 #include "sys/errors.h"
 
 namespace basereact {
@@ -329,6 +330,28 @@ std::string LimitBySpeed(const mjModel* m, const std::vector<const MotorSettings
     }
   }
   return first;
+}
+
+std::vector<NominalJoint> NominalArmJoints(const mjModel* m, const ArmIndex& arm,
+                                           const RealismSettings& r) {
+  const MotorSettings& motor = r.arm_motor;
+  const double sigma = r.knowledge.friction_sigma;
+  std::vector<NominalJoint> joints(arm.n());
+  for (int i = 0; i < arm.n(); ++i) {
+    const int dof = arm.dofs[i];
+    NominalJoint& j = joints[i];
+    j.friction = motor.friction > 0 ? motor.friction : m->dof_frictionloss[dof];
+    j.damping = motor.damping > 0 ? motor.damping : m->dof_damping[dof];
+    j.time_constant_s = motor.time_constant_s;
+    j.limit = motor.limit;
+    if (sigma > 0) {
+      Rng rng(static_cast<std::uint64_t>(r.seed),
+              "knowledge/joint/" + ObjectName(m, mjOBJ_JOINT, m->dof_jntid[dof]));
+      j.friction *= std::max(0.0, 1 + sigma * rng.Normal());
+      j.damping *= std::max(0.0, 1 + sigma * rng.Normal());
+    }
+  }
+  return joints;
 }
 
 }  // namespace basereact

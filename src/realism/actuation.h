@@ -15,6 +15,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -80,6 +81,26 @@ std::string LimitBySpeed(const mjModel* m, const ArmIndex& arm, const RealismSet
 // The same with the motor classes given (MotorClasses(m, arm, r), computed once per run).
 std::string LimitBySpeed(const mjModel* m, const std::vector<const MotorSettings*>& classes,
                          const mjData* d, mjtNum* ctrl);
+
+// What the nominal model knows of one arm joint's motor: the truth's [realism.arm_motor] class
+// as its data sheet gives it, the friction with a knowledge error.
+struct NominalJoint {
+  double friction = 0;         // Coulomb friction (N m)
+  double damping = 0;          // viscous friction (N m s/rad)
+  double time_constant_s = 0;  // the motor's lag from command to torque (s)
+  double limit = 0;            // torque limit (N m); 0 = none
+};
+
+// The nominal arm joints (arm.n() entries, arm order) of a run: each joint's friction and damping
+// are the arm motor class's (the joint's own frictionloss and damping in `m` where the class's is
+// 0: the file's values are then the truth's), times max(0, 1 + friction_sigma z) with z ~ N(0, 1)
+// drawn per joint and quantity from the run's seed (stream "knowledge/joint/<name>"); the lag and
+// the limit are the class's as given (a data sheet's figures). All zero for ideal motors.
+// \param[in] m    the nominal model (its dofs' frictionloss and damping, as the MJCF has them)
+// \param[in] arm  its index
+// \param[in] r    the run's realism settings
+std::vector<NominalJoint> NominalArmJoints(const mjModel* m, const ArmIndex& arm,
+                                           const RealismSettings& r);
 
 }  // namespace basereact
 

@@ -56,7 +56,10 @@ const SettingsDeclaration<NavigationSettings>& NavigationSettings::Declaration()
           .Number("velocity_noise_m_s", &S::velocity_noise_m_s, AtLeast(0), "m/s",
                   "floating base velocity noise sigma per axis")
           .Number("rate_noise_rad_s", &S::rate_noise_rad_s, AtLeast(0), "rad/s",
-                  "floating base angular rate noise sigma per axis");
+                  "floating base angular rate noise sigma per axis")
+          .Choice("filter", &S::filter, {"none", "complementary"},
+                  "none: the pose as measured; complementary: fused with the measured velocity "
+                  "and rate, gains from the noise sigmas (docs/realism.md)");
   return declaration;
 }
 
@@ -108,7 +111,23 @@ const SettingsDeclaration<KnowledgeSettings>& KnowledgeSettings::Declaration() {
           .Number("inertia_sigma", &S::inertia_sigma, Closed(0, 1), "relative",
                   "sigma of the rotational inertia about the CoM (its shape)")
           .Number("mass_bias", &S::mass_bias, Open(-1, 10), "relative",
-                  "deterministic error of every arm link's mass and inertia");
+                  "deterministic error of every arm link's mass and inertia")
+          .Number("friction_sigma", &S::friction_sigma, Closed(0, 1), "relative",
+                  "sigma of each arm joint's friction and damping as the nominal joints know "
+                  "them");
+  return declaration;
+}
+
+const SettingsDeclaration<ServoSettings>& ServoSettings::Declaration() {
+  using S = ServoSettings;
+  static const SettingsDeclaration<S> declaration =
+      SettingsDeclaration<S>("servo")
+          .Number("rate_cutoff_hz", &S::rate_cutoff_hz, AtLeast(0), "Hz",
+                  "low-pass corner of the joint-rate estimate; 0 = derived (docs/realism.md)")
+          .Number("observer_cutoff_hz", &S::observer_cutoff_hz, AtLeast(0), "Hz",
+                  "the disturbance observer's bandwidth; 0 = derived (docs/realism.md)")
+          .Number("stiction_speed_rad_s", &S::stiction_speed_rad_s, Open(0, 1e9), "rad/s",
+                  "the friction feed-forward switches sign over this reference speed (tanh)");
   return declaration;
 }
 
@@ -153,6 +172,9 @@ const SettingsDeclaration<RealismSettings>& RealismSettings::Declaration() {
   using S = RealismSettings;
   static const EnumNames<ControlMode> kControlNames = {{ControlMode::kContinuous, "continuous"},
                                                        {ControlMode::kDigital, "digital"}};
+  static const EnumNames<JointControl> kJointControlNames = {
+      {JointControl::kComputedTorque, "computed-torque"},
+      {JointControl::kFrictionCompensated, "friction-compensated"}};
   static const EnumNames<FrictionSolver> kFrictionSolverNames = {
       {FrictionSolver::kBasereact, "basereact"}, {FrictionSolver::kMujoco, "mujoco"}};
   static const SettingsDeclaration<S> declaration =
@@ -177,6 +199,22 @@ const SettingsDeclaration<RealismSettings>& RealismSettings::Declaration() {
                 "who solves the joints' friction (MuJoCo's frictionloss constraint) at the four "
                 "RK4 stages: basereact: our solve of the same constraint, to rounding MuJoCo's "
                 "and cheaper; mujoco: MuJoCo's constraint solver (docs/realism.md)")
+          .Enum("joint_control", &S::joint_control, kJointControlNames,
+                "computed-torque: computed torque plus PD on the sensed state; "
+                "friction-compensated: the same on a filtered rate, plus friction feed-forward "
+                "from the nominal joints and a disturbance observer (docs/realism.md)")
+          .Rule(
+              [](const S& s) {
+                return s.joint_control == JointControl::kFrictionCompensated &&
+                               s.control != ControlMode::kDigital
+                           ? std::string("friction-compensated needs control = \"digital\"")
+                           : std::string();
+              },
+              "friction-compensated needs control = \"digital\"")
+          .Group("servo", &S::servo, ServoSettings::Declaration())
+          .Number("replan_blend_s", &S::replan_blend_s, AtLeast(0), "s",
+                  "a new plan blends into the old one over this long (no torque step at a "
+                  "replanning); 0 = none")
           .Group("ft", &S::ft, ForceTorqueSensorSettings::Declaration())
           .Group("encoder", &S::encoder, EncoderSettings::Declaration())
           .Group("nav", &S::nav, NavigationSettings::Declaration())
@@ -225,8 +263,10 @@ bool RealismSettings::IsIdeal() const {
                              e.rate_resolution_rad_s == 0 && e.rate_noise_rad_s == 0 &&
                              e.resolution_m == 0 && e.noise_m == 0 && e.rate_noise_m_s == 0;
   const bool ideal_nav = nav.position_noise_m == 0 && nav.attitude_noise_rad == 0 &&
-                         nav.velocity_noise_m_s == 0 && nav.rate_noise_rad_s == 0;
-  return control == ControlMode::kContinuous && physics_substeps == 1 && ideal_ft &&
+                         nav.velocity_noise_m_s == 0 && nav.rate_noise_rad_s == 0 &&
+                         nav.filter == "none";
+  return control == ControlMode::kContinuous && physics_substeps == 1 &&
+         joint_control == JointControl::kComputedTorque && replan_blend_s == 0 && ideal_ft &&
          ideal_encoder && ideal_nav && thruster.min_impulse_ns == 0 && !HasKnowledgeErrors() &&
          !ChangesTruthModel();
 }

@@ -53,6 +53,9 @@ struct EncoderSettings {
 struct NavigationSettings {
   double position_noise_m = 0, attitude_noise_rad = 0;
   double velocity_noise_m_s = 0, rate_noise_rad_s = 0;
+  // "none": the pose as measured; "complementary": fused with the measured velocity and rate
+  // before the planners and the joint law see it (sim/nav_filter.h)
+  std::string filter = "none";
   static const SettingsDeclaration<NavigationSettings>& Declaration();
 };
 
@@ -89,6 +92,9 @@ struct KnowledgeSettings {
                              // gyration
   double inertia_sigma = 0;  // relative sigma of the rotational inertia about the CoM (shape)
   double mass_bias = 0;      // deterministic relative error of every arm link's mass and inertia
+  // relative sigma of each arm joint's Coulomb friction and viscous damping as the nominal joints
+  // know them (realism/actuation.h: NominalArmJoints), drawn per joint
+  double friction_sigma = 0;
   static const SettingsDeclaration<KnowledgeSettings>& Declaration();
 };
 
@@ -112,6 +118,22 @@ enum class ControlMode {
   kDigital,     // sampled once per control tick from the sensors, held over the tick
 };
 
+// The arm's joint control law (sim/joint_servo.h).
+enum class JointControl {
+  kComputedTorque,       // computed torque plus PD on the sensed state (sim/controller.h)
+  kFrictionCompensated,  // the same on a filtered rate, plus the nominal joints' friction
+                         // feed-forward and a disturbance observer (digital control only)
+};
+
+// [realism.servo]: the friction-compensated joint servo's filters; 0 = derived from the
+// tracking gains, the motors' lag and the control tick (sim/joint_servo.h, docs/realism.md).
+struct ServoSettings {
+  double rate_cutoff_hz = 0;           // the joint-rate estimate's low-pass corner
+  double observer_cutoff_hz = 0;       // the disturbance observer's bandwidth
+  double stiction_speed_rad_s = 0.01;  // the friction feed-forward's sign is tanh(qd_ref / this)
+  static const SettingsDeclaration<ServoSettings>& Declaration();
+};
+
 // Who solves the truth model's joint friction (MuJoCo's frictionloss constraint) at the four
 // stages of an RK4 step.
 enum class FrictionSolver {
@@ -126,6 +148,12 @@ struct RealismSettings {
   ControlMode control = ControlMode::kContinuous;
   int physics_substeps = 1;  // digital control: physics steps per control tick
   FrictionSolver friction_solver = FrictionSolver::kBasereact;
+  JointControl joint_control = JointControl::kComputedTorque;
+  ServoSettings servo;
+  // A new plan blends into the one it replaces over this long (a quintic from the old reference
+  // to the new one: position, rate and acceleration continuous), so a replanning from the sensed
+  // state adds no step to the commanded torque (sim/runner.cc); 0 = the new plan at once.
+  double replan_blend_s = 0;
   ForceTorqueSensorSettings ft;
   EncoderSettings encoder;
   NavigationSettings nav;

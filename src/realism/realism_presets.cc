@@ -10,6 +10,9 @@ RealismSettings Flight() {
   RealismSettings r;
   r.preset = "flight";
   r.control = ControlMode::kDigital;  // the 1 ms (1 kHz) control tick, sampled and held
+  // Joint servo: friction feed-forward from the nominal joints and a disturbance observer on a
+  // filtered rate (sim/joint_servo.h), which replannings start from too (docs/realism.md).
+  r.joint_control = JointControl::kFrictionCompensated;
   // Six-axis force/torque sensor at the mount: an ATI Delta, calibration SI-660-60 (+-660 N,
   // +-60 N m). Resolution: the SI-330-30 figures scaled by the range ratio 2; the rest estimates.
   r.ft.noise_n = 0.0625;
@@ -35,6 +38,7 @@ RealismSettings Flight() {
   r.nav.attitude_noise_rad = 8.2e-5;
   r.nav.velocity_noise_m_s = 1e-3;
   r.nav.rate_noise_rad_s = 1e-4;
+  r.nav.filter = "complementary";  // the pose fused with the rates (sim/nav_filter.h)
   // Harmonic-drive arm joints: Harmonic Drive AG CHA-20A-100 servo actuator (maximum output
   // torque 82 N m; electrical time constant 1.4 ms; no-load current 0.14 A and no-load running
   // current constant 8e-3 A/rpm at 30 C, times the output torque constant 33.4 N m/A).
@@ -61,6 +65,9 @@ RealismSettings Flight() {
   r.knowledge.mass_sigma = 0.03;
   r.knowledge.com_sigma = 0.03;
   r.knowledge.inertia_sigma = 0.05;
+  // The joints' friction as the nominal joints know it: an estimate (a harmonic drive's no-load
+  // running torque varies by tens of per cent with temperature and wear).
+  r.knowledge.friction_sigma = 0.2;
   return r;
 }
 

@@ -39,23 +39,25 @@ double TrackingController::Clip(int a, double u) {
   return std::clamp(u, lo, hi);
 }
 
-void TrackingController::Compute(const mjData* d, const JointPlan& plan, mjtNum* ctrl) {
+void TrackingController::Compute(const mjData* d, const JointPlan& plan, mjtNum* ctrl,
+                                 const Eigen::VectorXd* qdd_correction) {
   // reference and feedback
   plan.Evaluate(d->time, &q_ref_, &qd_ref_, &qdd_ref_);
-  Eigen::VectorXd qdd_cmd(arm_.n());
+  qdd_cmd_.resize(arm_.n());
   for (int i = 0; i < arm_.n(); ++i) {
     double e = q_ref_(i) - d->qpos[arm_.qpos[i]];
     double ed = qd_ref_(i) - d->qvel[arm_.dofs[i]];
-    qdd_cmd(i) = qdd_ref_(i) + gains_.kd * ed + gains_.kp * e;
+    qdd_cmd_(i) = qdd_ref_(i) + gains_.kd * ed + gains_.kp * e;
   }
+  if (qdd_correction) qdd_cmd_ -= *qdd_correction;
   if (compensator_) {
-    ComputeCompensated(d, qdd_cmd, ctrl);
+    ComputeCompensated(d, qdd_cmd_, ctrl);
     return;
   }
 
   // inverse dynamics at the current state: d's own M, bias and passive forces (the position
   // and velocity stages have run)
-  Eigen::VectorXd tau = ArmInverseDynamics(model_, d, arm_, qdd_cmd);
+  Eigen::VectorXd tau = ArmInverseDynamics(model_, d, arm_, qdd_cmd_);
   for (int i = 0; i < arm_.n(); ++i) ctrl[arm_.actuators[i]] = tau(i);
 }
 

@@ -38,7 +38,14 @@ class TrackingController {
   // Motor commands into ctrl (nu) for the state in `d` tracking `plan` at d->time. `d` must have
   // MuJoCo's position and velocity stages computed for its state (as inside mjcb_control, or
   // after mj_forward): its mass matrix, bias and passive forces are used as they are.
-  void Compute(const mjData* d, const JointPlan& plan, mjtNum* ctrl);
+  // \param[in] qdd_correction  subtracted from the arm's commanded accelerations (dim n; null:
+  //   none): a disturbance observer's estimate (sim/joint_servo.h)
+  void Compute(const mjData* d, const JointPlan& plan, mjtNum* ctrl,
+               const Eigen::VectorXd* qdd_correction = nullptr);
+
+  // The last Compute's reference rates and the arm's commanded accelerations (dim n).
+  const Eigen::VectorXd& qd_ref() const { return qd_ref_; }
+  const Eigen::VectorXd& qdd_cmd() const { return qdd_cmd_; }
 
   // The saturation reported since the last call (empty if none): a device limit acted or a
   // command was clipped to its ctrlrange. Clears it.
@@ -52,7 +59,7 @@ class TrackingController {
   const ArmIndex& arm_;
   TrackingGains gains_;
   Compensator* compensator_;
-  Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;
+  Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_, qdd_cmd_;
   std::vector<int> commanded_dofs_, free_dofs_;
   CompensatorCommand command_;
   std::string saturation_;

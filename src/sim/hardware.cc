@@ -20,7 +20,8 @@ std::vector<double> FullThrusts(const mjModel* m, const ArmIndex& arm, const Thr
 }  // namespace
 
 Hardware::Hardware(const mjModel* truth, const ArmIndex& truth_arm, const mjModel* nominal,
-                   const ArmIndex& nominal_arm, const RealismSettings& realism, double dt)
+                   const ArmIndex& nominal_arm, const RealismSettings& realism, double dt,
+                   const TrackingGains& gains)
     : truth_(truth),
       arm_(truth_arm),
       nominal_(nominal),
@@ -43,6 +44,15 @@ Hardware::Hardware(const mjModel* truth, const ArmIndex& truth_arm, const mjMode
   motor_classes_ = MotorClasses(truth, truth_arm, realism);
   for (const MotorSettings* c : motor_classes_)
     speed_limited_ = speed_limited_ || (c && c->max_speed > 0);
+  if (realism.nav.filter == "complementary" && truth_arm.floating) {
+    nav_filter_.emplace(truth_arm, realism.nav, dt);
+  }
+  if (realism.joint_control == JointControl::kFrictionCompensated) {
+    bandwidths_ =
+        DeriveServoBandwidths(gains, realism.servo, realism.arm_motor.time_constant_s, dt);
+    servo_.emplace(nominal, nominal_arm, NominalArmJoints(nominal, nominal_arm, realism),
+                   realism.servo, bandwidths_, dt);
+  }
 }
 
 // The motors' torque-speed envelope at the true speeds in `d`.
@@ -59,7 +69,14 @@ void Hardware::ToTruth(mjtNum* ctrl) const {
   }
 }
 
-void Hardware::SenseState(const mjData* d) { state_sensor_.Sense(d, &qpos_, &qvel_); }
+void Hardware::SenseState(const mjData* d) {
+  state_sensor_.Sense(d, &qpos_, &qvel_);
+  if (nav_filter_) nav_filter_->Update(qvel_, &qpos_);
+  if (servo_) {
+    servo_qvel_ = qvel_;
+    servo_->Estimate(arm_, qpos_.data(), servo_qvel_.data());
+  }
+}
 
 // The nominal model's data at the state (qpos, qvel) and time of `d`, position and velocity
 // stages computed (what the controller's inverse dynamics needs).
@@ -73,7 +90,7 @@ void Hardware::Nominal(const mjData* d, const double* qpos, const double* qvel) 
 
 void Hardware::Command(const mjData* d, TrackingController* controller, const JointPlan& plan,
                        mjtNum* ctrl) {
-  CommandAt(d, qpos_.data(), qvel_.data(), controller, plan, ctrl);
+  CommandAt(d, qpos_.data(), sensed_qvel().data(), controller, plan, ctrl);
 }
 
 void Hardware::ContinuousCommand(const mjData* d, TrackingController* controller,
@@ -86,7 +103,11 @@ void Hardware::ContinuousCommand(const mjData* d, TrackingController* controller
 void Hardware::CommandAt(const mjData* d, const double* qpos, const double* qvel,
                          TrackingController* controller, const JointPlan& plan, mjtNum* ctrl) {
   Nominal(d, qpos, qvel);
-  controller->Compute(nominal_data_.get(), plan, nominal_ctrl_.data());
+  controller->Compute(nominal_data_.get(), plan, nominal_ctrl_.data(),
+                      servo_ ? &servo_->correction() : nullptr);
+  if (servo_) {
+    servo_->AddFeedForward(controller->qd_ref(), controller->qdd_cmd(), nominal_ctrl_.data());
+  }
   ToTruth(ctrl);
   Valves(ctrl);
   Envelope(d, ctrl);

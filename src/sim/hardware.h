@@ -27,6 +27,8 @@
 #include "realism/realism.h"
 #include "realism/sensors.h"
 #include "sim/controller.h"
+#include "sim/joint_servo.h"
+#include "sim/nav_filter.h"
 
 namespace basereact {
 
@@ -37,19 +39,25 @@ class Hardware {
   //   and actuators; the truth may order its actuators differently: realism/actuation.h)
   // \param[in] realism  the run's settings (not ideal); all must outlive this object
   // \param[in] dt  the control tick (s)
+  // \param[in] gains  the tracking law's gains (the joint servo's bandwidths derive from them)
   Hardware(const mjModel* truth, const ArmIndex& truth_arm, const mjModel* nominal,
-           const ArmIndex& nominal_arm, const RealismSettings& realism, double dt);
+           const ArmIndex& nominal_arm, const RealismSettings& realism, double dt,
+           const TrackingGains& gains);
 
   bool digital() const { return realism_.control == ControlMode::kDigital; }
 
-  // Senses the true state in `d` (qpos, qvel of the truth model's layout).
+  // Senses the true state in `d` (qpos, qvel of the truth model's layout). With the joint servo
+  // (joint_control = "friction-compensated") the arm's rates are its filtered estimate, and with
+  // nav.filter = "complementary" the floating base's pose the navigation filter's: what the law
+  // feeds back and what a replanning starts from.
   void SenseState(const mjData* d);
   const Eigen::VectorXd& sensed_qpos() const { return qpos_; }
-  const Eigen::VectorXd& sensed_qvel() const { return qvel_; }
+  const Eigen::VectorXd& sensed_qvel() const { return servo_ ? servo_qvel_ : qvel_; }
 
   // Digital control: the controller's command at the sensed state (SenseState first) at time t,
   // written to ctrl (nu of the truth) through the valves and the torque-speed envelope at the
-  // true speeds in `d`.
+  // true speeds in `d`. With joint_control = "friction-compensated" the law runs on the joint
+  // servo's rate estimate, with its observer's correction and its friction feed-forward.
   void Command(const mjData* d, TrackingController* controller, const JointPlan& plan,
                mjtNum* ctrl);
 
@@ -64,6 +72,11 @@ class Hardware {
   // What limited the hardware since the last call: the envelope, or an actuator at its force
   // limit in `d` (after mj_forward); empty if nothing. Clears it.
   std::string TakeSaturation(const mjData* d);
+
+  // The friction-compensated joint servo (null under joint_control = "computed-torque") and the
+  // bandwidths it uses.
+  const JointServo* servo() const { return servo_ ? &*servo_ : nullptr; }
+  const ServoBandwidths& servo_bandwidths() const { return bandwidths_; }
 
  private:
   void CommandAt(const mjData* d, const double* qpos, const double* qvel,
@@ -81,7 +94,11 @@ class Hardware {
   StateSensor state_sensor_;
   ForceTorqueSensor ft_;
   std::optional<ThrusterValves> valves_;
-  std::vector<int> to_truth_;                        // per nominal actuator: the truth's actuator
+  ServoBandwidths bandwidths_;
+  std::optional<JointServo> servo_;
+  std::optional<NavigationFilter> nav_filter_;
+  Eigen::VectorXd servo_qvel_;  // the sensed rates with the servo's estimate for the arm's
+  std::vector<int> to_truth_;   // per nominal actuator: the truth's actuator
   std::vector<const MotorSettings*> motor_classes_;  // per truth actuator (realism/actuation.h)
   bool speed_limited_ = false;                       // some motor has a no-load speed
   Eigen::VectorXd qpos_, qvel_, demand_, nominal_ctrl_;

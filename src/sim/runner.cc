@@ -21,6 +21,7 @@
 #include "realism/friction.h"
 #include "sim/hardware.h"
 #include "sim/integration.h"
+#include "sim/joint_metrics.h"
 #include "sim/linear_hold.h"
 #include "sys/errors.h"
 #include "sys/interrupt.h"
@@ -223,7 +224,9 @@ class RunLoop {
         rows_(TaskRows(ps_.task)),
         has_orientation_(HasOrientation(ps_.task)),
         has_acc_sensor_(HasAccelerationSensor(m_)),
-        ticks_(std::lround(setup.duration / dt_)) {}
+        ticks_(std::lround(setup.duration / dt_)),
+        reversals_(arm_.n(), kReversalBand),
+        planned_reversals_(arm_.n(), kReversalBand) {}
 
   RunResult Execute();
 
@@ -235,6 +238,8 @@ class RunLoop {
   bool Tick(long k);  // false after the last tick
   void CheckStop(double t);
   void Replan();
+  void ReportServo();
+  void MeasureJoints();
   void Forward();
   void Measure(long k);
   void MeasureTip();
@@ -283,6 +288,11 @@ class RunLoop {
   Eigen::Matrix3d base_R0_;
   std::map<long, int> step_ends_;  // ends of the paper's planner steps, as tick indices
   JointPlan plan_;
+  JointPlan previous_plan_;  // the plan a replanning replaces (realism.replan_blend_s > 0)
+  bool replanned_ = false;   // a new plan started at this tick
+  ReversalCounter reversals_, planned_reversals_;
+  TorqueStepMeter torque_steps_;
+  Eigen::VectorXd arm_ctrl_;
   ActiveControl active_;
   Sample sample_;
   PlannerState state_;
@@ -322,7 +332,9 @@ RunResult RunLoop::Execute() {
   }
   Start();
   if (setup_.realism) {
-    hardware_ = std::make_unique<Hardware>(m_, arm_, nominal_, nominal_arm_, *setup_.realism, dt_);
+    hardware_ = std::make_unique<Hardware>(m_, arm_, nominal_, nominal_arm_, *setup_.realism, dt_,
+                                           setup_.tracking);
+    ReportServo();
   }
   if (SolvesFriction(m_, setup_.realism)) {
     if (stage_friction_.Init(m_, CalibrationScratch())) {  // else MuJoCo's solve throughout
@@ -478,6 +490,7 @@ bool RunLoop::Tick(long k) {
   result_.ticks = k + 1;
   CheckStop(d_->time);
   if (hardware_) hardware_->SenseState(d_);
+  replanned_ = false;
   if (plan_.size() == 0 || d_->time >= plan_.end_time() - 0.5 * dt_) {
     if (HoldStarts()) {
       FreezeReference();
@@ -495,6 +508,7 @@ bool RunLoop::Tick(long k) {
   if (hardware_ && hardware_->digital()) hardware_->Command(d_, &controller_, plan_, d_->ctrl);
   Forward();
   Measure(k);
+  MeasureJoints();
   for (RunObserver* o : observers_) o->OnSample(sample_);
   if (!stop_reason_.empty()) throw RunError(stop_reason_);  // after logging the instant
   if (k == ticks_) return false;
@@ -520,11 +534,16 @@ void RunLoop::Replan() {
     snapshot_.assign(static_cast<const char*>(d_->buffer),
                      static_cast<const char*>(d_->buffer) + d_->nbuffer);
   }
+  const double blend_s = setup_.realism ? setup_.realism->replan_blend_s : 0.0;
+  const bool blend = blend_s > 0 && plan_.size() > 0;
+  if (blend) previous_plan_ = plan_;
   const PlanningMeter meter;
   planner_.Plan(state_, &plan_);
   const PlanningWork work = meter.Elapsed();
   result_.plan_wall_s += work.wall_s;
   planning_ += work;
+  replanned_ = true;
+  if (blend && plan_.size() > 0) plan_.BlendFrom(previous_plan_, blend_s);
   if (setup_.check_planner_isolation &&
       std::memcmp(snapshot_.data(), d_->buffer, d_->nbuffer) != 0) {
     throw RunError("the planner changed the simulated mjData at t = " + std::to_string(d_->time));
@@ -533,6 +552,33 @@ void RunLoop::Replan() {
   if (plan_.size() == 0 || plan_.end_time() <= d_->time + 0.5 * dt_) {
     throw RunError("planner returned an empty plan at t = " + std::to_string(d_->time));
   }
+}
+
+// The joint law and, friction-compensated, the servo's bandwidths and the joints it knows.
+void RunLoop::ReportServo() {
+  const JointServo* servo = hardware_->servo();
+  if (!servo) return;
+  result_.joint_control = "friction-compensated";
+  result_.servo_rate_cutoff = hardware_->servo_bandwidths().rate;
+  result_.servo_observer_cutoff = hardware_->servo_bandwidths().observer;
+  for (const NominalJoint& j : servo->joints()) {
+    result_.nominal_friction.push_back(j.friction);
+    result_.nominal_damping.push_back(j.damping);
+  }
+}
+
+// The arm's reversals (true and reference rates) and its commanded torques' steps this tick.
+void RunLoop::MeasureJoints() {
+  reversals_.Add(sample_.qd);
+  planned_reversals_.Add(qd_ref_);
+  arm_ctrl_.resize(arm_.n());
+  for (int i = 0; i < arm_.n(); ++i) arm_ctrl_(i) = d_->ctrl[arm_.actuators[i]];
+  torque_steps_.Add(arm_ctrl_, d_->time, replanned_);
+  result_.reversals = reversals_.counts();
+  result_.planned_reversals = planned_reversals_.counts();
+  result_.max_torque_step = torque_steps_.max_step();
+  result_.max_torque_step_t = torque_steps_.max_step_t();
+  result_.max_replan_torque_step = torque_steps_.max_replan_step();
 }
 
 // 2-3. forward dynamics at t with the controller's torques: the first half of mj_step (state

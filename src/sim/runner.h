@@ -168,7 +168,21 @@ struct RunResult {
   double hold_settle_s = -1;    // settled (its decaying modes below 1e-17) after this long
                                 // from the linear start (-1: never)
   double hold_reference_speed = 0;  // |qd_ref| of the reference frozen (rad/s)
+  // The arm's joints over the simulated ticks (sim/joint_metrics.h): reversals per joint of the
+  // true rate and of the reference rate (hysteresis kReversalBand), and the commanded torque's
+  // largest tick-to-tick step (N m; and at the ticks where a new plan started).
+  std::vector<int> reversals, planned_reversals;
+  double max_torque_step = 0, max_torque_step_t = 0, max_replan_torque_step = 0;
+  // The joint law: "computed-torque" or "friction-compensated" (then the servo's bandwidths,
+  // rad/s, and the nominal joints' friction and damping it compensates).
+  std::string joint_control = "computed-torque";
+  double servo_rate_cutoff = 0, servo_observer_cutoff = 0;
+  std::vector<double> nominal_friction, nominal_damping;
 };
+
+// The reversal counters' band (rad/s): a joint reverses when its rate crosses from beyond
+// +kReversalBand to beyond -kReversalBand (or back).
+inline constexpr double kReversalBand = 1e-3;
 
 class RunObserver {
  public:

@@ -221,10 +221,15 @@ TEST_F(RealismTest, ADelayOfKTicksShiftsTheSensedReactionByExactlyKTicks) {
 // in the tick's forward pass is StageFriction's (realism/friction.h). A whole flight run follows
 // MuJoCo's constraint solver (friction_solver = mujoco) to rounding: every joint angle within
 // 1e-9 rad and the integral of G within 1e-9 relative (measured: ~1e-14). The two solvers round
-// differently, so a run that went through StageFriction is not bit-identical.
+// differently, so a run that went through StageFriction is not bit-identical. The joint law is
+// computed torque here: the friction-compensated servo differentiates the quantized encoder angles,
+// so a rounding difference that moves one reading across a quantization step (4.8e-7 rad) changes
+// its rate estimate by a step's worth and the runs part by ~1e-6 rad (measured): a property of the
+// servo, not of the solver under test.
 TEST_F(RealismTest, StageFrictionFollowsMujocosSolveToRounding) {
   for (const char* base : {"mounted", "floating"}) {
     const std::vector<std::string> flight = {"realism.preset=\"flight\"",
+                                             "realism.joint_control=\"computed-torque\"",
                                              std::string("base=") + base};
     std::vector<std::string> reference = flight;
     reference.push_back("realism.friction_solver=\"mujoco\"");
