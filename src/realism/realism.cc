@@ -127,7 +127,9 @@ const SettingsDeclaration<ServoSettings>& ServoSettings::Declaration() {
           .Number("observer_cutoff_hz", &S::observer_cutoff_hz, AtLeast(0), "Hz",
                   "the disturbance observer's bandwidth; 0 = derived (docs/realism.md)")
           .Number("stiction_speed_rad_s", &S::stiction_speed_rad_s, Open(0, 1e9), "rad/s",
-                  "the friction feed-forward switches sign over this reference speed (tanh)");
+                  "the friction feed-forward switches sign over this reference speed (tanh)")
+          .Number("feedforward_fraction", &S::feedforward_fraction, Closed(0, 1), "",
+                  "share of the nominal Coulomb friction fed forward");
   return declaration;
 }
 

@@ -131,6 +131,9 @@ struct ServoSettings {
   double rate_cutoff_hz = 0;           // the joint-rate estimate's low-pass corner
   double observer_cutoff_hz = 0;       // the disturbance observer's bandwidth
   double stiction_speed_rad_s = 0.01;  // the friction feed-forward's sign is tanh(qd_ref / this)
+  // share of the nominal Coulomb friction fed forward: under-compensation, so that a nominal
+  // friction above the truth's (knowledge.friction_sigma) rarely overcompensates (docs/realism.md)
+  double feedforward_fraction = 0.8;
   static const SettingsDeclaration<ServoSettings>& Declaration();
 };
 

@@ -45,7 +45,7 @@ Hardware::Hardware(const mjModel* truth, const ArmIndex& truth_arm, const mjMode
   for (const MotorSettings* c : motor_classes_)
     speed_limited_ = speed_limited_ || (c && c->max_speed > 0);
   if (realism.nav.filter == "complementary" && truth_arm.floating) {
-    nav_filter_.emplace(truth_arm, realism.nav, dt);
+    nav_filter_.emplace(truth_arm, realism.nav, dt, static_cast<std::uint64_t>(realism.seed));
   }
   if (realism.joint_control == JointControl::kFrictionCompensated) {
     bandwidths_ =
@@ -69,9 +69,27 @@ void Hardware::ToTruth(mjtNum* ctrl) const {
   }
 }
 
+// The structure the base hangs from (the station and its rack: ArmIndex::support_joints) carries
+// none of the arm's sensors: the sensed state has it at rest where it was at the first tick.
+void Hardware::HoldSupportAtRest(const mjData* d) {
+  if (support_qpos_.empty()) {
+    for (int j : arm_.support_joints) {
+      const int n = truth_->jnt_type[j] == mjJNT_FREE ? 7 : 1;
+      for (int k = 0; k < n; ++k) support_qpos_.push_back(d->qpos[truth_->jnt_qposadr[j] + k]);
+    }
+  }
+  size_t i = 0;
+  for (int j : arm_.support_joints) {
+    const int n = truth_->jnt_type[j] == mjJNT_FREE ? 7 : 1;
+    for (int k = 0; k < n; ++k) qpos_(truth_->jnt_qposadr[j] + k) = support_qpos_[i++];
+  }
+  for (int v : arm_.support_dofs) qvel_(v) = 0;
+}
+
 void Hardware::SenseState(const mjData* d) {
   state_sensor_.Sense(d, &qpos_, &qvel_);
-  if (nav_filter_) nav_filter_->Update(qvel_, &qpos_);
+  if (!arm_.support_joints.empty()) HoldSupportAtRest(d);
+  if (nav_filter_) nav_filter_->Update(d->qpos, qvel_, &qpos_);
   if (servo_) {
     servo_qvel_ = qvel_;
     servo_->Estimate(arm_, qpos_.data(), servo_qvel_.data());

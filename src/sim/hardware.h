@@ -46,10 +46,12 @@ class Hardware {
 
   bool digital() const { return realism_.control == ControlMode::kDigital; }
 
-  // Senses the true state in `d` (qpos, qvel of the truth model's layout). With the joint servo
-  // (joint_control = "friction-compensated") the arm's rates are its filtered estimate, and with
-  // nav.filter = "complementary" the floating base's pose the navigation filter's: what the law
-  // feeds back and what a replanning starts from.
+  // Senses the true state in `d` (qpos, qvel of the truth model's layout). The station and its
+  // rack (a station base's support joints) are not sensed: the sensed state has them at rest at
+  // their pose of the first tick, as a flight arm's controller takes its mount. With the joint
+  // servo (joint_control = "friction-compensated") the arm's rates are its filtered estimate, and
+  // with nav.filter = "complementary" the floating base's pose the navigation filter's: what the
+  // law feeds back and what a replanning starts from.
   void SenseState(const mjData* d);
   const Eigen::VectorXd& sensed_qpos() const { return qpos_; }
   const Eigen::VectorXd& sensed_qvel() const { return servo_ ? servo_qvel_ : qvel_; }
@@ -82,6 +84,7 @@ class Hardware {
   void CommandAt(const mjData* d, const double* qpos, const double* qvel,
                  TrackingController* controller, const JointPlan& plan, mjtNum* ctrl);
   void Nominal(const mjData* d, const double* qpos, const double* qvel);
+  void HoldSupportAtRest(const mjData* d);
   void ToTruth(mjtNum* ctrl) const;
   void Envelope(const mjData* d, mjtNum* ctrl);
   void Valves(mjtNum* ctrl);
@@ -97,8 +100,9 @@ class Hardware {
   ServoBandwidths bandwidths_;
   std::optional<JointServo> servo_;
   std::optional<NavigationFilter> nav_filter_;
-  Eigen::VectorXd servo_qvel_;  // the sensed rates with the servo's estimate for the arm's
-  std::vector<int> to_truth_;   // per nominal actuator: the truth's actuator
+  Eigen::VectorXd servo_qvel_;        // the sensed rates with the servo's estimate for the arm's
+  std::vector<double> support_qpos_;  // the support joints' qpos at the first tick
+  std::vector<int> to_truth_;         // per nominal actuator: the truth's actuator
   std::vector<const MotorSettings*> motor_classes_;  // per truth actuator (realism/actuation.h)
   bool speed_limited_ = false;                       // some motor has a no-load speed
   Eigen::VectorXd qpos_, qvel_, demand_, nominal_ctrl_;

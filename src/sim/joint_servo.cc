@@ -31,6 +31,7 @@ JointServo::JointServo(const mjModel* nominal, const ArmIndex& nominal_arm,
     : actuators_(nominal_arm.actuators),
       joints_(std::move(joints)),
       v_s_(settings.stiction_speed_rad_s),
+      ff_fraction_(settings.feedforward_fraction),
       alpha_rate_(Weight(bandwidths.rate, dt)),
       alpha_observer_(Weight(bandwidths.observer, dt)),
       dt_(dt) {
@@ -70,8 +71,8 @@ void JointServo::AddFeedForward(const Eigen::VectorXd& qd_ref, const Eigen::Vect
   const int n = static_cast<int>(actuators_.size());
   for (int i = 0; i < n; ++i) {
     const NominalJoint& j = joints_[i];
-    ctrl[actuators_[i]] +=
-        j.friction * std::tanh(qd_ref(i) / v_s_) + (j.damping - model_damping_(i)) * qd_ref(i);
+    ctrl[actuators_[i]] += ff_fraction_ * j.friction * std::tanh(qd_ref(i) / v_s_) +
+                           (j.damping - model_damping_(i)) * qd_ref(i);
     u_(i) = qdd_cmd(i);
   }
 }

@@ -88,7 +88,7 @@ class JointServo {
   std::vector<int> actuators_;  // the arm's, nominal order
   std::vector<NominalJoint> joints_;
   Eigen::VectorXd model_damping_;  // c_model per joint
-  double v_s_;
+  double v_s_, ff_fraction_;
   double alpha_rate_, alpha_observer_, alpha_motor_;  // 1 - exp(-w dt) of each filter
   double dt_;
   bool started_ = false;

@@ -12,6 +12,7 @@
 #define BASEREACT_SIM_NAV_FILTER_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "model/arm.h"
 #include "realism/realism.h"
@@ -24,11 +25,16 @@ class NavigationFilter {
   // \param[in] nav  the navigation noise (its sigmas give the gains; a zero pose sigma keeps that
   //                 pose as measured)
   // \param[in] dt   the control tick (s)
-  NavigationFilter(const ArmIndex& arm, const NavigationSettings& nav, double dt);
+  // \param[in] seed the run's seed (the start's draw)
+  NavigationFilter(const ArmIndex& arm, const NavigationSettings& nav, double dt,
+                   std::uint64_t seed);
 
   // Replaces the free joint's position and attitude in `qpos` (the truth's layout) with the
-  // filter's estimate, given this tick's measurement in qpos and qvel.
-  void Update(const Eigen::VectorXd& qvel, Eigen::VectorXd* qpos);
+  // filter's estimate, given this tick's measurement in qpos and qvel. The first call starts the
+  // filter where a filter running before the maneuver would be: the true pose (`true_qpos`, the
+  // truth's qpos) plus a draw of its steady-state error, sqrt(sigma_pose sigma_rate dt) per axis
+  // (stream "nav/filter" of `seed`); without a rate noise, the measurement.
+  void Update(const double* true_qpos, const Eigen::VectorXd& qvel, Eigen::VectorXd* qpos);
 
   double position_gain() const { return k_p_; }
   double attitude_gain() const { return k_a_; }
@@ -36,6 +42,8 @@ class NavigationFilter {
  private:
   int qpos_adr_, dof_adr_;
   double dt_, k_p_, k_a_;
+  double start_p_, start_a_;  // the steady-state error's sigmas (m, rad)
+  std::uint64_t seed_;
   bool started_ = false;
   double p_[3] = {0, 0, 0}, quat_[4] = {1, 0, 0, 0};
   double v_prev_[3] = {0, 0, 0}, w_prev_[3] = {0, 0, 0};

@@ -434,17 +434,12 @@ std::vector<Claim> ReadmeClaims() {
     const size_t at = cell.rfind('(');
     return at == std::string::npos ? std::nan("") : Num(cell.substr(at));
   };
-  // "Which imperfection does it": column `column` of the floating rows, arm planners but local
-  const auto imperfection_factors = [=](const std::string& column) {
-    const Table t = TableAfter(realism, {"**Which imperfection does it.**"});
-    std::vector<double> factors;
-    for (const std::string& s : ArmPlanners({"local"})) {
-      factors.push_back(Num(Cell(t, {s, "floating"}, column)));
-    }
-    return factors;
+  const auto mc_table = [=](const std::string& base) {  // the flight joint servo's
+    return TableAfter(monte_carlo, {"### With the flight joint servo", "#### " + base + ": ∫G dt"});
   };
-  const auto mc_table = [=](const std::string& base) {
-    return TableAfter(monte_carlo, {"### " + base + ": ∫G dt"});
+  const auto mc_old_table = [=](const std::string& base) {  // the computed-torque law's
+    return TableAfter(monte_carlo,
+                      {"### With the computed-torque law", "#### " + base + ": ∫G dt"});
   };
   const auto fastest_table = [=](const std::string& rack) {
     return TableAfter(fastest, {"### rack: " + rack + " — ideal / flight"});
@@ -546,7 +541,7 @@ std::vector<Claim> ReadmeClaims() {
          return ColumnWhere(TableAfter(compensated, {"## Effort and price"}), "strategy",
                             "balancing-arm", "added mass (kg)");
        }},
-      {"removes 97–99.8% of the arm's reaction",
+      {"removes 98.2–99.8% of the arm's reaction",
        realism,
        Check::kRange,
        {},
@@ -560,31 +555,6 @@ std::vector<Claim> ReadmeClaims() {
          }
          return percent;
        }},
-      {"∫G grows ×1.76–32.9 (`local`'s runaways on examples 3 and 5 aside)",
-       realism,
-       Check::kRange,
-       {},
-       [=] {  // flight / ideal, floating
-         const Table t = TableAfter(realism, {"#### floating"});
-         std::vector<double> factors;
-         for (const std::string& s : ArmPlanners()) {
-           for (const std::string& c : kExampleColumns) {
-             if (s == "local" && (c == "example3" || c == "example5")) continue;
-             factors.push_back(NumAfter(Cell(t, {s}, c), "×"));
-           }
-         }
-         return factors;
-       }},
-      {"(`local` aside) is ×4.1–8.3",
-       realism,
-       Check::kRange,
-       {},
-       [=] { return imperfection_factors("all"); }},
-      {"×1.1–2.7 without navigation noise",
-       realism,
-       Check::kRange,
-       {},
-       [=] { return imperfection_factors("no_nav"); }},
       // The floating base.
       {"a 100 kg floating base", results, Check::kText, {"A 100 kg floating base drifts"}},
       {"is within 10% of these",
@@ -611,45 +581,49 @@ std::vector<Claim> ReadmeClaims() {
        {"drifts 1–4 cm and turns 0.03–0.27 rad"}},
       // Under flight, 20 seeds.
       {"(20 seeds each, `bench --seeds 20`)", monte_carlo, Check::kText, {"bench --seeds 20"}},
-      {"first on all 12 example–base pairs",
-       monte_carlo,
-       Check::kValues,
-       {},
-       [=] {  // the counter-arm's cells ranked 1st under flight
-         double first = 0;
-         for (const char* base : {"mounted", "floating"}) {
-           const Table t = mc_table(base);
-           for (const std::string& c : kExampleColumns) {
-             first += flight_rank(Cell(t, {"balancing-arm"}, c)) == 1;
-           }
-         }
-         return std::vector<double>{first};
-       }},
-      {"`rns` rises to 3rd on every example mounted and on examples 2–5 floating",
-       monte_carlo,
-       Check::kValues,
-       {},
-       [=] {  // the ranks it has there: one, 3, when the README is right
-         std::set<double> ranks;
-         const Table mounted = mc_table("mounted"), floating = mc_table("floating");
-         for (const std::string& c : kExampleColumns) {
-           ranks.insert(flight_rank(Cell(mounted, {"rns"}, c)));
-           if (c != "example1" && c != "example6") {
-             ranks.insert(flight_rank(Cell(floating, {"rns"}, c)));
-           }
-         }
-         return std::vector<double>(ranks.begin(), ranks.end());
-       }},
       {"falls to 6th–8th on examples 1–5",
        monte_carlo,
        Check::kRange,
        {},
-       [=] {
+       [=] {  // the computed-torque law's ranks of global
+         std::vector<double> ranks;
+         for (const char* base : {"mounted", "floating"}) {
+           const Table t = mc_old_table(base);
+           for (size_t c = 0; c < 5; ++c) {
+             ranks.push_back(flight_rank(Cell(t, {"global"}, kExampleColumns[c])));
+           }
+         }
+         return ranks;
+       }},
+      {"0.96–1.44× of its ideal ∫G at the median",
+       monte_carlo,
+       Check::kRange,
+       {},
+       [=] {  // the servo's flight median / ideal, every arm planner but local, both bases
+         std::vector<double> ratios;
+         for (const char* base : {"mounted", "floating"}) {
+           const Table t = mc_table(base);
+           for (const std::string& s : ArmPlanners({"local"})) {
+             for (const std::string& c : kExampleColumns) {
+               const std::string cell = Cell(t, {s}, c);  // "ideal (rank) → **median** · p90"
+               ratios.push_back(NumAfter(cell, "→") / Num(cell));
+             }
+           }
+         }
+         return ratios;
+       }},
+      {"rank 2nd–5th again",
+       monte_carlo,
+       Check::kRange,
+       {},
+       [=] {  // horizon's and global's ranks under the servo, both bases
          std::vector<double> ranks;
          for (const char* base : {"mounted", "floating"}) {
            const Table t = mc_table(base);
-           for (size_t c = 0; c < 5; ++c) {
-             ranks.push_back(flight_rank(Cell(t, {"global"}, kExampleColumns[c])));
+           for (const char* s : {"horizon", "global"}) {
+             for (const std::string& c : kExampleColumns) {
+               ranks.push_back(flight_rank(Cell(t, {s}, c)));
+             }
            }
          }
          return ranks;
