@@ -737,6 +737,25 @@ std::vector<Claim> ReadmeClaims() {
          }
          return slower;
        }},
+      {"comply on all six examples",
+       fastest,
+       Check::kText,
+       {"`unoptimized`, `horizon` and `global` now comply on all six examples"}},
+      {"`unoptimized` 1.2–2.8× slower",
+       fastest,
+       Check::kRange,
+       {},
+       [=] {  // the servo's flight / ideal duration of unoptimized, hard rack
+         const Table servo = TableAfter(
+             fastest, {"### Flight, hard rack, with the flight joint servo", "(24 searches"});
+         const Table ideal = fastest_table("hard");
+         std::vector<double> slower;
+         for (const std::string& c : kExampleColumns) {
+           slower.push_back(Num(Cell(servo, {"unoptimized"}, c)) /
+                            Num(Cell(ideal, {"unoptimized"}, c)));
+         }
+         return slower;
+       }},
       // The station-class arm.
       {"Canadarm2-class 7-DOF arm: 17 m", ssrms, Check::kText, {"is a 7-DOF arm", "length 17 m"}},
       {"sum to 1505 kg, where published figures give 1497, 1641 and 1800 kg",
