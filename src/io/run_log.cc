@@ -311,6 +311,28 @@ void SummaryStats::OnSample(const Sample& s) {
   }
 }
 
+namespace {
+
+// The arm's joints: reversals, the commanded torque's steps, the joint law (sim/runner.h).
+nlohmann::json JointsJson(const RunResult& r) {
+  nlohmann::json joints = {{"reversals", r.reversals},
+                           {"planned_reversals", r.planned_reversals},
+                           {"reversal_band_rad_s", kReversalBand},
+                           {"max_torque_step_nm", r.max_torque_step},
+                           {"max_torque_step_t", r.max_torque_step_t},
+                           {"max_replan_torque_step_nm", r.max_replan_torque_step},
+                           {"control", r.joint_control}};
+  if (!r.nominal_friction.empty()) {
+    joints["servo_rate_cutoff_rad_s"] = r.servo_rate_cutoff;
+    joints["servo_observer_cutoff_rad_s"] = r.servo_observer_cutoff;
+    joints["nominal_friction_nm"] = r.nominal_friction;
+    joints["nominal_damping_nms"] = r.nominal_damping;
+  }
+  return joints;
+}
+
+}  // namespace
+
 nlohmann::json SummaryStats::ToJson() const {
   nlohmann::json j;
   double n = std::max<long>(samples_, 1);
@@ -369,21 +391,7 @@ nlohmann::json SummaryStats::ToJson() const {
                        {"first_t", result_.first_saturation_t},
                        {"first", result_.first_saturation}};
   }
-  // the arm's joints: reversals, the commanded torque's steps, the joint law
-  nlohmann::json joints = {{"reversals", result_.reversals},
-                           {"planned_reversals", result_.planned_reversals},
-                           {"reversal_band_rad_s", kReversalBand},
-                           {"max_torque_step_nm", result_.max_torque_step},
-                           {"max_torque_step_t", result_.max_torque_step_t},
-                           {"max_replan_torque_step_nm", result_.max_replan_torque_step},
-                           {"control", result_.joint_control}};
-  if (!result_.nominal_friction.empty()) {
-    joints["servo_rate_cutoff_rad_s"] = result_.servo_rate_cutoff;
-    joints["servo_observer_cutoff_rad_s"] = result_.servo_observer_cutoff;
-    joints["nominal_friction_nm"] = result_.nominal_friction;
-    joints["nominal_damping_nms"] = result_.nominal_damping;
-  }
-  j["joints"] = joints;
+  j["joints"] = JointsJson(result_);
   j["plan_calls"] = result_.plan_calls;
   j["plan_time_per_step_us"] =
       result_.plan_calls ? 1e6 * result_.plan_wall_s / result_.plan_calls : 0.0;
