@@ -44,14 +44,17 @@ Hardware::Hardware(const mjModel* truth, const ArmIndex& truth_arm, const mjMode
   motor_classes_ = MotorClasses(truth, truth_arm, realism);
   for (const MotorSettings* c : motor_classes_)
     speed_limited_ = speed_limited_ || (c && c->max_speed > 0);
+  for (int j : truth_arm.support_joints) {
+    const int n = truth->jnt_type[j] == mjJNT_FREE ? 7 : 1;
+    for (int k = 0; k < n; ++k) support_qpos_adr_.push_back(truth->jnt_qposadr[j] + k);
+  }
   if (realism.nav.filter == "complementary" && truth_arm.floating) {
     nav_filter_.emplace(truth_arm, realism.nav, dt, static_cast<std::uint64_t>(realism.seed));
   }
   if (realism.joint_control == JointControl::kFrictionCompensated) {
-    bandwidths_ =
-        DeriveServoBandwidths(gains, realism.servo, realism.arm_motor.time_constant_s, dt);
-    servo_.emplace(nominal, nominal_arm, NominalArmJoints(nominal, nominal_arm, realism),
-                   realism.servo, bandwidths_, dt);
+    servo_.emplace(
+        nominal, nominal_arm, NominalArmJoints(nominal, nominal_arm, realism), realism.servo,
+        DeriveServoBandwidths(gains, realism.servo, realism.arm_motor.time_constant_s, dt), dt);
   }
 }
 
@@ -73,16 +76,10 @@ void Hardware::ToTruth(mjtNum* ctrl) const {
 // none of the arm's sensors: the sensed state has it at rest where it was at the first tick.
 void Hardware::HoldSupportAtRest(const mjData* d) {
   if (support_qpos_.empty()) {
-    for (int j : arm_.support_joints) {
-      const int n = truth_->jnt_type[j] == mjJNT_FREE ? 7 : 1;
-      for (int k = 0; k < n; ++k) support_qpos_.push_back(d->qpos[truth_->jnt_qposadr[j] + k]);
-    }
+    for (int a : support_qpos_adr_) support_qpos_.push_back(d->qpos[a]);
   }
-  size_t i = 0;
-  for (int j : arm_.support_joints) {
-    const int n = truth_->jnt_type[j] == mjJNT_FREE ? 7 : 1;
-    for (int k = 0; k < n; ++k) qpos_(truth_->jnt_qposadr[j] + k) = support_qpos_[i++];
-  }
+  for (size_t i = 0; i < support_qpos_adr_.size(); ++i)
+    qpos_(support_qpos_adr_[i]) = support_qpos_[i];
   for (int v : arm_.support_dofs) qvel_(v) = 0;
 }
 

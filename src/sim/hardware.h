@@ -75,10 +75,8 @@ class Hardware {
   // limit in `d` (after mj_forward); empty if nothing. Clears it.
   std::string TakeSaturation(const mjData* d);
 
-  // The friction-compensated joint servo (null under joint_control = "computed-torque") and the
-  // bandwidths it uses.
+  // The friction-compensated joint servo (null under joint_control = "computed-torque").
   const JointServo* servo() const { return servo_ ? &*servo_ : nullptr; }
-  const ServoBandwidths& servo_bandwidths() const { return bandwidths_; }
 
  private:
   void CommandAt(const mjData* d, const double* qpos, const double* qvel,
@@ -97,12 +95,12 @@ class Hardware {
   StateSensor state_sensor_;
   ForceTorqueSensor ft_;
   std::optional<ThrusterValves> valves_;
-  ServoBandwidths bandwidths_;
   std::optional<JointServo> servo_;
   std::optional<NavigationFilter> nav_filter_;
-  Eigen::VectorXd servo_qvel_;        // the sensed rates with the servo's estimate for the arm's
-  std::vector<double> support_qpos_;  // the support joints' qpos at the first tick
-  std::vector<int> to_truth_;         // per nominal actuator: the truth's actuator
+  Eigen::VectorXd servo_qvel_;         // the sensed rates with the servo's estimate for the arm's
+  std::vector<int> support_qpos_adr_;  // the support joints' qpos addresses
+  std::vector<double> support_qpos_;   // their values at the first tick
+  std::vector<int> to_truth_;          // per nominal actuator: the truth's actuator
   std::vector<const MotorSettings*> motor_classes_;  // per truth actuator (realism/actuation.h)
   bool speed_limited_ = false;                       // some motor has a no-load speed
   Eigen::VectorXd qpos_, qvel_, demand_, nominal_ctrl_;

@@ -10,17 +10,15 @@ namespace {
 // A first-order low-pass's update weight per tick for corner w (rad/s): 1 - exp(-w dt).
 double Weight(double w, double dt) { return w > 0 ? 1 - std::exp(-w * dt) : 1.0; }
 
-constexpr double kTwoPi = 6.283185307179586;
-
 }  // namespace
 
 ServoBandwidths DeriveServoBandwidths(const TrackingGains& gains, const ServoSettings& servo,
                                       double tau_m, double dt) {
   ServoBandwidths b;
   b.natural = std::sqrt(gains.kp);
-  b.rate = servo.rate_cutoff_hz > 0 ? kTwoPi * servo.rate_cutoff_hz : 5 * b.natural;
+  b.rate = servo.rate_cutoff_hz > 0 ? 2 * M_PI * servo.rate_cutoff_hz : 5 * b.natural;
   const double delay = tau_m + 1.5 * dt;
-  b.observer = servo.observer_cutoff_hz > 0 ? kTwoPi * servo.observer_cutoff_hz
+  b.observer = servo.observer_cutoff_hz > 0 ? 2 * M_PI * servo.observer_cutoff_hz
                                             : std::min(2 * b.natural, 1 / (4 * delay));
   return b;
 }
@@ -30,6 +28,7 @@ JointServo::JointServo(const mjModel* nominal, const ArmIndex& nominal_arm,
                        const ServoBandwidths& bandwidths, double dt)
     : actuators_(nominal_arm.actuators),
       joints_(std::move(joints)),
+      bandwidths_(bandwidths),
       v_s_(settings.stiction_speed_rad_s),
       ff_fraction_(settings.feedforward_fraction),
       alpha_rate_(Weight(bandwidths.rate, dt)),

@@ -83,10 +83,12 @@ class JointServo {
   void AddFeedForward(const Eigen::VectorXd& qd_ref, const Eigen::VectorXd& qdd_cmd, double* ctrl);
 
   const std::vector<NominalJoint>& joints() const { return joints_; }
+  const ServoBandwidths& bandwidths() const { return bandwidths_; }
 
  private:
   std::vector<int> actuators_;  // the arm's, nominal order
   std::vector<NominalJoint> joints_;
+  ServoBandwidths bandwidths_;
   Eigen::VectorXd model_damping_;  // c_model per joint
   double v_s_, ff_fraction_;
   double alpha_rate_, alpha_observer_, alpha_motor_;  // 1 - exp(-w dt) of each filter

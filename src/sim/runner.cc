@@ -240,6 +240,7 @@ class RunLoop {
   void Replan();
   void ReportServo();
   void MeasureJoints();
+  void FinishJoints();
   void Forward();
   void Measure(long k);
   void MeasureTip();
@@ -384,6 +385,7 @@ RunResult RunLoop::Execute() {
   for (int i = 0; i < 2; ++i) Calibrate();
   result_.wall_s = Seconds(Clock::now() - run_start) - calibration_s_;
   FinishCosts();
+  FinishJoints();
   for (RunObserver* o : observers_) o->OnFinish(result_);
   return result_;
 }
@@ -559,8 +561,8 @@ void RunLoop::ReportServo() {
   const JointServo* servo = hardware_->servo();
   if (!servo) return;
   result_.joint_control = "friction-compensated";
-  result_.servo_rate_cutoff = hardware_->servo_bandwidths().rate;
-  result_.servo_observer_cutoff = hardware_->servo_bandwidths().observer;
+  result_.servo_rate_cutoff = servo->bandwidths().rate;
+  result_.servo_observer_cutoff = servo->bandwidths().observer;
   for (const NominalJoint& j : servo->joints()) {
     result_.nominal_friction.push_back(j.friction);
     result_.nominal_damping.push_back(j.damping);
@@ -574,6 +576,10 @@ void RunLoop::MeasureJoints() {
   arm_ctrl_.resize(arm_.n());
   for (int i = 0; i < arm_.n(); ++i) arm_ctrl_(i) = d_->ctrl[arm_.actuators[i]];
   torque_steps_.Add(arm_ctrl_, d_->time, replanned_);
+}
+
+// What MeasureJoints counted, into the result.
+void RunLoop::FinishJoints() {
   result_.reversals = reversals_.counts();
   result_.planned_reversals = planned_reversals_.counts();
   result_.max_torque_step = torque_steps_.max_step();
