@@ -97,6 +97,9 @@ const SettingsDeclaration<GlobalSettings>& GlobalSettings::Declaration() {
                   "forward-difference step, relative to max(1, |x_i|)")
           .Number("accel_weight", &S::accel_weight, AtLeast(0), "N^2 s^4 / rad^2",
                   "weight of |qdd_r|^2 in the integrand")
+          .Number("friction_weight", &S::friction_weight, AtLeast(0), "s",
+                  "the joints' friction term: each reversal costs the nominal friction's moment "
+                  "for this long (realism only; 0 = none)")
           .Integers("redundant", &S::redundant,
                     "1-based redundant joints; [] = BestPartition on the model at the start");
   return declaration;
@@ -169,8 +172,8 @@ void GlobalPlanner::Reset(const PlannerSetup& setup) {
   const RolloutPoint& p0 = rollout_->Evaluate(0, setup_.qpos0, setup_.qvel0);
   partition_ = StartPartition(setup_, p0.task.A, settings_.redundant, "global", &partition_choice_);
   objective_ = std::make_unique<optim::ReactionObjective>(
-      setup_, rollout_.get(), static_cast<int>(partition_.redundant.size()),
-      settings_.accel_weight);
+      setup_, rollout_.get(), static_cast<int>(partition_.redundant.size()), settings_.accel_weight,
+      settings_.friction_weight);
   problem_.reset();
   solved_ = false;
   result_ = Result();
@@ -689,6 +692,7 @@ std::vector<std::pair<std::string, std::string>> GlobalPlanner::Info() const {
       {"algorithm", settings_.algorithm},
       {"scaling", settings_.scaling ? "true" : "false"},
       {"accel_weight", number(settings_.accel_weight)},
+      {"friction_weight", number(settings_.friction_weight)},
       {"redundant", fmt::format("{}", OneBased(partition_.redundant))},
       {"redundant_choice", partition_choice_},
       {"warm_start", settings_.warm_start},

@@ -138,7 +138,8 @@ struct GlobalSettings {
   double ftol_rel = 1e-6, xtol_rel = 1e-8;  // xtol_rel on y
   double fd_step = 1e-6;                    // relative to max(1, |x_i|)
   double accel_weight = 0;                  // N^2 s^4 / rad^2
-  std::vector<int> redundant;               // 1-based; empty = BestPartition
+  double friction_weight = 0;  // s: of the friction term (reaction_objective.h); off: measured
+  std::vector<int> redundant;  // 1-based; empty = BestPartition
 
   // The table `warm_settings` follows the declaration of the planner warm_start names.
   static const SettingsDeclaration<GlobalSettings>& Declaration();

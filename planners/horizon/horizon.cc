@@ -67,6 +67,9 @@ const SettingsDeclaration<HorizonSettings>& HorizonSettings::Declaration() {
                    "again; 0 = none")
           .Number("accel_weight", &S::accel_weight, AtLeast(0), "N^2 s^4 / rad^2",
                   "weight of |qdd_r|^2 next to G in the integrand")
+          .Number("friction_weight", &S::friction_weight, AtLeast(0), "s",
+                  "the joints' friction term: each reversal costs the nominal friction's moment "
+                  "for this long (realism only; 0 = none)")
           .Bool("continuous", &S::continuous,
                 "c_0 = the previous plan's qdd_r(t_i): no acceleration jump at replanning")
           .Integers("redundant", &S::redundant,
@@ -114,8 +117,8 @@ void HorizonPlanner::Reset(const PlannerSetup& setup) {
   partition_ =
       StartPartition(setup_, p0.task.A, settings_.redundant, "horizon", &partition_choice_);
   objective_ = std::make_unique<optim::ReactionObjective>(
-      setup_, rollout_.get(), static_cast<int>(partition_.redundant.size()),
-      settings_.accel_weight);
+      setup_, rollout_.get(), static_cast<int>(partition_.redundant.size()), settings_.accel_weight,
+      settings_.friction_weight);
 
   have_previous_ = false;
   status_ = evals_ = 0;
@@ -372,6 +375,16 @@ int HorizonPlanner::Search(const Problem& problem, const std::vector<double>& z,
   return NloptSearch(problem, z, budget, warm);
 }
 
+void HorizonPlanner::Restart(const Problem& problem) {
+  // the previous plan fails from this state (it loses the path later in the horizon, as a sensed
+  // state off the planned one can make it near a singular end): a cold search
+  const int used = evals_;
+  evals_ = 0;
+  const std::vector<double> z = ColdStart(problem);
+  status_ = Search(problem, z, false);
+  evals_ += used;
+}
+
 void HorizonPlanner::Apply(const PlannerState& state, JointPlan* plan) {
   // the first planner step of the chosen profile at the simulation tick
   const double t_i = state.time;
@@ -407,6 +420,7 @@ void HorizonPlanner::Plan(const PlannerState& state, JointPlan* plan) {
   const std::vector<double> z = warm ? WarmStart(problem) : ColdStart(problem);
   status_ = Search(problem, z, warm);
   if (!std::isfinite(best_cost_)) Cost(problem, z.data());  // nothing evaluated: the start
+  if (warm && optim::Failed(best_cost_)) Restart(problem);
   horizon_cost_ = best_g_;
   total_evals_ += evals_;
   previous_ = MakeProfile(problem, best_z_.data());
@@ -444,6 +458,7 @@ std::vector<std::pair<std::string, std::string>> HorizonPlanner::Info() const {
       {"fd_step", fmt::format("{}", settings_.fd_step)},
       {"broyden_updates", std::to_string(settings_.broyden_updates)},
       {"accel_weight", fmt::format("{}", settings_.accel_weight)},
+      {"friction_weight", fmt::format("{}", settings_.friction_weight)},
   };
 }
 

@@ -37,7 +37,8 @@
 // Search, warm-started from the previous solution resampled at the new knot times (the applied
 // step shifted away) and projected onto the new velocity condition; cold, from the better of
 // rest (z = 0) and the least-squares fit of the minimum-norm motion (the pseudoinverse
-// baseline's law), which keeps a pinned partition whose A_n turns singular at rest usable. The
+// baseline's law), which keeps a pinned partition whose A_n turns singular at rest usable; a
+// warm start that fails from the new state (its rollout loses the path) searches cold too. The
 // default `algorithm` "LM" is Levenberg-Marquardt (optim::LevenbergMarquardt) on the residuals
 // whose squared norm is J, r_k = sqrt(w_k dt_c) [sqrt(W_F) F_k; sqrt(W_M) M_k;
 // sqrt(accel_weight) qdd_r,k] (w_k the trapezoid weights), with the forward-difference Jacobian
@@ -91,6 +92,7 @@ struct HorizonSettings {
   bool continuous = false;       // c_0 fixed
   int eval_substeps = 3;         // dt_c ~ step / eval_substeps
   double accel_weight = 0.05;    // N^2 s^4 / rad^2
+  double friction_weight = 0;    // s: of the friction term (reaction_objective.h); off: measured
   std::string algorithm = "LM";  // "LM" or an NLopt name
   int max_evals = 120;           // warm-started calls
   int first_max_evals = 400;     // the cold first call
@@ -182,6 +184,8 @@ class HorizonPlanner : public Planner {
   std::vector<double> ColdStart(const Problem& problem);
   // The search from z (LM or NLopt); returns the NLopt result code.
   int Search(const Problem& problem, const std::vector<double>& z, bool warm);
+  // A cold search after a failed warm one (the first call's budget, on top of the warm one's).
+  void Restart(const Problem& problem);
   // Rolls the chosen profile (previous_) out over the first step into the plan.
   void Apply(const PlannerState& state, JointPlan* plan);
   // Plans rest for the redundant joints after the maneuver.

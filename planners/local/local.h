@@ -157,6 +157,9 @@ class LocalPlanner : public Planner {
   std::vector<std::string> DiagnosticNames() const override;
   void Diagnostics(double t, std::vector<double>* values) const override;
   std::vector<std::pair<std::string, std::string>> Info() const override;
+  // The paper's local method bounds no self-motion: from its own reference instead of the
+  // measured state it runs away (flight, examples 3 and 5 floating: 25 of 40 runs diverge).
+  bool NeedsMeasuredState() const override { return true; }
 
   // Objective J of the current step for the variables x (NLopt's callback; optim::NloptSolver
   // turns an exception of the rollout into a forced stop, so nothing reaches NLopt).

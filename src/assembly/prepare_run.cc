@@ -66,6 +66,8 @@ void BuildNominalAndTruth(PreparedRun* run) {
   }
   ApplyOptions(s, run->arm, run->model.get());
   AttachPayload(run->model.get(), run->arm, r.payload, 1.0);
+  run->scenario.realism.physics_substeps =
+      ResolvedPhysicsSubsteps(run->model.get(), run->arm, r, s.dt);
   if (r.control == ControlMode::kDigital) run->model->opt.timestep = s.dt / r.physics_substeps;
 }
 
@@ -286,6 +288,12 @@ void FillSetup(PreparedRun* run, const std::vector<bool>& locked, const Eigen::V
   run->setup.compensator = run->compensator.get();
   run->setup.stop_on_saturation = stop_on_saturation;
   if (run->nominal) {
+    // the nominal joints' friction, as the servo knows it, for the planners' friction term
+    const std::vector<NominalJoint> joints =
+        NominalArmJoints(run->nominal.get(), run->nominal_arm, s.realism);
+    ps.joint_friction.resize(static_cast<int>(joints.size()));
+    for (size_t i = 0; i < joints.size(); ++i) ps.joint_friction(i) = joints[i].friction;
+    ps.stiction_speed = s.realism.servo.stiction_speed_rad_s;
     run->setup.nominal = run->nominal.get();
     run->setup.nominal_arm = &run->nominal_arm;
     run->setup.realism = &s.realism;

@@ -325,6 +325,7 @@ nlohmann::json JointsJson(const RunResult& r) {
   if (!r.nominal_friction.empty()) {
     joints["servo_rate_cutoff_rad_s"] = r.servo_rate_cutoff;
     joints["servo_observer_cutoff_rad_s"] = r.servo_observer_cutoff;
+    joints["servo_natural_rad_s"] = r.servo_natural;
     joints["nominal_friction_nm"] = r.nominal_friction;
     joints["nominal_damping_nms"] = r.nominal_damping;
   }

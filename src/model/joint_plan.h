@@ -34,6 +34,8 @@ class JointPlan {
   /// The plan covers [start_time, end_time): its last knot's interval ends there.
   /// \return start_time() + size() dt (s)
   double end_time() const { return t0_ + size_ * dt_; }
+  /// \return the knots' spacing dt (s)
+  double dt() const { return dt_; }
 
   /// Reference at time t from the knot at or before t (the first or last knot outside the range).
   /// \param[in] t  time (s)

@@ -83,8 +83,12 @@ struct PlannerSetup {
   /// for (TimeScale, >= 1): `gains` are already scaled by it; a planner with other settings in
   /// time units (local's acceleration bounds) applies it to them.
   double time_scale = 1;
-  Eigen::VectorXd qpos0;  ///< initial positions (dim model.nq)
-  Eigen::VectorXd qvel0;  ///< initial velocities (dim model.nv)
+  /// The arm joints' nominal Coulomb friction (N m, dim n; empty under ideal motors): the
+  /// optimizing planners' friction term (optim/reaction_objective.h), at the stiction speed below.
+  Eigen::VectorXd joint_friction;
+  double stiction_speed = 0.01;  ///< rad/s (realism.servo.stiction_speed_rad_s)
+  Eigen::VectorXd qpos0;         ///< initial positions (dim model.nq)
+  Eigen::VectorXd qvel0;         ///< initial velocities (dim model.nv)
   /// Observer of optimizing planners' iterations (may be empty); planners call it, never write.
   std::function<void(const PlannerIteration&)> on_iteration;
 
@@ -134,6 +138,12 @@ class Planner {
   /// The diagnostics' values at time t (s), one per DiagnosticNames entry.
   /// \param[out] values  the values (dim DiagnosticNames().size())
   virtual void Diagnostics(double /*t*/, std::vector<double>* values) const { values->clear(); }
+
+  /// Whether each Plan must start from the measured state of the arm's joints (a step-by-step
+  /// method whose self-motion only that state holds in check) rather than from where the plan it
+  /// replaces has them: realism.replan_from = "auto" (the flight preset's) asks.
+  /// \return false by default: the joint servo closes the tracking error
+  virtual bool NeedsMeasuredState() const { return false; }
 
   /// Choices the planner made at Reset (e.g. which joints it holds), for the run summary.
   /// \return (key, value) pairs for the run summary (none by default)

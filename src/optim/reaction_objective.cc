@@ -16,7 +16,7 @@ struct CandidateFailed {};
 }  // namespace
 
 ReactionObjective::ReactionObjective(const PlannerSetup& setup, KinematicRollout* rollout,
-                                     int redundant, double accel_weight)
+                                     int redundant, double accel_weight, double friction_weight)
     : setup_(setup),
       rollout_(rollout),
       task_rows_(TaskRows(setup.task)),
@@ -24,15 +24,28 @@ ReactionObjective::ReactionObjective(const PlannerSetup& setup, KinematicRollout
       accel_weight_(accel_weight),
       sf_(std::sqrt(setup.w_force)),
       sm_(std::sqrt(setup.w_moment)),
-      sa_(std::sqrt(accel_weight)) {}
+      sa_(std::sqrt(accel_weight)) {
+  const Eigen::VectorXd& f = setup.joint_friction;
+  if (friction_weight > 0 && f.size() > 0 && f.maxCoeff() > 0 && setup.stiction_speed > 0) {
+    friction_ = std::sqrt(friction_weight * setup.w_moment) * f;
+    inv_stiction_speed_ = 1 / setup.stiction_speed;
+  }
+}
 
-double ReactionObjective::ReactionCostAt(const RolloutPoint& point,
-                                         const Eigen::VectorXd& qdd_a) const {
-  const mjModel* m = setup_.model;
-  const ArmIndex& arm = *setup_.arm;
-  Wrench w =
-      ReactionAt(m, rollout_->scratch(), arm, FullAcceleration(m, arm, point.coupling, qdd_a));
-  return ReactionCost(w, setup_.w_force, setup_.w_moment);
+double ReactionObjective::AddFriction(const RolloutPoint& p, const Eigen::VectorXd& qdd_a, int k,
+                                      double s, Eigen::VectorXd* residuals) const {
+  // sum_j (sqrt(w_f W_M) f_j)^2 rho_j, rho_j = |qdd_j| exp(-(qd_j / v_s)^2) / (sqrt(pi) v_s) the
+  // density of the joint's zero crossings in time; its residuals scaled by s
+  double sum = 0;
+  const int at = per_tick() * k + 6 + redundant_;
+  for (int j = 0; j < friction_.size(); ++j) {
+    const double x = p.qd_a(j) * inv_stiction_speed_;
+    const double rate = std::abs(qdd_a(j)) * inv_stiction_speed_ / std::sqrt(M_PI);
+    const double r = friction_(j) * std::sqrt(rate) * std::exp(-0.5 * x * x);
+    sum += r * r;
+    if (residuals) (*residuals)(at + j) = s * r;
+  }
+  return sum;
 }
 
 bool ReactionObjective::AddTick(const RolloutPoint& p, int k, double weight, double dt,
@@ -58,6 +71,9 @@ bool ReactionObjective::AddTick(const RolloutPoint& p, int k, double weight, dou
   double g = weight * ReactionCost(w, setup_.w_force, setup_.w_moment);
   g_ += g;
   cost_ += g + weight * accel_weight_ * motion.qdd_r.squaredNorm();
+  if (friction_.size() > 0) {
+    cost_ += weight * AddFriction(p, motion.qdd_a, k, std::sqrt(weight * dt), residuals);
+  }
   return true;
 }
 

@@ -9,6 +9,15 @@
 //   J = sum_k w_k dt (G_k + accel_weight |qdd_r,k|^2),   G = W_F |F|^2 + W_M |M|^2   (eq. 4),
 // the trapezoid rule (w_0 = w_ticks = 1/2, else 1), equal to |r|^2 for the residuals
 //   r_k = sqrt(w_k dt) [sqrt(W_F) F_k; sqrt(W_M) M_k; sqrt(accel_weight) qdd_r,k]   (6 + n_r each).
+// With the joints' nominal friction f (PlannerSetup::joint_friction, realism only) and a friction
+// weight w_f > 0 (s), J also has the friction term
+//   sum_k w_k dt w_f W_M sum_j f_j^2 rho_j,   rho_j = |qdd_j| exp(-(qd_j / v_s)^2) / (sqrt(pi) v_s)
+// (n residuals more per tick: sqrt(w_k dt w_f W_M rho_j) f_j). rho_j integrates to the number of
+// times joint j's rate crosses zero (a Gaussian-smoothed delta of qd_j at the stiction speed v_s),
+// so the term charges each reversal (and each start from rest) the squared moment of the friction
+// torque that flips there, for w_f seconds: the servo's response time, while the flip reaches the
+// base. A joint at rest costs nothing; the term is exactly zero when the nominal friction is
+// (every ideal run).
 // A candidate fails (J = kFailedEvaluation, every residual sqrt(kFailedEvaluation / size)) when
 // the rollout leaves the (offset) reference by kLostPath or more in any task row, or its
 // velocities or accelerations go non-finite, or the law throws. Evaluate never throws.
@@ -58,11 +67,12 @@ class ReactionObjective {
   // \param[in] rollout the planner's rollout (its scratch data is overwritten).
   // \param[in] redundant number of redundant joints n_r.
   // \param[in] accel_weight weight of |qdd_r|^2 (N^2 s^4 / rad^2).
+  // \param[in] friction_weight w_f of the friction term (s; 0: none).
   ReactionObjective(const PlannerSetup& setup, KinematicRollout* rollout, int redundant,
-                    double accel_weight);
+                    double accel_weight, double friction_weight = 0);
 
-  // Residuals per tick (6 + n_r) and in all for `grid`.
-  int per_tick() const { return 6 + redundant_; }
+  // Residuals per tick (6 + n_r, + n with the friction term) and in all for `grid`.
+  int per_tick() const { return 6 + redundant_ + static_cast<int>(friction_.size()); }
   int ResidualSize(const RolloutGrid& grid) const { return per_tick() * (grid.ticks + 1); }
 
   // J for the motion `law` from (qpos, qvel) at grid.t0 (N^2 s); `residuals` (when not null)
@@ -88,6 +98,10 @@ class ReactionObjective {
   // Adds tick k's terms (trapezoid weight `weight`); false when the candidate failed.
   bool AddTick(const RolloutPoint& p, int k, double weight, double dt, const TickMotion& motion,
                Eigen::VectorXd* residuals);
+  // The friction term at tick k (the rollout's arm rates in p): its sum over the joints, and its
+  // residuals, scaled by s, into `residuals` when not null.
+  double AddFriction(const RolloutPoint& p, const Eigen::VectorXd& qdd_a, int k, double s,
+                     Eigen::VectorXd* residuals) const;
   // The rollout from knot `from` at state (qpos, qvel) with the sums cost_, g_ of the knots
   // before it set; records the knots in `record` when not null. J, or kFailedEvaluation.
   double RollOut(const RolloutGrid& grid, int from, Eigen::VectorXd qpos, Eigen::VectorXd qvel,
@@ -100,7 +114,10 @@ class ReactionObjective {
   int redundant_ = 0;
   double accel_weight_ = 0;
   double sf_ = 1, sm_ = 1, sa_ = 0;  // square roots of the weights
-  double cost_ = 0, g_ = 0;          // sums of the evaluation in progress
+  // the friction term: sqrt(w_f W_M) f per arm joint (empty: none), 1 / v_s
+  Eigen::VectorXd friction_;
+  double inv_stiction_speed_ = 0;
+  double cost_ = 0, g_ = 0;  // sums of the evaluation in progress
 };
 
 }  // namespace optim

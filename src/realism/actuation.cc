@@ -276,6 +276,19 @@ std::vector<const MotorSettings*> MotorClasses(const mjModel* m, const ArmIndex&
   return classes;
 }
 
+int ResolvedPhysicsSubsteps(const mjModel* m, const ArmIndex& arm, const RealismSettings& r,
+                            double dt) {
+  if (r.physics_substeps > 0) return r.physics_substeps;
+  if (r.control != ControlMode::kDigital) return 1;
+  double tau = 0;
+  for (const MotorSettings* c : MotorClasses(m, arm, r)) {
+    if (c && c->time_constant_s > 0 && (tau == 0 || c->time_constant_s < tau))
+      tau = c->time_constant_s;
+  }
+  if (tau == 0) return 1;
+  return std::clamp(static_cast<int>(std::ceil(dt / tau - 1e-9)), 1, 100);
+}
+
 std::string TruthModelXml(const std::filesystem::path& mjcf, const mjModel* plain,
                           const ArmIndex& arm, const RealismSettings& r) {
   return TruthModelXml(mjcf, nullptr, plain, arm, r);

@@ -38,6 +38,13 @@ namespace basereact {
 std::vector<const MotorSettings*> MotorClasses(const mjModel* m, const ArmIndex& arm,
                                                const RealismSettings& r);
 
+// The physics steps per control tick of a run of model m (index arm) at control tick `dt` (s):
+// r.physics_substeps, or for 0 the fewest that make the physics step no longer than the shortest
+// time constant of the motor classes m has (MotorClasses); 1 without one, and under continuous
+// control.
+int ResolvedPhysicsSubsteps(const mjModel* m, const ArmIndex& arm, const RealismSettings& r,
+                            double dt);
+
 // The truth model's MJCF: `mjcf` with the motor classes' limits, filters, friction and damping
 // (`plain` and `arm` are that file compiled as written and its index). Per actuator whose class
 // (MotorClasses) has a non-zero

@@ -1,5 +1,7 @@
 #include "realism/realism.h"
 
+#include <algorithm>
+
 #include "sys/errors.h"
 
 namespace basereact {
@@ -188,15 +190,20 @@ const SettingsDeclaration<RealismSettings>& RealismSettings::Declaration() {
           .Enum("control", &S::control, kControlNames,
                 "continuous: at every integration stage on the true state; digital: sampled "
                 "from the sensors once per tick and held")
-          .Integer("physics_substeps", &S::physics_substeps, Closed(1, 100), "",
-                   "physics steps per control tick (digital control)")
+          .Integer("physics_substeps", &S::physics_substeps, Closed(0, 100), "",
+                   "physics steps per control tick (digital control); 0: the fewest that make "
+                   "the physics step no longer than the shortest motor time constant")
           .Rule(
               [](const S& s) {
                 return s.physics_substeps > 1 && s.control != ControlMode::kDigital
                            ? std::string("needs control = \"digital\"")
                            : std::string();
               },
-              "1 unless control = \"digital\"")
+              "0 or 1 unless control = \"digital\"")
+          .Choice("arm_joints", &S::arm_joints, ArmJointClassNames(),
+                  "the class of joint a preset's arm motors and encoders come from (a preset "
+                  "without them, ideal, has none): harmonic-drive, the paper's 1 m arms'; ssrms, "
+                  "a station-class joint (docs/realism.md)")
           .Enum("friction_solver", &S::friction_solver, kFrictionSolverNames,
                 "who solves the joints' friction (MuJoCo's frictionloss constraint) at the four "
                 "RK4 stages: basereact: our solve of the same constraint, to rounding MuJoCo's "
@@ -217,6 +224,10 @@ const SettingsDeclaration<RealismSettings>& RealismSettings::Declaration() {
           .Number("replan_blend_s", &S::replan_blend_s, AtLeast(0), "s",
                   "a new plan blends into the old one over this long (no torque step at a "
                   "replanning); 0 = none")
+          .Choice("replan_from", &S::replan_from, {"sensed", "reference", "auto"},
+                  "what a replanning starts from for the arm's joints: sensed, the sensed state; "
+                  "reference, the plan it replaces (the servo closes the tracking error); auto, "
+                  "reference unless the planner needs the measured state (local)")
           .Group("ft", &S::ft, ForceTorqueSensorSettings::Declaration())
           .Group("encoder", &S::encoder, EncoderSettings::Declaration())
           .Group("nav", &S::nav, NavigationSettings::Declaration())
@@ -268,19 +279,23 @@ bool RealismSettings::IsIdeal() const {
                          nav.velocity_noise_m_s == 0 && nav.rate_noise_rad_s == 0 &&
                          nav.filter == "none";
   return control == ControlMode::kContinuous && physics_substeps == 1 &&
-         joint_control == JointControl::kComputedTorque && replan_blend_s == 0 && ideal_ft &&
-         ideal_encoder && ideal_nav && thruster.min_impulse_ns == 0 && !HasKnowledgeErrors() &&
-         !ChangesTruthModel();
+         joint_control == JointControl::kComputedTorque && replan_blend_s == 0 &&
+         replan_from == "sensed" && ideal_ft && ideal_encoder && ideal_nav &&
+         thruster.min_impulse_ns == 0 && !HasKnowledgeErrors() && !ChangesTruthModel();
 }
 
 RealismSettings ParseRealism(SettingsSource& source) {
+  auto known = [](const std::vector<std::string>& names, const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
   const std::string preset = source.Has("preset") ? source.String("preset") : "ideal";
-  bool known = false;
-  for (const std::string& name : RealismPresetNames()) known = known || name == preset;
-  if (!known) {  // let the declaration's Choice report it with the choices
+  const std::string motors =
+      source.Has("arm_joints") ? source.String("arm_joints") : "harmonic-drive";
+  if (!known(RealismPresetNames(), preset) || !known(ArmJointClassNames(), motors)) {
+    // let the declaration's Choice report it with the choices
     return RealismSettings::Declaration().ParseTyped(source);
   }
-  return RealismSettings::Declaration().ParseOnto(source, RealismPreset(preset));
+  return RealismSettings::Declaration().ParseOnto(source, RealismPreset(preset, motors));
 }
 
 }  // namespace basereact

@@ -149,7 +149,13 @@ struct RealismSettings {
   std::string preset = "ideal";  // "ideal" | "flight"
   int seed = 0;                  // one seed per run: every random draw of the run derives from it
   ControlMode control = ControlMode::kContinuous;
-  int physics_substeps = 1;  // digital control: physics steps per control tick
+  // digital control: physics steps per control tick; 0 = as many as make the physics step no
+  // longer than the fastest lag of the model's motors (realism/actuation.h
+  // ResolvedPhysicsSubsteps), 1 under continuous control
+  int physics_substeps = 1;
+  // The class of joint hardware the preset's arm motors and encoders come from (ArmJoints): a
+  // preset without them (ideal) has none whatever the class
+  std::string arm_joints = "harmonic-drive";
   FrictionSolver friction_solver = FrictionSolver::kBasereact;
   JointControl joint_control = JointControl::kComputedTorque;
   ServoSettings servo;
@@ -157,6 +163,11 @@ struct RealismSettings {
   // to the new one: position, rate and acceleration continuous), so a replanning from the sensed
   // state adds no step to the commanded torque (sim/runner.cc); 0 = the new plan at once.
   double replan_blend_s = 0;
+  // What a replanning starts from for the arm's joints: "sensed", the sensed state (the servo's
+  // estimate under friction-compensated); "reference", where the plan it replaces has the arm
+  // (the joint servo closes the tracking error; the base's state is sensed either way); "auto",
+  // reference unless the planner needs the measured state (Planner::NeedsMeasuredState: local).
+  std::string replan_from = "sensed";
   ForceTorqueSensorSettings ft;
   EncoderSettings encoder;
   NavigationSettings nav;
@@ -179,9 +190,26 @@ struct RealismSettings {
 // The preset names, in the order the docs list them.
 std::vector<std::string> RealismPresetNames();
 
-// The values of preset `name` (realism/realism_presets.cc; sources in docs/realism.md). Throws
+// A class of arm joint: its motor, as seen at the output, and the ratio of its gear, which
+// divides the motor-side encoder's angle and rate errors (the flight preset's encoders).
+struct ArmJointClass {
+  MotorSettings motor;
+  double gear_ratio = 0;
+};
+
+// The arm joint classes, in the order the docs list them: "harmonic-drive" (a catalogue servo
+// actuator for the paper's 1 m arms), "ssrms" (a station-class joint, docs/ssrms.md).
+std::vector<std::string> ArmJointClassNames();
+
+// The joint class `name` (realism/realism_presets.cc; sources in docs/realism.md). Throws
 // InputError for an unknown name.
-RealismSettings RealismPreset(const std::string& name);
+ArmJointClass ArmJoints(const std::string& name);
+
+// The values of preset `name` (realism/realism_presets.cc; sources in docs/realism.md), its arm
+// motors and encoders of joint class `arm_joints` where it has them. Throws InputError for an
+// unknown name.
+RealismSettings RealismPreset(const std::string& name,
+                              const std::string& arm_joints = "harmonic-drive");
 
 // Parses a [realism] table: its `preset` (default "ideal") first, then every other key over the
 // preset's values; ranges checked, unknown keys rejected (InputError naming the key and range).

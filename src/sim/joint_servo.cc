@@ -12,6 +12,16 @@ double Weight(double w, double dt) { return w > 0 ? 1 - std::exp(-w * dt) : 1.0;
 
 }  // namespace
 
+TrackingGains ServoTrackingGains(const TrackingGains& gains, double tau_m, double dt) {
+  const double bound = 1 / (4 * (tau_m + 1.5 * dt));
+  const double natural = std::sqrt(gains.kp);
+  if (!(natural > bound)) return gains;
+  TrackingGains capped = gains;
+  capped.kp = bound * bound;
+  capped.kd = gains.kd * bound / natural;
+  return capped;
+}
+
 ServoBandwidths DeriveServoBandwidths(const TrackingGains& gains, const ServoSettings& servo,
                                       double tau_m, double dt) {
   ServoBandwidths b;
@@ -59,7 +69,7 @@ void JointServo::Estimate(const ArmIndex& truth_arm, const double* qpos, double*
     u_motor_(i) += alpha_motor_ * (u_(i) - u_motor_(i));
     u_filtered_(i) += alpha_rate_ * (u_motor_(i) - u_filtered_(i));
     const double residual = (v_(i) - v_prev_(i)) / dt_ - u_filtered_(i);
-    a_dist_(i) += alpha_observer_ * (residual - a_dist_(i));
+    if (!saturated_) a_dist_(i) += alpha_observer_ * (residual - a_dist_(i));
     rate = v_(i);
   }
   started_ = true;
@@ -68,10 +78,16 @@ void JointServo::Estimate(const ArmIndex& truth_arm, const double* qpos, double*
 void JointServo::AddFeedForward(const Eigen::VectorXd& qd_ref, const Eigen::VectorXd& qdd_cmd,
                                 double* ctrl) {
   const int n = static_cast<int>(actuators_.size());
+  saturated_ = false;
   for (int i = 0; i < n; ++i) {
     const NominalJoint& j = joints_[i];
-    ctrl[actuators_[i]] += ff_fraction_ * j.friction * std::tanh(qd_ref(i) / v_s_) +
-                           (j.damping - model_damping_(i)) * qd_ref(i);
+    double& torque = ctrl[actuators_[i]];
+    torque += ff_fraction_ * j.friction * std::tanh(qd_ref(i) / v_s_) +
+              (j.damping - model_damping_(i)) * qd_ref(i);
+    if (j.limit > 0 && std::abs(torque) >= j.limit) {
+      torque = std::clamp(torque, -j.limit, j.limit);
+      saturated_ = true;
+    }
     u_(i) = qdd_cmd(i);
   }
 }

@@ -41,10 +41,19 @@ namespace basereact {
 
 // The servo's bandwidths as used (rad/s).
 struct ServoBandwidths {
-  double natural = 0;   // w_n of the PD
+  double natural = 0;   // w_n of the PD (ServoTrackingGains's)
   double rate = 0;      // w_f
   double observer = 0;  // w_o
 };
+
+// The tracking gains the friction-compensated servo runs with: `gains`, or where their natural
+// frequency sqrt(kp) exceeds 1 / (4 (tau_m + 1.5 dt)) (the bound on the observer's bandwidth:
+// the loop's delay then costs at most a quarter radian of phase there) that frequency, the
+// damping ratio kept. The paper arms (tau_m 1.4 ms, dt 1 ms: 86 rad/s) keep theirs (40 rad/s).
+// \param[in] gains  the scenario's [control] gains
+// \param[in] tau_m  the motors' nominal lag (s)
+// \param[in] dt     the control tick (s)
+TrackingGains ServoTrackingGains(const TrackingGains& gains, double tau_m, double dt);
 
 // \param[in] gains   the tracking law's gains
 // \param[in] servo   the settings (0 = derived)
@@ -79,7 +88,10 @@ class JointServo {
   // used this tick (its PD less the correction) for the observer's next update.
   // \param[in] qd_ref   the reference rates (dim n)
   // \param[in] qdd_cmd  the acceleration the law asked of the inverse dynamics (dim n)
-  // \param[in,out] ctrl the nominal model's ctrl (dim nominal nu): the arm's torques get tau_ff
+  // \param[in,out] ctrl the nominal model's ctrl (dim nominal nu): the arm's torques get tau_ff,
+  //                     then are clamped to the nominal limit (the amplifier's current limit)
+  // While any arm torque is at its limit the observer holds its estimate (conditional
+  // integration: the acceleration the limit withholds is not a disturbance to cancel).
   void AddFeedForward(const Eigen::VectorXd& qd_ref, const Eigen::VectorXd& qdd_cmd, double* ctrl);
 
   const std::vector<NominalJoint>& joints() const { return joints_; }
@@ -94,6 +106,7 @@ class JointServo {
   double alpha_rate_, alpha_observer_, alpha_motor_;  // 1 - exp(-w dt) of each filter
   double dt_;
   bool started_ = false;
+  bool saturated_ = false;  // an arm torque was at its limit last tick
   Eigen::VectorXd q_prev_, v_, v_prev_, u_, u_motor_, u_filtered_, a_dist_;
 };
 

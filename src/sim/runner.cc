@@ -204,6 +204,14 @@ bool HasAccelerationSensor(const mjModel* m) {
   return false;
 }
 
+// The tracking law's gains: the scenario's, or under the friction-compensated servo theirs
+// capped for the motors' lag and the tick (ServoTrackingGains).
+TrackingGains TrackingGainsOf(const RunSetup& setup, double dt) {
+  const RealismSettings* r = setup.realism;
+  if (!r || r->joint_control != JointControl::kFrictionCompensated) return setup.tracking;
+  return ServoTrackingGains(setup.tracking, r->arm_motor.time_constant_s, dt);
+}
+
 // One run in progress: the simulated data, the plan, the controller and the sample handed to
 // the observers; Run's steps as methods.
 class RunLoop {
@@ -220,7 +228,7 @@ class RunLoop {
         substeps_(std::max(1L, std::lround(dt_ / m_->opt.timestep))),
         nominal_(setup.nominal ? setup.nominal : m_),
         nominal_arm_(setup.nominal_arm ? *setup.nominal_arm : arm_),
-        controller_(nominal_, nominal_arm_, setup.tracking, compensator_),
+        controller_(nominal_, nominal_arm_, TrackingGainsOf(setup, dt_), compensator_),
         rows_(TaskRows(ps_.task)),
         has_orientation_(HasOrientation(ps_.task)),
         has_acc_sensor_(HasAccelerationSensor(m_)),
@@ -238,6 +246,8 @@ class RunLoop {
   bool Tick(long k);  // false after the last tick
   void CheckStop(double t);
   void Replan();
+  bool ReplansFromReference() const;
+  void ReferenceArmState(PlannerState* state) const;
   void ReportServo();
   void MeasureJoints();
   void FinishJoints();
@@ -334,7 +344,7 @@ RunResult RunLoop::Execute() {
   Start();
   if (setup_.realism) {
     hardware_ = std::make_unique<Hardware>(m_, arm_, nominal_, nominal_arm_, *setup_.realism, dt_,
-                                           setup_.tracking);
+                                           TrackingGainsOf(setup_, dt_));
     ReportServo();
   }
   if (SolvesFriction(m_, setup_.realism)) {
@@ -526,12 +536,34 @@ void RunLoop::CheckStop(double t) {
   }
 }
 
+// realism.replan_from: "reference", or "auto" for a planner that does not need the measured state.
+bool RunLoop::ReplansFromReference() const {
+  if (!setup_.realism) return false;
+  const std::string& from = setup_.realism->replan_from;
+  return from == "reference" || (from == "auto" && !planner_.NeedsMeasuredState());
+}
+
+// realism.replan_from = "reference": the arm's joints where the plan that runs out has them at
+// the state's time (its last knot carried over its interval), in the planner's coordinates.
+void RunLoop::ReferenceArmState(PlannerState* state) const {
+  Eigen::VectorXd q, qd, qdd;
+  const double t_last = plan_.end_time() - plan_.dt();
+  plan_.Evaluate(t_last, &q, &qd, &qdd);
+  const double h = state->time - t_last;
+  const ArmIndex& arm = *ps_.arm;
+  for (int i = 0; i < arm.n(); ++i) {
+    state->qpos(arm.qpos[i]) = q(i) + h * qd(i) + 0.5 * h * h * qdd(i);
+    state->qvel(arm.dofs[i]) = qd(i) + h * qdd(i);
+  }
+}
+
 // 1. re-plan when the plan runs out (the planner sees a copy of the state)
 void RunLoop::Replan() {
   state_.time = d_->time;
   const double* qpos = hardware_ ? hardware_->sensed_qpos().data() : d_->qpos;
   const double* qvel = hardware_ ? hardware_->sensed_qvel().data() : d_->qvel;
   ToPlannerCoordinates(m_, arm_, qpos, qvel, ps_.model, *ps_.arm, &state_.qpos, &state_.qvel);
+  if (ReplansFromReference() && plan_.size() > 0) ReferenceArmState(&state_);
   if (setup_.check_planner_isolation) {
     snapshot_.assign(static_cast<const char*>(d_->buffer),
                      static_cast<const char*>(d_->buffer) + d_->nbuffer);
@@ -561,6 +593,7 @@ void RunLoop::ReportServo() {
   const JointServo* servo = hardware_->servo();
   if (!servo) return;
   result_.joint_control = "friction-compensated";
+  result_.servo_natural = servo->bandwidths().natural;
   result_.servo_rate_cutoff = servo->bandwidths().rate;
   result_.servo_observer_cutoff = servo->bandwidths().observer;
   for (const NominalJoint& j : servo->joints()) {

@@ -176,7 +176,7 @@ struct RunResult {
   // The joint law: "computed-torque" or "friction-compensated" (then the servo's bandwidths,
   // rad/s, and the nominal joints' friction and damping it compensates).
   std::string joint_control = "computed-torque";
-  double servo_rate_cutoff = 0, servo_observer_cutoff = 0;
+  double servo_natural = 0, servo_rate_cutoff = 0, servo_observer_cutoff = 0;
   std::vector<double> nominal_friction, nominal_damping;
 };
 

@@ -595,7 +595,7 @@ std::vector<Claim> ReadmeClaims() {
          }
          return ranks;
        }},
-      {"0.96–1.44× of its ideal ∫G at the median",
+      {"0.96–1.17× of its ideal ∫G at the median",
        monte_carlo,
        Check::kRange,
        {},
@@ -612,7 +612,11 @@ std::vector<Claim> ReadmeClaims() {
          }
          return ratios;
        }},
-      {"rank 2nd–5th again",
+      {"none of the 1920 runs fails",
+       monte_carlo,
+       Check::kText,
+       {"1920 flight runs in", "**Failed runs: 14 → 0.**"}},
+      {"2nd–4th again",
        monte_carlo,
        Check::kRange,
        {},
@@ -741,7 +745,7 @@ std::vector<Claim> ReadmeClaims() {
        fastest,
        Check::kText,
        {"`unoptimized`, `horizon` and `global` now comply on all six examples"}},
-      {"`unoptimized` 1.2–2.8× slower",
+      {"`unoptimized` 1.1–2.2× slower",
        fastest,
        Check::kRange,
        {},

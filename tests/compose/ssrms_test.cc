@@ -12,6 +12,7 @@
 
 #include "assembly/prepare_run.h"
 #include "compose/robot_model.h"
+#include "io/run_log.h"
 #include "io/scenario.h"
 #include "model/reaction.h"
 #include "sim/runner.h"
@@ -97,6 +98,32 @@ TEST_F(SsrmsTest, MountReactionEqualsMomentumBalanceWithAPayload) {
       peaks[payload == "500"] = check.peak;
     }
     EXPECT_GT(peaks[1], 1.2 * peaks[0]) << base;
+  }
+}
+
+// Under flight the transfer's joints are station-class (the scenario's realism.arm_joints): the
+// physics steps twice per 10 ms tick for their 5 ms lag, and every arm planner but `local`
+// (which diverges on this arm in the ideal world too, docs/ssrms.md) finishes, within 10 % of
+// its ideal integral.
+TEST_F(SsrmsTest, TheTransferFinishesUnderFlightOnStationClassJoints) {
+  for (const std::string planner : {"unoptimized", "rns", "horizon", "global"}) {
+    double g[2] = {0, 0};
+    for (const bool flight : {false, true}) {
+      std::vector<std::string> sets = {"planner=" + planner};
+      if (flight) sets.push_back("realism.preset=\"flight\"");
+      auto run = PrepareRun(LoadScenario(Scenario500(), sets));
+      if (flight) {
+        EXPECT_EQ(run->scenario.realism.arm_motor.limit, 2332);
+        EXPECT_EQ(run->scenario.realism.physics_substeps, 2);
+        EXPECT_NEAR(run->model->opt.timestep, 0.005, 1e-15);
+      }
+      SummaryStats stats;
+      RunResult result = basereact::Run(run->setup, *run->planner, {&stats});
+      ASSERT_TRUE(result.ok) << planner << (flight ? " flight: " : " ideal: ") << result.reason;
+      g[flight] = stats.cost_integral();
+    }
+    EXPECT_LT(g[1], 1.1 * g[0]) << planner;
+    RecordProperty(planner + "_flight_over_ideal", std::to_string(g[1] / g[0]));
   }
 }
 

@@ -458,6 +458,43 @@ TEST_P(ReactionObjectiveTest, LostPathIsTheFailurePenalty) {
   EXPECT_EQ(Evaluate(bad, &r), optim::kFailedEvaluation);
 }
 
+// The friction term (realism's nominal joint friction): exactly zero (bit for bit, residuals too)
+// without friction or without weight; with both, J is still the squared norm of the residuals,
+// n more per tick, the integral of G unchanged, and a motion that starts from rest (every moving
+// joint's rate leaves zero) pays for it.
+TEST_P(ReactionObjectiveTest, TheFrictionTermChargesEachCrossingAndIsZeroWithoutFriction) {
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(nr_, 0.5, -0.8);
+  Eigen::VectorXd r0;
+  const double without = Evaluate(x, &r0);
+  const int n = setup_.arm->n();
+  PlannerSetup zero = setup_;
+  zero.joint_friction = Eigen::VectorXd::Zero(n);
+  optim::ReactionObjective zero_friction(zero, rollout_.get(), nr_, 0.05, 0.025);
+  PlannerSetup with = setup_;
+  with.joint_friction = Eigen::VectorXd::Constant(n, 4.7);
+  with.stiction_speed = 0.01;
+  optim::ReactionObjective zero_weight(with, rollout_.get(), nr_, 0.05, 0);
+  optim::ReactionObjective friction(with, rollout_.get(), nr_, 0.05, 0.025);
+  auto law = [&](const RolloutPoint& p, int, optim::TickMotion* motion) {
+    motion->qdd_r = x;
+    motion->qdd_a = PartitionedAccelerations(partition_, p.task.A, p.task.h, p.xdd_cmd, x);
+  };
+  Eigen::VectorXd r1, r2, r3;
+  EXPECT_EQ(zero_friction.Evaluate(grid_, setup_.qpos0, setup_.qvel0, law, &r1), without);
+  EXPECT_EQ(zero_weight.Evaluate(grid_, setup_.qpos0, setup_.qvel0, law, &r2), without);
+  EXPECT_EQ(r1, r0);
+  EXPECT_EQ(r2, r0);
+  double g = 0;
+  const double with_friction = friction.Evaluate(grid_, setup_.qpos0, setup_.qvel0, law, &r3, &g);
+  ASSERT_FALSE(optim::Failed(with_friction));
+  EXPECT_EQ(r3.size(), (6 + nr_ + n) * (grid_.ticks + 1));
+  EXPECT_NEAR(with_friction, r3.squaredNorm(), 1e-12 * with_friction);
+  double g0 = 0;
+  objective_->Evaluate(grid_, setup_.qpos0, setup_.qvel0, law, &r0, &g0);
+  EXPECT_EQ(g, g0);  // the integral of G is the reaction's alone
+  EXPECT_GT(with_friction, without);
+}
+
 INSTANTIATE_TEST_SUITE_P(Examples, ReactionObjectiveTest,
                          ::testing::Combine(::testing::Values(1, 5),
                                             ::testing::Values("mounted", "floating")));

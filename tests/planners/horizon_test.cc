@@ -225,6 +225,21 @@ TEST_F(HorizonTest, PinnedRedundantJoint) {
   EXPECT_LT(stats.cost_integral(), 119.2);  // still below both baselines (docs/results.md)
 }
 
+// Under flight, a warm start that fails from the sensed state (its rollout loses the path near
+// example 6's singular end) restarts cold: before, the planner kept the failed profile for the
+// rest of the run and diverged (seed 3: at t = 1.852 s; seeds 4, 7, 12, 13 and 18 too).
+TEST_F(HorizonTest, AFailedWarmStartRestartsCold) {
+  for (const char* seed : {"3", "13"}) {
+    auto run = PrepareRun(
+        LoadScenario("example6", {"planner=horizon", "base=floating", "realism.preset=\"flight\"",
+                                  std::string("realism.seed=") + seed}));
+    SummaryStats stats;
+    RunResult result = basereact::Run(run->setup, *run->planner, {&stats});
+    ASSERT_TRUE(result.ok) << "seed " << seed << ": " << result.reason;
+    EXPECT_LT(stats.cost_integral(), 2 * 45.86) << seed;  // ideal 45.86 (docs/results.md)
+  }
+}
+
 // Unknown keys and bad values are input errors, at load (settings) or at Reset (model fit).
 TEST(HorizonSettingsTest, RejectsBadInput) {
   for (const char* bad :

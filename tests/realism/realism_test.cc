@@ -15,6 +15,7 @@
 #include "realism/inertia.h"
 #include "realism/realism.h"
 #include "sim/runner.h"
+#include "sys/errors.h"
 #include "tests/fixture.h"
 
 namespace basereact {
@@ -169,6 +170,41 @@ TEST_F(RealismTest, EveryStrategyRunsUnderFlight) {
   }
 }
 
+// physics_substeps = 0 (the flight preset's): the fewest physics steps per tick that make the
+// step no longer than the shortest lag of the model's motors; 1 under continuous control.
+TEST_F(RealismTest, AutoSubstepsMakeTheStepNoLongerThanTheShortestLag) {
+  auto substeps = [](const char* example, const char* strategy, const char* dt,
+                     const std::vector<std::string>& more) {
+    std::vector<std::string> sets = {std::string("planner=") + strategy,
+                                     "realism.preset=\"flight\"", std::string("sim.dt=") + dt};
+    sets.insert(sets.end(), more.begin(), more.end());
+    return PrepareRun(LoadScenario(example, sets))->scenario.realism.physics_substeps;
+  };
+  EXPECT_EQ(substeps("example1", "unoptimized", "0.001", {}), 1);     // 1 ms against 1.4 ms
+  EXPECT_EQ(substeps("example1", "unoptimized", "0.01", {}), 8);      // the arm's 1.4 ms
+  EXPECT_EQ(substeps("example1", "base-actuators", "0.01", {}), 10);  // the proof masses' 1 ms
+  EXPECT_EQ(substeps("example1", "unoptimized", "0.01", {"realism.physics_substeps=3"}), 3);
+  EXPECT_EQ(substeps("example1", "unoptimized", "0.01", {"realism.arm_motor.time_constant_s=0"}),
+            1);
+}
+
+// The joint classes: the flight preset's arm motors and encoders come from the class named by
+// arm_joints (the encoders' errors divided by its gear ratio); ideal has none whatever the class.
+TEST(ArmJointsTest, TheClassSetsTheFlightMotorsAndEncoders) {
+  const RealismSettings hd = RealismPreset("flight", "harmonic-drive");
+  EXPECT_EQ(hd.arm_motor.limit, 82);
+  EXPECT_EQ(hd.encoder.resolution_rad, 4.79e-7);
+  const RealismSettings ssrms = RealismPreset("flight", "ssrms");
+  EXPECT_EQ(ssrms.arm_motor.limit, 2332);
+  EXPECT_NEAR(ssrms.arm_motor.friction / ssrms.arm_motor.limit, 4.7 / 82, 1e-15);
+  EXPECT_NEAR(ssrms.encoder.resolution_rad, 4.79e-7 * 100 / 7500, 1e-20);
+  EXPECT_NEAR(ssrms.encoder.rate_noise_rad_s, 4.2e-3 * 100 / 7500, 1e-18);
+  EXPECT_EQ(ssrms.wheel.limit, hd.wheel.limit);  // the devices are not the arm's joints
+  const RealismSettings ideal = RealismPreset("ideal", "ssrms");
+  EXPECT_TRUE(ideal.IsIdeal());
+  EXPECT_THROW(RealismPreset("flight", "no-such-joint"), InputError);
+}
+
 TEST_F(RealismTest, TheSameSeedGivesTheSameRunAndAnotherSeedAnother) {
   auto run = [](int seed) {
     return RunIt("example1", {"realism.preset=\"flight\"", "realism.seed=" + std::to_string(seed)});
@@ -228,9 +264,12 @@ TEST_F(RealismTest, ADelayOfKTicksShiftsTheSensedReactionByExactlyKTicks) {
 // servo, not of the solver under test.
 TEST_F(RealismTest, StageFrictionFollowsMujocosSolveToRounding) {
   for (const char* base : {"mounted", "floating"}) {
-    const std::vector<std::string> flight = {"realism.preset=\"flight\"",
-                                             "realism.joint_control=\"computed-torque\"",
-                                             std::string("base=") + base};
+    // replanning from the sensed state: the two solves' rounding reaches the plan (from the
+    // reference, example 1's two runs are bit-identical, which would leave `differs` nothing
+    // to check)
+    const std::vector<std::string> flight = {
+        "realism.preset=\"flight\"", "realism.joint_control=\"computed-torque\"",
+        "realism.replan_from=\"sensed\"", std::string("base=") + base};
     std::vector<std::string> reference = flight;
     reference.push_back("realism.friction_solver=\"mujoco\"");
     Outcome a = RunIt("example1", flight), b = RunIt("example1", reference);

@@ -240,6 +240,24 @@ TEST(JointServoTest, AFlightRunReportsItsJointLaw) {
   }
 }
 
+// The tracking gains are the scenario's where the loop's delay allows them (the paper arms at
+// 1 ms) and capped at 1 / (4 (tau_m + 1.5 dt)) with their damping ratio kept where it does not
+// (a station-class joint at its 10 ms tick).
+TEST(JointServoTest, TheTrackingGainsRespectTheLoopsDelay) {
+  TrackingGains gains;  // kp 900, kd 60: w_n 30 rad/s, zeta 1
+  const TrackingGains paper = ServoTrackingGains(gains, 0.0014, 0.001);
+  EXPECT_EQ(paper.kp, gains.kp);
+  EXPECT_EQ(paper.kd, gains.kd);
+  const TrackingGains station = ServoTrackingGains(gains, 0.005, 0.01);
+  const double bound = 1 / (4 * (0.005 + 0.015));  // 12.5 rad/s
+  EXPECT_NEAR(std::sqrt(station.kp), bound, 1e-12);
+  EXPECT_NEAR(station.kd / (2 * std::sqrt(station.kp)), gains.kd / (2 * std::sqrt(gains.kp)),
+              1e-12);
+  const ServoBandwidths b = DeriveServoBandwidths(station, ServoSettings{}, 0.005, 0.01);
+  EXPECT_NEAR(b.natural, bound, 1e-12);
+  EXPECT_NEAR(b.observer, bound, 1e-12);  // min(2 w_n, the bound)
+}
+
 TEST(JointServoTest, TheServoNeedsDigitalControl) {
   EXPECT_THROW(PrepareRun(LoadScenario(
                    "example1", {"realism.preset=\"flight\"", "realism.control=\"continuous\""})),
